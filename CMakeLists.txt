@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.25)
+project(ivmesh VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(IVMESH_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(IVMESH_TESTS "Build the test suite" ON)
+
+add_compile_options(-Wall -Wextra)
+if(IVMESH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(ZLIB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# The library: every .cpp under src/ (one responsibility per file; folders follow DESIGN.md §1).
+file(GLOB_RECURSE IVMESH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+add_library(ivmesh_lib STATIC ${IVMESH_SOURCES})
+set_target_properties(ivmesh_lib PROPERTIES OUTPUT_NAME ivmesh)
+target_include_directories(ivmesh_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(ivmesh_lib PUBLIC ZLIB::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
+# The reference kernels must match the shaders bit for bit: no FMA contraction there.
+file(GLOB_RECURSE IVMESH_REF_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/octree/ref/*.cpp)
+set_source_files_properties(${IVMESH_REF_SOURCES} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+
+# The CLI: tools/main.cpp plus one file per subcommand (tools/cmd_*.cpp).
+file(GLOB IVMESH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
+add_executable(ivmesh ${IVMESH_CLI_SOURCES})
+target_include_directories(ivmesh PRIVATE ${CMAKE_SOURCE_DIR}/tools)
+target_link_libraries(ivmesh PRIVATE ivmesh_lib)
+
+if(IVMESH_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  add_library(catch_main STATIC ${CMAKE_SOURCE_DIR}/tests/catch_main.cpp)
+  target_link_libraries(catch_main PUBLIC Catch2::Catch2)
+  file(GLOB IVMESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
+  add_executable(ivmesh_tests ${IVMESH_TEST_SOURCES})
+  target_include_directories(ivmesh_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(ivmesh_tests PRIVATE ivmesh_lib catch_main)
+  target_compile_definitions(ivmesh_tests PRIVATE
+    IVMESH_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    IVMESH_BINARY="$<TARGET_FILE:ivmesh>")
+  add_dependencies(ivmesh_tests ivmesh)
+  catch_discover_tests(ivmesh_tests
+    PROPERTIES ENVIRONMENT "IVMESH_BINARY=$<TARGET_FILE:ivmesh>")
+  # End-to-end CLI tests: each tests/cli/*.sh is one ctest, run with the built binary.
+  file(GLOB IVMESH_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli/*.sh)
+  foreach(t ${IVMESH_CLI_TESTS})
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME cli.${name} COMMAND bash ${t})
+    set_tests_properties(cli.${name} PROPERTIES
+      ENVIRONMENT "IVMESH=$<TARGET_FILE:ivmesh>;SHARED=${CMAKE_SOURCE_DIR}/../shared;SRC=${CMAKE_SOURCE_DIR}"
+      SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
