@@ -56,5 +56,6 @@ int cmd_phantom(const std::vector<std::string>& argv);
 int cmd_mesh(const std::vector<std::string>& argv);
 int cmd_check(const std::vector<std::string>& argv);
 int cmd_bench(const std::vector<std::string>& argv);
+int cmd_convert(const std::vector<std::string>& argv);
 
 }  // namespace ivmesh::cli

@@ -1,6 +1,16 @@
 // Mesh writers, chosen by extension: .vtu (VTK XML, binary appended/base64, tags as cell data),
 // .msh (Gmsh 4.1 ASCII, physical groups), .mesh (MEDIT, references), .inp (Abaqus),
 // .off/.stl/.ply/.obj (surfaces). Atomic: temporary file in the same folder, renamed when complete.
+//
+// Element order in every format: tets, hexes, then boundary triangles and quads, each in Mesh order.
+// VTU cell data: `region` (0 for faces), `tag` (0 for volume elements), `dim` (3 or 2), Int32.
+// MSH: regions are 3D physical groups "region_N", tags 2D groups "iso1","iso2","outer",
+// "volume_edge" (other values "tag_N"); element tags are the global element index + 1 so a reader
+// can restore the order. MEDIT/Abaqus: region/tag as reference / ELSET (REGION<N>, ISO1, ISO2,
+// OUTER, VOLUME_EDGE). Surface formats write only the faces (quads split into two triangles for
+// STL) over the vertices they use, renumbered in their original order; PLY carries a face `tag`.
+// Errors: resource Error naming the file when it cannot be written, input Error when the mesh cannot
+// be expressed in the format (e.g. a surface format for a mesh without faces).
 #pragma once
 #include <string>
 
@@ -10,8 +20,12 @@ namespace ivmesh {
 
 struct MeshWriteOptions {
   bool vtu_base64 = false;  // VTU: inline base64 instead of raw appended data
+  bool ply_ascii = false;   // PLY: ascii instead of binary_little_endian
 };
 
 void write_mesh(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options = {});
+
+// True when write_mesh knows the extension of `path`.
+bool is_mesh_write_extension(const std::string& path);
 
 }  // namespace ivmesh
