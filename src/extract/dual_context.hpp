@@ -1,0 +1,63 @@
+// Shared state of the dual-contouring extractors: vertex numbering for lattice points and for
+// per-leaf points (QEF minimisers, Steiner centres), the minimiser computation (DESIGN §4 QEF), and
+// the face rule that makes the tetrahedralization conforming: the triangulation of every minimal
+// face is a pure function of that face, so both leaves that share it produce the same triangles.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/hash_map.hpp"
+#include "core/mesh.hpp"
+#include "octree/leaf_set.hpp"
+
+namespace ivmesh {
+
+enum class LeafKind : uint8_t { empty, boundary, interior };
+
+struct Tri3 {
+  LPoint p[3];
+};
+
+class DualContext {
+ public:
+  DualContext(const LeafSet& leaves, Mesh& mesh);
+
+  const LeafSet& leaves() const { return L_; }
+  const FieldSampler& sampler() const { return L_.sampler(); }
+  Mesh& mesh() { return mesh_; }
+
+  LeafKind kind(const Leaf& l) const;
+  // The vertex of a lattice point (created on first use).
+  uint32_t lattice_vertex(const LPoint& p);
+  // The QEF minimiser of a boundary leaf (created on first use).
+  uint32_t minimizer(const Leaf& l);
+  // Whether an interior leaf is split into 5 tets (no smaller leaf touches it) or coned to its centre.
+  bool five_tet(const Leaf& l);
+  // The apex a leaf cones its faces to: minimiser (boundary), centre (Steiner interior), or none.
+  bool apex(const Leaf& l, uint32_t& vertex);
+  Vec3 position(uint32_t v) const { return {mesh_.x[v], mesh_.y[v], mesh_.z[v]}; }
+
+  // Triangles of the minimal face with normal axis n, lowest corner f0 and size s, oriented with
+  // normal +n. The diagonal of an unsplit face follows the global parity when a 5-tet leaf touches
+  // it and otherwise the better worst Joe-Liu of the cones on both sides; faces with midpoints on
+  // their edges are fanned from the face centre.
+  int face_triangles(int n, const LPoint& f0, int32_t s, Tri3 out[8]);
+
+  // Vertices that may be moved toward their anchor (leaf centre) to untangle inverted elements.
+  const std::vector<Vec3>& anchors() const { return anchor_; }
+  const std::vector<uint8_t>& movable() const { return movable_; }
+
+ private:
+  uint32_t add_vertex(Vec3 p, bool movable, Vec3 anchor);
+  const LeafSet& L_;
+  Mesh& mesh_;
+  HashMap64 lattice_ids_, leaf_ids_, five_tet_memo_;
+  std::vector<Vec3> anchor_;
+  std::vector<uint8_t> movable_;
+};
+
+// Joe-Liu quality of the tet (a,b,c,d), negative when inverted (for diagonal choices).
+double joe_liu_signed(Vec3 a, Vec3 b, Vec3 c, Vec3 d);
+
+}  // namespace ivmesh

@@ -1,0 +1,76 @@
+#include "extract/mesher.hpp"
+
+#include <chrono>
+
+#include "core/error.hpp"
+#include "extract/dual_context.hpp"
+#include "extract/hexahedralize.hpp"
+#include "extract/tetrahedralize.hpp"
+#include "extract/untangle.hpp"
+#include "octree/leaf_set.hpp"
+#include "octree/sampler.hpp"
+
+namespace ivmesh {
+
+std::string to_string(ElementType e) {
+  switch (e) {
+    case ElementType::tet: return "tet";
+    case ElementType::hex: return "hex";
+    case ElementType::tri: return "tri";
+    case ElementType::quad: return "quad";
+  }
+  return "?";
+}
+
+void validate_params(const MeshParams& p) {
+  const bool surface_elem = p.element == ElementType::tri || p.element == ElementType::quad;
+  if (p.region.mode == MeshMode::surface && !surface_elem)
+    throw usage_error("--mode surface makes surface elements: use --element tri or quad, not " + to_string(p.element));
+}
+
+MeshResult mesh_volume(const Volume& volume, MeshParams params) {
+  validate_params(params);
+  params.region = validate_region(params.region, volume);
+  MeshResult r;
+  using clock = std::chrono::steady_clock;
+  auto t0 = clock::now();
+  auto lap = [&](const char* name) {
+    const auto t1 = clock::now();
+    r.timings_ms[name] = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    t0 = t1;
+  };
+  const FieldSampler sampler(volume, params.region);
+  lap("classify");
+  const bool hex = params.element == ElementType::hex;
+  const LeafSet leaves(sampler, params.topology_subdivision && !hex);
+  r.counters["split_cells"] = double(leaves.split_count());
+  lap("subdivide");
+  DualContext ctx(leaves, r.mesh);
+  if (hex) {
+    const HexStats hs = hexahedralize(ctx);
+    r.counters["hexes"] = double(hs.hexes);
+    lap("extract");
+  } else if (params.element == ElementType::tet) {
+    const TetStats ts = tetrahedralize(ctx);
+    r.counters["sign_change_edges"] = double(ts.sign_change_edges);
+    r.counters["interior_edge_tets"] = double(ts.interior_edges);
+    r.counters["interior_faces"] = double(ts.interior_faces);
+    r.counters["five_tet_cells"] = double(ts.five_tet_leaves);
+    r.counters["steiner_cells"] = double(ts.steiner_leaves);
+    lap("extract");
+    const UntangleStats us = untangle(r.mesh, ctx.anchors(), ctx.movable());
+    r.counters["inverted_raw"] = double(us.inverted_before);
+    r.counters["inverted_after_untangle"] = double(us.inverted_after);
+    r.counters["untangled_vertices"] = double(us.vertices_moved);
+    lap("untangle");
+  } else {
+    SurfaceRequest req;
+    req.quads = params.element == ElementType::quad;
+    if (params.region.mode == MeshMode::surface) req.keep_tag[3] = req.keep_tag[4] = false;
+    extract_surface(ctx, req);
+    lap("extract");
+  }
+  return r;
+}
+
+}  // namespace ivmesh

@@ -1,0 +1,34 @@
+// The meshing pipeline (DESIGN §1 data flow): region → field sampler → leaf set (topology and
+// two-surface subdivision, balance) → extraction (tets, hexes or surface) → untangle. The mesh comes
+// back in voxel index space; apply_physical_transform maps it when writing.
+#pragma once
+#include <map>
+#include <string>
+
+#include "core/mesh.hpp"
+#include "core/volume.hpp"
+#include "extract/region.hpp"
+
+namespace ivmesh {
+
+enum class ElementType { tet, hex, tri, quad };
+
+struct MeshParams {
+  RegionSpec region;
+  ElementType element = ElementType::tet;
+  bool topology_subdivision = true;  // paper §5 (and the two-surface rule of §4.1)
+};
+
+struct MeshResult {
+  Mesh mesh;  // index space
+  std::map<std::string, double> timings_ms;
+  std::map<std::string, double> counters;  // split cells, case-table counts, untangle figures
+};
+
+// Throws usage Error for an impossible parameter combination.
+void validate_params(const MeshParams& params);
+MeshResult mesh_volume(const Volume& volume, MeshParams params);
+
+std::string to_string(ElementType e);
+
+}  // namespace ivmesh

@@ -1,0 +1,312 @@
+#include "octree/leaf_set.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace ivmesh {
+namespace {
+
+// Local 3×3×3 coordinates (0..2 per axis, at half the leaf size) → slot 0..26.
+inline int local_slot(int u, int v, int w) { return u + 3 * (v + 3 * w); }
+
+}  // namespace
+
+LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide) : s_(sampler) {
+  for (int a = 0; a < 3; ++a) {
+    nc_[a] = s_.ext(a) - 1;
+    if ((nc_[a] + 1) * int64_t(kVoxel) * 2 > kMaxLatticeCoord * 2)
+      throw input_error("volume too large for the lattice: at most 32765 samples per axis");
+  }
+  voxel_split_.assign(size_t(nc_[0] * nc_[1] * nc_[2]), 0);
+  if (!subdivide) return;
+
+  // Candidates: voxel cells with an in and an out corner, or corners on both sides of the interval.
+  std::vector<Leaf> candidates;
+  for (int64_t k = 0; k < nc_[2]; ++k)
+    for (int64_t j = 0; j < nc_[1]; ++j)
+      for (int64_t i = 0; i < nc_[0]; ++i) {
+        int in = 0, out1 = 0, out2 = 0;
+        for (int c = 0; c < 8; ++c) {
+          const uint8_t st = s_.state({int32_t((i + (c & 1)) * kVoxel), int32_t((j + ((c >> 1) & 1)) * kVoxel),
+                                       int32_t((k + ((c >> 2) & 1)) * kVoxel)});
+          in += st == st_in;
+          out1 += st == st_out1;
+          out2 += st == st_out2;
+        }
+        if ((in > 0 && in < 8) || (out1 > 0 && out2 > 0))
+          candidates.push_back(Leaf{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth});
+      }
+  // Rounds: test every candidate against the current leaf set, then split all that fail (with 2:1
+  // balance), then retest what the splits touched. The fixed point does not depend on order.
+  while (!candidates.empty()) {
+    std::vector<Leaf> failing;
+    for (const Leaf& c : candidates)
+      if (!is_split(c) && needs_split(c)) failing.push_back(c);
+    if (failing.empty()) break;
+    std::vector<Leaf> touched;
+    for (const Leaf& f : failing) {
+      if (f.level == 0) {
+        const Vec3 p = lattice_to_index(f.corner());
+        throw resource_error("topology subdivision did not converge " + std::to_string(kDepth) +
+                             " levels below the voxel near index (" + std::to_string(int(p.x)) + ", " +
+                             std::to_string(int(p.y)) + ", " + std::to_string(int(p.z)) +
+                             "): the field has a saddle at the isovalue there; try a slightly different isovalue");
+      }
+      split(f, touched);
+    }
+    std::sort(touched.begin(), touched.end(), [](const Leaf& a, const Leaf& b) { return leaf_key(a) < leaf_key(b); });
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    candidates.clear();
+    for (const Leaf& t : touched)
+      if (!is_split(t) && in_corners(t) != 8) candidates.push_back(t);
+  }
+}
+
+bool LeafSet::is_split(const Leaf& l) const {
+  if (l.level == kDepth) return voxel_split_[vindex(l.x / kVoxel, l.y / kVoxel, l.z / kVoxel)] != 0;
+  return split_sub_.contains(leaf_key(l));
+}
+
+Leaf LeafSet::locate(int64_t qx, int64_t qy, int64_t qz) const {
+  const int64_t q[3] = {qx, qy, qz};
+  for (int a = 0; a < 3; ++a)
+    if (q[a] < 0 || q[a] >= 2 * nc_[a] * kVoxel) return Leaf{};
+  const int64_t i = qx >> (kDepth + 1), j = qy >> (kDepth + 1), k = qz >> (kDepth + 1);
+  Leaf l{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth};
+  if (!voxel_split_[vindex(i, j, k)]) return l;
+  for (int level = kDepth - 1; level >= 0; --level) {
+    l = Leaf{int32_t(((qx >> 1) >> level) << level), int32_t(((qy >> 1) >> level) << level),
+             int32_t(((qz >> 1) >> level) << level), level};
+    if (level == 0 || !split_sub_.contains(leaf_key(l))) return l;
+  }
+  return l;
+}
+
+Leaf LeafSet::face_neighbour(const Leaf& l, int axis, int side) const {
+  int64_t q[3] = {2 * int64_t(l.x) + l.size(), 2 * int64_t(l.y) + l.size(), 2 * int64_t(l.z) + l.size()};
+  const int64_t lo = 2 * int64_t(l.corner()[axis]);
+  q[axis] = side > 0 ? lo + 2 * int64_t(l.size()) + 1 : lo - 1;
+  return locate(q[0], q[1], q[2]);
+}
+
+std::array<Leaf, 4> LeafSet::ring(const LPoint& p, int axis, int32_t len) const {
+  const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+  int64_t q[3] = {2 * int64_t(p.x), 2 * int64_t(p.y), 2 * int64_t(p.z)};
+  q[axis] += len;
+  static const int db[4] = {-1, 1, 1, -1}, dc[4] = {-1, -1, 1, 1};
+  std::array<Leaf, 4> r;
+  for (int i = 0; i < 4; ++i) {
+    int64_t t[3] = {q[0], q[1], q[2]};
+    t[b] += db[i];
+    t[c] += dc[i];
+    r[size_t(i)] = locate(t[0], t[1], t[2]);
+  }
+  return r;
+}
+
+bool LeafSet::edge_split(const LPoint& p, int axis, int32_t len) const {
+  if (len <= 1) return false;
+  int level = 0;
+  while ((1 << level) < len) ++level;
+  for (const Leaf& l : ring(p, axis, len))
+    if (l.valid() && l.level < level) return true;
+  return false;
+}
+
+int LeafSet::in_corners(const Leaf& l) const {
+  int n = 0;
+  const int32_t s = l.size();
+  for (int c = 0; c < 8; ++c)
+    n += s_.state({l.x + ((c & 1) ? s : 0), l.y + ((c & 2) ? s : 0), l.z + ((c & 4) ? s : 0)}) == st_in;
+  return n;
+}
+
+LeafBoundary LeafSet::boundary(const Leaf& l) const {
+  LeafBoundary B;
+  int8_t slot_to_point[27];
+  std::fill(std::begin(slot_to_point), std::end(slot_to_point), int8_t(-1));
+  const int32_t s = l.size(), h = s / 2;
+  auto add_point = [&](int u, int v, int w) {
+    const int sl = local_slot(u, v, w);
+    if (slot_to_point[sl] < 0) {
+      const LPoint p{l.x + u * h, l.y + v * h, l.z + w * h};
+      if (l.level == 0) {  // h is 0 at the finest level: only corners exist there
+        const LPoint pc{l.x + (u / 2) * s, l.y + (v / 2) * s, l.z + (w / 2) * s};
+        B.point[size_t(B.npoints)] = pc;
+      } else {
+        B.point[size_t(B.npoints)] = p;
+      }
+      B.state[size_t(B.npoints)] = s_.state(B.point[size_t(B.npoints)]);
+      slot_to_point[sl] = int8_t(B.npoints++);
+    }
+    return uint8_t(slot_to_point[sl]);
+  };
+  auto add_edge = [&](uint8_t a, uint8_t b) {
+    B.edge[size_t(B.nedges)] = {a, b};
+    return uint8_t(B.nedges++);
+  };
+  auto find_edge = [&](uint8_t a, uint8_t b) {
+    for (int e = 0; e < B.nedges; ++e)
+      if ((B.edge[size_t(e)][0] == a && B.edge[size_t(e)][1] == b) ||
+          (B.edge[size_t(e)][0] == b && B.edge[size_t(e)][1] == a))
+        return uint8_t(e);
+    return uint8_t(255);
+  };
+  for (int c = 0; c < 8; ++c) add_point((c & 1) * 2, ((c >> 1) & 1) * 2, ((c >> 2) & 1) * 2);
+  // Edges: split ones through their midpoint.
+  bool split_edge[3][2][2] = {};
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    for (int ib = 0; ib < 2; ++ib)
+      for (int ic = 0; ic < 2; ++ic) {
+        int lo[3], hi[3], mid[3];
+        lo[a] = 0, hi[a] = 2, mid[a] = 1;
+        lo[b] = hi[b] = mid[b] = 2 * ib;
+        lo[c] = hi[c] = mid[c] = 2 * ic;
+        const LPoint p0{l.x + lo[0] * h, l.y + lo[1] * h, l.z + lo[2] * h};
+        const bool sp = l.level > 0 && edge_split(p0, a, s);
+        split_edge[a][ib][ic] = sp;
+        const uint8_t P0 = add_point(lo[0], lo[1], lo[2]), P1 = add_point(hi[0], hi[1], hi[2]);
+        if (sp) {
+          const uint8_t M = add_point(mid[0], mid[1], mid[2]);
+          add_edge(P0, M);
+          add_edge(M, P1);
+        } else {
+          add_edge(P0, P1);
+        }
+      }
+  }
+  // Faces: a split face has a centre point, four "+" edges and four sub-faces.
+  for (int n = 0; n < 3; ++n) {
+    const int u = (n + 1) % 3, v = (n + 2) % 3;
+    for (int side = 0; side < 2; ++side) {
+      const Leaf nb = face_neighbour(l, n, side ? 1 : -1);
+      const bool sp = l.level > 0 && nb.valid() && nb.level < l.level;
+      auto P = [&](int cu, int cv) {
+        int c3[3];
+        c3[n] = 2 * side;
+        c3[u] = cu;
+        c3[v] = cv;
+        return add_point(c3[0], c3[1], c3[2]);
+      };
+      auto push_face = [&](std::initializer_list<uint8_t> cyc) {
+        const int f = B.nfaces++;
+        int len = 0;
+        for (uint8_t p : cyc) B.face[size_t(f)][size_t(len++)] = p;
+        B.face_len[size_t(f)] = uint8_t(len);
+        B.face_edge_count[size_t(f)] = uint8_t(len);
+        for (int i = 0; i < len; ++i)
+          B.face_edges[size_t(f)][size_t(i)] = find_edge(B.face[size_t(f)][size_t(i)], B.face[size_t(f)][size_t((i + 1) % len)]);
+      };
+      if (sp) {
+        const uint8_t C = P(1, 1);
+        add_edge(C, P(1, 0));
+        add_edge(C, P(2, 1));
+        add_edge(C, P(1, 2));
+        add_edge(C, P(0, 1));
+        push_face({P(0, 0), P(1, 0), C, P(0, 1)});
+        push_face({P(1, 0), P(2, 0), P(2, 1), C});
+        push_face({C, P(2, 1), P(2, 2), P(1, 2)});
+        push_face({P(0, 1), C, P(1, 2), P(0, 2)});
+      } else {
+        // Cycle (0,0) (2,0) (2,2) (0,2) in (u, v) with the midpoints of split edges between.
+        std::vector<uint8_t> cyc;
+        const int cu[4] = {0, 2, 2, 0}, cv[4] = {0, 0, 2, 2};
+        for (int i = 0; i < 4; ++i) {
+          const int j = (i + 1) % 4;
+          cyc.push_back(P(cu[i], cv[i]));
+          const int mu = (cu[i] + cu[j]) / 2, mv = (cv[i] + cv[j]) / 2;
+          int m3[3];
+          m3[n] = 2 * side;
+          m3[u] = mu;
+          m3[v] = mv;
+          if (slot_to_point[local_slot(m3[0], m3[1], m3[2])] >= 0) cyc.push_back(P(mu, mv));
+        }
+        const int f = B.nfaces++;
+        for (size_t i = 0; i < cyc.size(); ++i) B.face[size_t(f)][i] = cyc[i];
+        const int len = int(cyc.size());
+        B.face_len[size_t(f)] = uint8_t(len);
+        B.face_edge_count[size_t(f)] = uint8_t(len);
+        for (int i = 0; i < len; ++i)
+          B.face_edges[size_t(f)][size_t(i)] = find_edge(cyc[size_t(i)], cyc[size_t((i + 1) % len)]);
+      }
+    }
+  }
+  (void)split_edge;
+  return B;
+}
+
+bool LeafSet::needs_split(const Leaf& l) const {
+  const LeafBoundary B = boundary(l);
+  bool any_in = false, any_out = false, tag1 = false, tag2 = false;
+  for (int p = 0; p < B.npoints; ++p) (B.state[size_t(p)] == st_in ? any_in : any_out) = true;
+  for (int e = 0; e < B.nedges; ++e) {
+    const uint8_t a = B.state[B.edge[size_t(e)][0]], b = B.state[B.edge[size_t(e)][1]];
+    if ((a == st_out1 && b == st_out2) || (a == st_out2 && b == st_out1)) return true;  // both surfaces cross it
+    if ((a == st_in) != (b == st_in)) {
+      const uint8_t t = a == st_in ? b : a;
+      tag1 |= t == st_out1;
+      tag2 |= t == st_out2;
+    }
+  }
+  if (!any_in || !any_out) return false;
+  if (tag1 && tag2) return true;  // one cell, two surfaces (paper Fig. 5)
+  // Manifold test: every minimal face has at most two crossing edges, and the crossing edges form
+  // one cycle through the faces (the collapse test of Ju et al., on the leaf's actual boundary).
+  int parent[48];
+  for (int e = 0; e < B.nedges; ++e) parent[e] = e;
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  auto crossing = [&](int e) {
+    return (B.state[B.edge[size_t(e)][0]] == st_in) != (B.state[B.edge[size_t(e)][1]] == st_in);
+  };
+  for (int f = 0; f < B.nfaces; ++f) {
+    int first = -1, count = 0;
+    for (int i = 0; i < B.face_edge_count[size_t(f)]; ++i) {
+      const int e = B.face_edges[size_t(f)][size_t(i)];
+      if (e == 255 || !crossing(e)) continue;
+      ++count;
+      if (first < 0) first = e;
+      else parent[find(e)] = find(first);
+    }
+    if (count > 2) return true;
+  }
+  int root = -1;
+  for (int e = 0; e < B.nedges; ++e) {
+    if (!crossing(e)) continue;
+    if (root < 0) root = find(e);
+    else if (find(e) != root) return true;
+  }
+  return false;
+}
+
+void LeafSet::split(const Leaf& l, std::vector<Leaf>& touched) {
+  if (is_split(l)) return;
+  if (l.level == 0) throw internal_error("split below the finest lattice level");
+  if (l.level == kDepth) voxel_split_[vindex(l.x / kVoxel, l.y / kVoxel, l.z / kVoxel)] = 1;
+  else split_sub_.insert(leaf_key(l), 1);
+  split_list_.push_back(l);
+  const int32_t s = l.size(), h = s / 2;
+  for (int c = 0; c < 8; ++c)
+    touched.push_back(Leaf{l.x + ((c & 1) ? h : 0), l.y + ((c & 2) ? h : 0), l.z + ((c & 4) ? h : 0), l.level - 1});
+  // 2:1 balance across faces and edges: a neighbour more than one level coarser than the children
+  // is split too (recursively).
+  const int64_t cx = 2 * int64_t(l.x) + s, cy = 2 * int64_t(l.y) + s, cz = 2 * int64_t(l.z) + s;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int m = std::abs(dx) + std::abs(dy) + std::abs(dz);
+        if (m == 0 || m == 3) continue;
+        const Leaf n = locate(cx + 2 * dx * s, cy + 2 * dy * s, cz + 2 * dz * s);
+        if (!n.valid()) continue;
+        if (n.level > l.level) split(n, touched);
+        const Leaf n2 = locate(cx + 2 * dx * s, cy + 2 * dy * s, cz + 2 * dz * s);
+        touched.push_back(n2);
+      }
+}
+
+}  // namespace ivmesh

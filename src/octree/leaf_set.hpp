@@ -1,0 +1,102 @@
+// The leaf cells of the (padded) voxel grid after topology subdivision (paper §4.1 Fig. 5, §5):
+// every voxel cell is a leaf unless it was split; split cells are kept in a hash set so a point is
+// located by a flag test plus a few probes. Leaves are 2:1 balanced across faces and edges.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/hash_map.hpp"
+#include "octree/lattice.hpp"
+#include "octree/sampler.hpp"
+
+namespace ivmesh {
+
+// The boundary of one leaf at half its size: corners, midpoints of split edges, centres of split
+// faces, the minimal edges between them and the minimal faces they bound (DESIGN §4: minimal edges
+// and faces).
+struct LeafBoundary {
+  int npoints = 0;
+  std::array<LPoint, 26> point{};
+  std::array<uint8_t, 26> state{};
+  int nedges = 0;
+  std::array<std::array<uint8_t, 2>, 48> edge{};  // point indices
+  int nfaces = 0;
+  std::array<std::array<uint8_t, 8>, 24> face{};  // cycles of point indices
+  std::array<uint8_t, 24> face_len{};
+  std::array<uint8_t, 24> face_edge_count{};
+  std::array<std::array<uint8_t, 8>, 24> face_edges{};  // edge indices around each face
+};
+
+class LeafSet {
+ public:
+  // Builds the voxel leaves of the extended grid and, when `subdivide`, splits ambiguous cells and
+  // cells holding both surfaces until every leaf is manifold (throws resource Error past kDepth).
+  LeafSet(const FieldSampler& sampler, bool subdivide);
+
+  const FieldSampler& sampler() const { return s_; }
+  int64_t cells(int a) const { return nc_[a]; }
+
+  // The leaf containing the doubled-lattice point q (odd coordinates lie strictly inside a leaf);
+  // an invalid Leaf outside the grid.
+  Leaf locate(int64_t qx, int64_t qy, int64_t qz) const;
+  bool is_split(const Leaf& l) const;
+  bool voxel_split(int64_t i, int64_t j, int64_t k) const { return voxel_split_[vindex(i, j, k)] != 0; }
+  size_t split_count() const { return split_list_.size(); }
+  // The leaf across face (axis, side ±1) of l, located at the face centre.
+  Leaf face_neighbour(const Leaf& l, int axis, int side) const;
+  // The leaves around the edge from p along axis with length len, in the order of the quadrants
+  // (−,−) (+,−) (+,+) (−,+) of the two other axes (b, c) = (axis+1, axis+2): counter-clockwise
+  // about +axis.
+  std::array<Leaf, 4> ring(const LPoint& p, int axis, int32_t len) const;
+  // Whether the edge is split by a smaller leaf touching it.
+  bool edge_split(const LPoint& p, int axis, int32_t len) const;
+
+  LeafBoundary boundary(const Leaf& l) const;
+  // In-corner count of a leaf: 8 interior, 0 empty, else boundary.
+  int in_corners(const Leaf& l) const;
+
+  // All leaves in the canonical order: voxel cells z, y, x; split cells by depth-first child order.
+  template <class F>
+  void for_each_leaf(F&& f) const;
+  template <class F>
+  void for_each_leaf_in_voxel(int64_t i, int64_t j, int64_t k, F&& f) const;
+
+ private:
+  size_t vindex(int64_t i, int64_t j, int64_t k) const { return size_t(i + nc_[0] * (j + nc_[1] * k)); }
+  void split(const Leaf& l, std::vector<Leaf>& touched);
+  bool needs_split(const Leaf& l) const;
+  template <class F>
+  void visit(const Leaf& l, F& f) const;
+
+  const FieldSampler& s_;
+  int64_t nc_[3];
+  std::vector<uint8_t> voxel_split_;
+  HashMap64 split_sub_;      // keys of split cells below the voxel level
+  std::vector<Leaf> split_list_;
+};
+
+template <class F>
+void LeafSet::visit(const Leaf& l, F& f) const {
+  if (!is_split(l)) {
+    f(l);
+    return;
+  }
+  const int32_t h = l.size() / 2;
+  for (int c = 0; c < 8; ++c)
+    visit(Leaf{l.x + ((c & 1) ? h : 0), l.y + ((c & 2) ? h : 0), l.z + ((c & 4) ? h : 0), l.level - 1}, f);
+}
+
+template <class F>
+void LeafSet::for_each_leaf_in_voxel(int64_t i, int64_t j, int64_t k, F&& f) const {
+  visit(Leaf{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth}, f);
+}
+
+template <class F>
+void LeafSet::for_each_leaf(F&& f) const {
+  for (int64_t k = 0; k < nc_[2]; ++k)
+    for (int64_t j = 0; j < nc_[1]; ++j)
+      for (int64_t i = 0; i < nc_[0]; ++i) for_each_leaf_in_voxel(i, j, k, f);
+}
+
+}  // namespace ivmesh

@@ -1,0 +1,118 @@
+// The uniform mesher (paper §4.1, §4.3, §5) on analytic volumes made here: validity by the
+// independent checker, topology against the analytic truth, geometry against the exact surface.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <functional>
+
+#include "check/checker.hpp"
+#include "core/field.hpp"
+#include "extract/mesher.hpp"
+
+using namespace ivmesh;
+
+namespace {
+
+Volume sample(int n, const std::function<double(double, double, double)>& f, std::array<int, 3> d = {0, 0, 0}) {
+  const int nx = d[0] ? d[0] : n, ny = d[1] ? d[1] : n, nz = d[2] ? d[2] : n;
+  Volume v = make_volume(nx, ny, nz);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) v.at(i, j, k) = float(f(i, j, k));
+  return v;
+}
+
+nlohmann::json run_check(const Mesh& m, const Volume& v, double iso, double iso2 = NAN) {
+  CheckOptions o;
+  o.volume = &v;
+  o.iso1 = iso;
+  if (!std::isnan(iso2)) o.iso2 = iso2;
+  return check_mesh(m, o);
+}
+
+MeshResult mesh(const Volume& v, MeshMode mode, double iso, double iso2 = 0, ElementType e = ElementType::tet) {
+  MeshParams p;
+  p.region.mode = mode;
+  p.region.iso1 = iso;
+  p.region.iso2 = iso2;
+  p.element = e;
+  return mesh_volume(v, p);
+}
+
+void require_valid(const nlohmann::json& r) {
+  INFO(r.dump(1).substr(0, 3000));
+  CHECK(r["inverted"] == 0);
+  CHECK(r["zero_volume"] == 0);
+  CHECK(r["nonconforming_faces"] == 0);
+  CHECK(r["hanging_nodes"] == 0);
+  CHECK(r["duplicate_elements"] == 0);
+  CHECK(r["unused_vertices"] == 0);
+  CHECK(r["boundary"]["closed"] == true);
+  CHECK(r["boundary"]["manifold"] == true);
+  REQUIRE(r["valid"] == true);
+}
+
+}  // namespace
+
+TEST_CASE("sphere: valid closed genus-0 tet mesh with the right volume", "[extract]") {
+  const int n = 33;
+  const double c = 16, R = 10.3;
+  Volume v = sample(n, [&](double x, double y, double z) {
+    return R - std::sqrt((x - c) * (x - c) + (y - c) * (y - c) + (z - c) * (z - c));
+  });
+  MeshResult r = mesh(v, MeshMode::interior, 0.0);
+  auto rep = run_check(r.mesh, v, 0.0);
+  require_valid(rep);
+  REQUIRE(rep["boundary"]["components"].size() == 1);
+  CHECK(rep["boundary"]["components"][0]["genus"] == 0);
+  const double exact = 4.0 / 3.0 * M_PI * R * R * R;
+  CHECK(rep["volume"].get<double>() == Approx(exact).epsilon(0.01));
+  CHECK(rep["iso_distance_vox"]["max"].get<double>() < 0.25);
+}
+
+namespace {
+
+// Smoothed random noise: plenty of ambiguous cells, saddles and surfaces cut by the volume's edge.
+Volume noise_volume(uint64_t seed, std::array<int, 3> d, int smooth) {
+  uint64_t s = seed * 0x9E3779B97F4A7C15ull + 1;
+  auto next = [&] {
+    s ^= s << 13, s ^= s >> 7, s ^= s << 17;
+    return double(s >> 11) / double(1ull << 53) * 2 - 1;
+  };
+  Volume v = make_volume(d[0], d[1], d[2]);
+  for (auto& x : v.data) x = float(next());
+  for (int pass = 0; pass < smooth; ++pass)
+    for (int a = 0; a < 3; ++a) {
+      Volume w = v;
+      for (int k = 0; k < d[2]; ++k)
+        for (int j = 0; j < d[1]; ++j)
+          for (int i = 0; i < d[0]; ++i) {
+            int idx[3] = {i, j, k};
+            double sum = 0;
+            int cnt = 0;
+            for (int o = -1; o <= 1; ++o) {
+              int q[3] = {i, j, k};
+              q[a] = idx[a] + o;
+              if (q[a] < 0 || q[a] >= d[a]) continue;
+              sum += v.at(q[0], q[1], q[2]);
+              ++cnt;
+            }
+            w.at(i, j, k) = float(sum / cnt);
+          }
+      v = w;
+    }
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("noise volumes: every tet mesh valid, including subdivided ambiguous cells", "[extract][noise]") {
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    Volume v = noise_volume(seed, {int(9 + seed % 5), int(11 + seed % 3), 10}, int(seed % 3));
+    const bool interval = seed % 2 == 0;
+    MeshResult r = interval ? mesh(v, MeshMode::interval, -0.05, 0.08) : mesh(v, MeshMode::interior, 0.01);
+    INFO("seed " << seed << " split cells " << r.counters["split_cells"] << " steiner " << r.counters["steiner_cells"]
+                 << " untangled " << r.counters["untangled_vertices"]);
+    auto rep = run_check(r.mesh, v, interval ? -0.05 : 0.01, interval ? 0.08 : NAN);
+    require_valid(rep);
+  }
+}
