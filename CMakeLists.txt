@@ -32,6 +32,22 @@ target_link_libraries(ivmesh_lib PUBLIC ZLIB::ZLIB nlohmann_json::nlohmann_json 
 file(GLOB_RECURSE IVMESH_REF_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/octree/ref/*.cpp)
 set_source_files_properties(${IVMESH_REF_SOURCES} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
+# ---- Vulkan compute backend (DESIGN §2): host/ layer + shaders/ --------------------------------
+# host/*.cpp is built into the library with the Vulkan headers and the repository root as PRIVATE
+# include paths, so src/ headers stay Vulkan-free. libvulkan is not linked: host/context.cpp
+# dlopen-s the loader at run time (no loader = a device Error and, with --backend auto, the CPU
+# path). shaders/*.comp are compiled by glslangValidator at build time (a shader that does not
+# compile fails the build) and embedded as uint32 arrays by cmake/EmbedShaders.cmake.
+find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
+include(${CMAKE_SOURCE_DIR}/cmake/EmbedShaders.cmake)
+file(GLOB IVMESH_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/*.cpp)
+file(GLOB IVMESH_SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.comp)
+target_sources(ivmesh_lib PRIVATE ${IVMESH_HOST_SOURCES})
+target_include_directories(ivmesh_lib PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(ivmesh_lib PRIVATE Vulkan::Headers ${CMAKE_DL_LIBS})
+ivmesh_embed_shaders(ivmesh_lib ${IVMESH_SHADER_SOURCES})
+# ---- end of the Vulkan block -------------------------------------------------------------------
+
 # The CLI: tools/main.cpp plus one file per subcommand (tools/cmd_*.cpp).
 file(GLOB IVMESH_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.cpp)
 add_executable(ivmesh ${IVMESH_CLI_SOURCES})

@@ -1,0 +1,176 @@
+// The reference kernels (src/octree/ref/) against naive loops written straight from the
+// definitions, and their independence of the slab (thread) count.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "octree/ref/classify.hpp"
+#include "octree/ref/compact.hpp"
+#include "octree/ref/scan.hpp"
+
+using namespace ivmesh;
+
+namespace {
+
+struct Classified {
+  std::vector<uint8_t> code1, code2;
+  std::vector<float> fmin, fmax;
+};
+
+Classified run_ref(const std::vector<float>& f, int64_t nx, int64_t ny, int64_t nz, const ref::ClassifyParams& p,
+                   int slabs) {
+  const size_t n = ref::cell_count(nx, ny, nz);
+  Classified c{std::vector<uint8_t>(n, 0xAB), std::vector<uint8_t>(p.interval ? n : 0, 0xAB),
+               std::vector<float>(n, -7.f), std::vector<float>(n, -7.f)};
+  ref::classify(f, nx, ny, nz, p, c.code1, c.code2, c.fmin, c.fmax, slabs);
+  return c;
+}
+
+// The definition, cell by cell and corner by corner.
+Classified naive(const std::vector<float>& f, int64_t nx, int64_t ny, int64_t nz, const ref::ClassifyParams& p) {
+  Classified c;
+  for (int64_t k = 0; k + 1 < nz; ++k)
+    for (int64_t j = 0; j + 1 < ny; ++j)
+      for (int64_t i = 0; i + 1 < nx; ++i) {
+        uint8_t c1 = 0, c2 = 0;
+        float mn = 0, mx = 0;
+        for (int b = 0; b < 8; ++b) {
+          const int dx = b & 1, dy = (b >> 1) & 1, dz = (b >> 2) & 1;
+          const float v = f[size_t((i + dx) + nx * ((j + dy) + ny * (k + dz)))];
+          if (v >= p.alpha1) c1 |= uint8_t(1 << b);
+          if (v <= p.alpha2) c2 |= uint8_t(1 << b);
+          if (b == 0) mn = mx = v;
+          mn = v < mn ? v : mn;
+          mx = v > mx ? v : mx;
+        }
+        c.code1.push_back(c1);
+        if (p.interval) c.code2.push_back(c2);
+        c.fmin.push_back(mn);
+        c.fmax.push_back(mx);
+      }
+  return c;
+}
+
+bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+std::vector<float> noise(std::mt19937& rng, size_t n) {
+  // Few distinct values, so ties with the isovalues and ±0 occur often.
+  const float values[] = {-1.f, -0.5f, -0.f, 0.f, 0.25f, 0.5f, 1.f, 2.f};
+  std::uniform_int_distribution<int> pick(0, 7);
+  std::vector<float> f(n);
+  for (auto& v : f) v = values[pick(rng)];
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("ref::classify matches the definition and ignores the slab count", "[ref]") {
+  const unsigned seed = std::random_device{}();
+  INFO("seed " << seed);
+  std::mt19937 rng(seed);
+  const int64_t dims[][3] = {{2, 2, 2}, {17, 9, 33}, {5, 31, 4}, {40, 3, 7}};
+  for (const auto& d : dims) {
+    const auto f = noise(rng, size_t(d[0] * d[1] * d[2]));
+    for (bool interval : {false, true}) {
+      INFO("dims " << d[0] << "x" << d[1] << "x" << d[2] << " interval " << interval);
+      const ref::ClassifyParams p{0.f, 0.5f, interval};
+      const auto want = naive(f, d[0], d[1], d[2], p);
+      for (int slabs : {1, 2, 3, 7}) {
+        const auto got = run_ref(f, d[0], d[1], d[2], p, slabs);
+        CHECK(got.code1 == want.code1);
+        CHECK(got.code2 == want.code2);
+        CHECK(same_bits(got.fmin, want.fmin));
+        CHECK(same_bits(got.fmax, want.fmax));
+      }
+    }
+  }
+}
+
+TEST_CASE("ref::classify: ties count as in, and min/max keep the first zero's sign", "[ref]") {
+  // Corner 0 is −0, corner 1 is +0: m = v < m ? v : m keeps −0 for both min and max.
+  std::vector<float> f(8, 0.f);
+  f[0] = -0.f;
+  const auto c = run_ref(f, 2, 2, 2, {0.f, 0.f, true}, 1);
+  CHECK(c.code1[0] == 255);  // F ≥ 0 for every corner, −0 included
+  CHECK(c.code2[0] == 255);  // F ≤ 0 likewise
+  CHECK(std::signbit(c.fmin[0]));
+  CHECK(std::signbit(c.fmax[0]));
+  CHECK(ref::is_interior(c.code1[0], c.code2[0], true));
+  CHECK_FALSE(ref::is_active(c.code1[0], c.code2[0], true));
+  f[7] = 1.f;
+  const auto d = run_ref(f, 2, 2, 2, {0.5f, 0.5f, true}, 1);
+  CHECK(d.code1[0] == 128);
+  CHECK(d.code2[0] == 127);
+  CHECK(d.fmax[0] == 1.f);
+}
+
+TEST_CASE("ref::scan is the exclusive prefix sum mod 2^32 for any slab count", "[ref]") {
+  const unsigned seed = std::random_device{}();
+  INFO("seed " << seed);
+  std::mt19937 rng(seed);
+  for (size_t n : {size_t(0), size_t(1), size_t(2), size_t(1000), size_t(100003)}) {
+    std::vector<uint32_t> in(n);
+    for (auto& v : in) v = uint32_t(rng());  // full range: the sum wraps
+    std::vector<uint32_t> want(n);
+    uint32_t run = 0;
+    for (size_t i = 0; i < n; ++i) {
+      want[i] = run;
+      run += in[i];
+    }
+    for (int slabs : {1, 2, 5}) {
+      std::vector<uint32_t> out(n, 0xDEADBEEF);
+      CHECK(ref::scan(in, out, slabs) == run);
+      CHECK(out == want);
+      std::vector<uint32_t> inplace = in;  // in and out may alias
+      CHECK(ref::scan(inplace, inplace, slabs) == run);
+      CHECK(inplace == want);
+    }
+  }
+}
+
+TEST_CASE("ref::active_flags and ref::compact list the active cells in increasing order", "[ref]") {
+  const unsigned seed = std::random_device{}();
+  INFO("seed " << seed);
+  std::mt19937 rng(seed);
+  const size_t n = 50001;
+  std::vector<uint8_t> code1(n), code2(n);
+  const uint8_t pool[] = {0, 255, 1, 128, 254, 7};
+  for (size_t i = 0; i < n; ++i) {
+    code1[i] = pool[rng() % 6];
+    code2[i] = pool[rng() % 6];
+  }
+  for (bool interval : {false, true}) {
+    std::vector<uint32_t> want;
+    for (size_t i = 0; i < n; ++i) {
+      const bool m1 = code1[i] != 0 && code1[i] != 255, m2 = code2[i] != 0 && code2[i] != 255;
+      if (m1 || (interval && m2)) want.push_back(uint32_t(1000 + i));
+    }
+    for (int slabs : {1, 2, 3}) {
+      CHECK(ref::active_cells(code1, code2, interval, 1000, slabs) == want);
+    }
+  }
+}
+
+TEST_CASE("ref kernels: 1 and 2 slabs give identical arrays on a sphere", "[ref]") {
+  const int64_t n = 48;
+  std::vector<float> f(size_t(n * n * n));
+  for (int64_t k = 0; k < n; ++k)
+    for (int64_t j = 0; j < n; ++j)
+      for (int64_t i = 0; i < n; ++i)
+        f[size_t(i + n * (j + n * k))] =
+            std::sqrt(float((i - 20) * (i - 20) + (j - 23) * (j - 23) + (k - 26) * (k - 26))) - 15.3f;
+  const ref::ClassifyParams p{-2.f, 2.f, true};
+  const auto a = run_ref(f, n, n, n, p, 1), b = run_ref(f, n, n, n, p, 2);
+  CHECK(a.code1 == b.code1);
+  CHECK(a.code2 == b.code2);
+  CHECK(same_bits(a.fmin, b.fmin));
+  CHECK(same_bits(a.fmax, b.fmax));
+  const auto la = ref::active_cells(a.code1, a.code2, true, 0, 1);
+  CHECK(la == ref::active_cells(b.code1, b.code2, true, 0, 2));
+  CHECK(la.size() > 1000);
+}
