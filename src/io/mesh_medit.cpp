@@ -76,7 +76,7 @@ Mesh read_medit(const std::string& path) {
   Tokenizer t(path, text, '#');
   Mesh m;
   int dim = 3;
-  bool have_version = false, have_vertices = false;
+  bool have_version = false, have_vertices = false, have_end = false;
   auto read_elements = [&](const char* what, size_t per, std::vector<uint32_t>& conn, std::vector<int32_t>& ref) {
     const size_t n = t.count("element count", 2 * (per + 1));
     const size_t base = conn.size() / per;
@@ -131,6 +131,7 @@ Mesh read_medit(const std::string& path) {
     } else if (iequals(kw, "Quadrilaterals")) {
       read_elements("Quadrilaterals", 4, m.quads, m.quad_tag);
     } else if (iequals(kw, "End")) {
+      have_end = true;
       break;
     } else {
       const int w = skip_width(kw, dim);
@@ -145,6 +146,7 @@ Mesh read_medit(const std::string& path) {
   }
   if (!have_version) throw input_error(path + ": not a MEDIT mesh (no MeshVersionFormatted)");
   if (!have_vertices) throw input_error(path + ": no Vertices section");
+  if (!have_end) throw input_error(path + ": no End keyword (truncated file?)");
   // Elements listed before the vertices were only range-checked; check them now.
   const size_t nv = m.num_vertices();
   auto check = [&](const char* what, const std::vector<uint32_t>& conn, size_t per) {

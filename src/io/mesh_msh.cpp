@@ -378,6 +378,7 @@ Mesh read_msh(const std::string& path) {
     }
   }
   if (!have_nodes) throw input_error(path + ": no $Nodes section");
+  if (!have_elements) throw input_error(path + ": no $Elements section (truncated file?)");
 
   // Node tags -> positions.
   std::sort(node_index.begin(), node_index.end());

@@ -452,7 +452,7 @@ Mesh read_vtu(const std::string& path) {
   c.text = text;
   size_t pos = 0;
   XmlTag tag;
-  bool have_file = false, have_piece = false, in_piece = false;
+  bool have_file = false, have_piece = false, in_piece = false, have_file_end = false;
   std::string section;
   uint64_t npoints = 0, ncells = 0;
   std::vector<InArray> arrays;
@@ -468,7 +468,9 @@ Mesh read_vtu(const std::string& path) {
     return v;
   };
   while (next_tag(path, text, pos, tag)) {
-    if (tag.name == "VTKFile" && !tag.closing) {
+    if (tag.name == "VTKFile" && tag.closing) {
+      have_file_end = true;
+    } else if (tag.name == "VTKFile") {
       have_file = true;
       if (attr(tag, "type").value_or("") != "UnstructuredGrid")
         bad(path, "not a VTK UnstructuredGrid file (type '" + attr(tag, "type").value_or("") + "')");
@@ -525,11 +527,14 @@ Mesh read_vtu(const std::string& path) {
       // The data runs to the closing tag; raw data may contain anything, so search from the end.
       const size_t close = text.rfind("</AppendedData>");
       c.appended_end = (close == std::string::npos || close < c.appended_begin) ? text.size() : close;
+      const size_t file_end = text.rfind("</VTKFile>");
+      have_file_end = file_end != std::string::npos && file_end >= c.appended_end;
       break;
     }
   }
   if (!have_file) bad(path, "not a VTK XML file (no <VTKFile>)");
   if (!have_piece) bad(path, "no <Piece> in the UnstructuredGrid");
+  if (!have_file_end) bad(path, "no closing </VTKFile> (truncated file?)");
   for (const auto& a : arrays)
     if (a.format == "appended") c.appended_offsets.push_back(a.offset);
   std::sort(c.appended_offsets.begin(), c.appended_offsets.end());
