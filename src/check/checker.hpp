@@ -1,8 +1,57 @@
 // The independent mesh checker (DESIGN §5; the JSON fields there are a contract). Runs on any
-// in-memory Mesh; shares no code with the extractors it validates.
+// in-memory Mesh; shares no code with the extractors it validates (only core/ and the metrics).
+//
+// check_mesh returns one JSON object:
+//   valid                 bool: every criterion below holds (see `problems` for the failing ones)
+//   problems              [string]: names of the failed criteria (empty when valid)
+//   counts                {vertices, tets, hexes, triangles, quads}: the mesh's arrays as given
+//   inverted              tets with signed volume < −1e-12·L³ (L = the tet's longest edge); hexes
+//                         with a corner whose scaled Jacobian is ≤ 1e-12 (i.e. ≤ 0)
+//   zero_volume           tets with |V| ≤ 1e-12·L³; hexes with |V| ≤ 1e-12·L³ (a flat hex is
+//                         also counted as inverted)
+//   nonconforming_faces   faces shared by 3+ elements (counted once per face), interior faces whose
+//                         two elements lie on the same side, and hex quads matched (on either
+//                         diagonal) by tet triangles; breakdown in `nonconforming_detail`
+//   duplicate_elements    extra copies of an element with the same vertex set (for a surface-only
+//                         mesh: of a face)
+//   unused_vertices       vertices used by no volume element (surface-only: by no face); invalid
+//   nonfinite_vertices    vertices with a NaN/inf coordinate; invalid
+//   hanging_nodes         distinct vertices inside an edge or face of an element they are not a
+//                         vertex of (see check/hanging.cpp for the method and the tolerance)
+//   boundary              computed from the volume elements (faces used once), not the stored arrays:
+//     closed, manifold (no edge in 3+ faces, one fan/cycle of faces around each vertex; an open
+//     edge alone is not a manifold fault but makes `closed` false), oriented, faces, open_edges,
+//     nonmanifold_edges, nonmanifold_vertices, misoriented_edges, folds (adjacent faces folded onto
+//     each other: a coplanar zero-thickness pocket, e.g. a square face split on different diagonals
+//     by its two cells), components [{tag, tags?, faces, vertices, edges, euler, closed, genus}]
+//     ordered by faces (descending); faces counts polygons (a quad is one face); genus is
+//     (2 − euler)/2 for closed components, null for open ones; tag is the most common stored tag
+//     (null when no stored face matches), `tags` lists all when they are mixed;
+//     stored_faces, stored_faces_match (null when the mesh stores no boundary faces),
+//     stored_faces_unmatched, computed_faces_unstored, stored_faces_flipped
+//   volume                sum of signed tet volumes plus exact trilinear hex volumes; for a
+//                         surface-only mesh the volume its faces enclose
+//   quality               {edge_ratio, joe_liu, dihedral_deg, radius_ratio, scaled_jacobian,
+//                         min_dihedral_deg, max_dihedral_deg}: each {min, max, mean, count} (nulls
+//                         when no element has the metric). edge_ratio covers tets and hexes;
+//                         scaled_jacobian hexes; the others tets. dihedral_deg: min = smallest
+//                         angle, max = largest, mean = mean of the per-tet smallest angle.
+//   histograms            {name: {lo, hi, counts[], below, above}} fixed bins per metric
+//   examples              {criterion: [up to 10 element / vertex ids]}; hexes are numbered after
+//                         tets (surface-only: quads after triangles)
+//   iso_distance_vox      with a volume and iso1: {max, mean, count, flat}: over boundary vertices
+//                         on tag-1 (α1) or tag-2 (α2) faces, |F(v) − α| / |∇F(v)| with v mapped back
+//                         to index space by the inverse of origin + direction·diag(spacing)·idx,
+//                         F the trilinear interpolant and ∇F its exact gradient in index units
+//                         (interpolant_gradient_index). Vertices with no tagged face and no tag-3/4
+//                         face use the nearer of the given isovalues; `flat` counts vertices with
+//                         ∇F = 0 (left out).
+// valid additionally requires: a non-empty mesh, no folds, an oriented boundary and, when the mesh
+// stores boundary faces, that they match the computed boundary and point the same way.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 
 #include "core/mesh.hpp"
 #include "core/volume.hpp"
@@ -17,6 +66,10 @@ struct CheckOptions {
 };
 
 // Runs every check; the returned JSON holds DESIGN §5's fields (valid, counts, inverted, ...).
+// Throws an input Error when an element references a vertex that does not exist.
 nlohmann::json check_mesh(const Mesh& mesh, const CheckOptions& options = {});
+
+// A short human-readable report of check_mesh's result.
+std::string format_check_report(const nlohmann::json& report);
 
 }  // namespace ivmesh

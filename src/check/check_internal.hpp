@@ -1,0 +1,185 @@
+// Internals of the mesh checker shared by src/check/*.cpp (not a public interface).
+//
+// Face and duplicate matching never uses a map: rows (faces, elements, edges) are given by a key
+// function that writes their sorted vertex ids; rows are bucketed by their smallest id with a
+// counting sort, then each small bucket is sorted by the remaining ids (and the row id, so the
+// order is deterministic). Equal keys end up adjacent ("runs").
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/mesh.hpp"
+#include "core/parallel.hpp"
+#include "core/vec3.hpp"
+#include "core/volume.hpp"
+
+namespace ivmesh::check_detail {
+
+inline constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+inline constexpr size_t kMaxExamples = 10;
+
+// Rows grouped by equal keys: rows[run_begin[r] .. run_begin[r+1]) hold run r.
+struct Grouping {
+  std::vector<uint32_t> rows;
+  std::vector<uint32_t> run_begin;  // one more entry than runs
+  size_t runs() const { return run_begin.empty() ? 0 : run_begin.size() - 1; }
+};
+
+// key(row, out) fills out[0..W) with the row's ids sorted ascending (out[0] < nbuckets) and returns
+// false to leave the row out.
+template <int W, class KeyFn>
+Grouping group_rows(size_t n, uint32_t nbuckets, KeyFn key) {
+  if (n >= size_t(kNone)) throw resource_error("check: too many faces/elements for 32-bit row ids");
+  std::vector<uint32_t> start(size_t(nbuckets) + 1, 0);
+  std::array<uint32_t, W> k{};
+  for (size_t r = 0; r < n; ++r)
+    if (key(uint32_t(r), k.data())) ++start[size_t(k[0]) + 1];
+  for (size_t b = 0; b < nbuckets; ++b) start[b + 1] += start[b];
+  Grouping g;
+  g.rows.resize(start[nbuckets]);
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t r = 0; r < n; ++r)
+      if (key(uint32_t(r), k.data())) g.rows[fill[k[0]]++] = uint32_t(r);
+  }
+  // Sort each bucket by the remaining ids; mark run starts.
+  std::vector<uint8_t> is_start(g.rows.size(), 0);
+  const int slabs = std::max(1, std::min(thread_count(), int(nbuckets / 1024 + 1)));
+  parallel_slabs(nbuckets, slabs, [&](int, size_t b0, size_t b1) {
+    struct Entry {
+      std::array<uint32_t, W> k;
+      uint32_t row;
+    };
+    std::vector<Entry> buf;
+    for (size_t b = b0; b < b1; ++b) {
+      const uint32_t s = start[b], e = start[b + 1];
+      if (s == e) continue;
+      buf.clear();
+      for (uint32_t i = s; i < e; ++i) {
+        Entry en;
+        en.row = g.rows[i];
+        key(en.row, en.k.data());
+        buf.push_back(en);
+      }
+      std::sort(buf.begin(), buf.end(), [](const Entry& x, const Entry& y) {
+        if (x.k != y.k) return x.k < y.k;
+        return x.row < y.row;
+      });
+      for (uint32_t i = s; i < e; ++i) {
+        const Entry& en = buf[i - s];
+        g.rows[i] = en.row;
+        is_start[i] = (i == s || buf[i - s - 1].k != en.k) ? 1 : 0;
+      }
+    }
+  });
+  for (size_t i = 0; i < g.rows.size(); ++i)
+    if (is_start[i]) g.run_begin.push_back(uint32_t(i));
+  g.run_begin.push_back(uint32_t(g.rows.size()));
+  return g;
+}
+
+template <int W>
+inline void sort_small(uint32_t* v) {
+  std::sort(v, v + W);
+}
+inline void sort3(uint32_t* v) {
+  if (v[0] > v[1]) std::swap(v[0], v[1]);
+  if (v[1] > v[2]) std::swap(v[1], v[2]);
+  if (v[0] > v[1]) std::swap(v[0], v[1]);
+}
+
+// Outward faces of a positive tet (local vertex ids) and of a VTK hexahedron.
+inline constexpr int kTetFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+inline constexpr int kHexFaces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                        {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+
+// One face of the computed boundary surface: 3 or 4 vertex ids in outward order (v[3] == kNone for
+// a triangle), and the element (or, for a surface-only mesh, the stored face) it comes from.
+struct BFace {
+  std::array<uint32_t, 4> v{kNone, kNone, kNone, kNone};
+  uint8_t owner_kind = 0;  // 0 tet, 1 hex, 2 stored tri, 3 stored quad
+  uint32_t owner = 0;
+  int nv() const { return v[3] == kNone ? 3 : 4; }
+};
+
+struct TopologyResult {
+  size_t nonconforming_faces = 0;  // total of the three below
+  size_t shared_3plus = 0, same_side = 0, quad_vs_tris = 0;
+  size_t duplicate_elements = 0;
+  size_t unused_vertices = 0;
+  nlohmann::json examples = nlohmann::json::object();
+  std::vector<BFace> boundary;  // computed boundary (or the stored faces of a surface-only mesh)
+};
+
+// Vertex ids of an owner (element or stored face), for "is p a vertex of this element".
+inline int owner_vertices(const Mesh& m, const BFace& f, uint32_t* out) {
+  switch (f.owner_kind) {
+    case 0:
+      for (int i = 0; i < 4; ++i) out[i] = m.tets[4 * size_t(f.owner) + size_t(i)];
+      return 4;
+    case 1:
+      for (int i = 0; i < 8; ++i) out[i] = m.hexes[8 * size_t(f.owner) + size_t(i)];
+      return 8;
+    default:
+      for (int i = 0; i < f.nv(); ++i) out[i] = f.v[size_t(i)];
+      return f.nv();
+  }
+}
+
+inline Vec3 vertex(const Mesh& m, uint32_t i) { return {m.x[i], m.y[i], m.z[i]}; }
+
+// Appends up to kMaxExamples ids to examples[name].
+inline void add_examples(nlohmann::json& ex, const char* name, const std::vector<uint64_t>& ids) {
+  if (ids.empty()) return;
+  auto& a = ex[name];
+  if (!a.is_array()) a = nlohmann::json::array();
+  for (uint64_t id : ids) {
+    if (a.size() >= kMaxExamples) break;
+    a.push_back(id);
+  }
+}
+
+TopologyResult analyze_topology(const Mesh& mesh);
+
+struct HangingResult {
+  size_t count = 0;
+  std::vector<uint64_t> examples;
+};
+// Vertices lying in the interior of an edge or face of the boundary faces (faces used once) of an
+// element they are not a vertex of.
+HangingResult find_hanging_nodes(const Mesh& mesh, const std::vector<BFace>& faces);
+
+struct BoundaryResult {
+  nlohmann::json json;
+  bool closed = true, manifold = true, oriented = true;
+  size_t folds = 0;
+  bool stored_match = true;  // stored boundary faces equal the computed ones (true when none stored)
+  bool stored_present = false;
+  size_t stored_flipped = 0;
+  double enclosed_volume = 0;  // divergence-theorem volume (for surface-only meshes)
+  std::vector<int32_t> face_tag;  // tag per computed boundary face (0 when unknown)
+};
+BoundaryResult analyze_boundary(const Mesh& mesh, const std::vector<BFace>& faces, bool surface_only);
+
+struct ElementResult {
+  size_t inverted = 0, zero_volume = 0, nonfinite_vertices = 0;
+  double volume = 0;
+  nlohmann::json quality, histograms;
+  nlohmann::json examples = nlohmann::json::object();
+};
+// Per-element metrics, orientation and volume, in parallel over fixed-size chunks (reduced in
+// chunk order, so the result does not depend on the thread count).
+ElementResult analyze_elements(const Mesh& mesh);
+
+// iso_distance_vox (see checker.hpp).
+nlohmann::json iso_distance(const Mesh& mesh, const std::vector<BFace>& faces,
+                            const std::vector<int32_t>& face_tag, const Volume& volume, double iso1,
+                            std::optional<double> iso2);
+
+}  // namespace ivmesh::check_detail
