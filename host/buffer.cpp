@@ -46,7 +46,11 @@ Buffer::Buffer(Context& ctx, uint64_t bytes, const std::string& label, Kind kind
                                        : vk.vkAllocateMemory(ctx.device, &mai, nullptr, &memory_);
     ctx.check(r, what);
     ctx.check(vk.vkBindBufferMemory(ctx.device, buffer_, memory_, 0), "binding memory for " + label);
-    if (kind == Kind::staging)
+    // Staging buffers are mapped; so is device-local memory that is also host-visible and coherent
+    // (unified memory: lavapipe, integrated GPUs), which then skips the staging copy.
+    const auto flags = ctx.memory.memoryTypes[mai.memoryTypeIndex].propertyFlags;
+    const auto coherent = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    if (kind == Kind::staging || (flags & coherent) == coherent)
       ctx.check(vk.vkMapMemory(ctx.device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_), "mapping " + label);
   } catch (...) {
     release();
@@ -83,6 +87,10 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
 
 void Buffer::upload(const void* data, uint64_t bytes, uint64_t offset) {
   if (bytes == 0) return;
+  if (mapped_) {  // no command may be in flight on this buffer: Recorder waits for each submission
+    std::memcpy(static_cast<char*>(mapped_) + offset, data, bytes);
+    return;
+  }
   Buffer staging(*ctx_, std::min(bytes, k_staging_piece), "a staging buffer", Kind::staging);
   for (uint64_t done = 0; done < bytes;) {
     const uint64_t n = std::min(bytes - done, staging.bytes());
@@ -96,6 +104,10 @@ void Buffer::upload(const void* data, uint64_t bytes, uint64_t offset) {
 
 void Buffer::download(void* data, uint64_t bytes, uint64_t offset) const {
   if (bytes == 0) return;
+  if (mapped_) {
+    std::memcpy(data, static_cast<const char*>(mapped_) + offset, bytes);
+    return;
+  }
   Buffer staging(*ctx_, std::min(bytes, k_staging_piece), "a staging buffer", Kind::staging);
   for (uint64_t done = 0; done < bytes;) {
     const uint64_t n = std::min(bytes - done, staging.bytes());

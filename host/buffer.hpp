@@ -1,5 +1,7 @@
 // Buffer (DESIGN §2): a device-local storage buffer, with upload/download through a host-visible
-// staging buffer (in pieces of at most 16 MiB, so any size works with bounded host-visible memory).
+// staging buffer (in pieces of at most 16 MiB, so any size works with bounded host-visible memory);
+// where the device-local memory is itself host-visible and coherent (lavapipe, integrated GPUs) it
+// is mapped and copied directly.
 // One buffer is never larger than Context::chunk_bytes(); callers split larger arrays into slabs.
 #pragma once
 #include <cstdint>
@@ -25,7 +27,7 @@ class Buffer {
 
   VkBuffer handle() const { return buffer_; }
   uint64_t bytes() const { return bytes_; }
-  void* mapped() const { return mapped_; }  // staging buffers only
+  void* mapped() const { return mapped_; }  // staging buffers, and device memory on unified memory
 
   // Copies host memory into the buffer / the buffer into host memory (blocking).
   void upload(const void* data, uint64_t bytes, uint64_t offset = 0);

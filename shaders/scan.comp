@@ -1,6 +1,7 @@
 // scan: exclusive prefix sum of a uint32 array (mod 2^32), multi-level. Twin of ivmesh::ref::scan.
 //
-// phase 0 (block scan): each workgroup scans a block of 4·WG elements (4 per invocation, then a
+// phase 0 (block scan): each workgroup scans a block of 16·WG elements (16 consecutive ones per
+//   invocation, few barriers per element; the host's k_scan_items matches), then a
 //   Hillis–Steele scan of the invocation sums in shared memory), writes the block-local exclusive
 //   scan to `o` and the block's total to sums[block].
 // phase 1 (add): o[i] += sums[block of i], where `sums` now holds the scanned block totals.
@@ -18,22 +19,24 @@ layout(push_constant) uniform Params {
   uint phase;  // 0: block scan, 1: add scanned block sums
 } p;
 
+const uint ITEMS = 16u;
 shared uint s[gl_WorkGroupSize.x];
 
 void main() {
   const uint wg = gl_WorkGroupSize.x;
   const uint block = gl_WorkGroupID.x + gl_WorkGroupID.y * gl_NumWorkGroups.x;
   const uint t = gl_LocalInvocationID.x;
-  const uint first = block * (4u * wg) + 4u * t;
+  if (block * (ITEMS * wg) >= p.n) return;  // surplus workgroups of a 2D grid (uniform per group)
+  const uint first = block * (ITEMS * wg) + ITEMS * t;
   if (p.phase == 1u) {
     const uint add = sums[block];
-    for (uint q = 0u; q < 4u; ++q)
+    for (uint q = 0u; q < ITEMS; ++q)
       if (first + q < p.n) o[first + q] += add;
     return;
   }
-  uint v[4];
+  uint v[ITEMS];
   uint run = 0u;
-  for (uint q = 0u; q < 4u; ++q) {
+  for (uint q = 0u; q < ITEMS; ++q) {
     const uint x = first + q < p.n ? a[first + q] : 0u;
     v[q] = run;
     run += x;
@@ -47,7 +50,7 @@ void main() {
     barrier();
   }
   const uint before = t > 0u ? s[t - 1u] : 0u;
-  for (uint q = 0u; q < 4u; ++q)
+  for (uint q = 0u; q < ITEMS; ++q)
     if (first + q < p.n) o[first + q] = before + v[q];
   if (t == wg - 1u) sums[block] = s[t];
 }

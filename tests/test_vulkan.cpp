@@ -157,7 +157,7 @@ TEST_CASE("vulkan classify splits volumes into z-slabs at the buffer limit", "[v
   CHECK_THROWS_AS(run_classify(v, {0.f, 0.f, false}, tiny), Error);
 }
 
-TEST_CASE("vulkan classify of a volume larger than maxStorageBufferRange", "[vulkan]") {
+TEST_CASE("vulkan classify of a volume larger than maxStorageBufferRange", "[.slow][vulkan]") {
   if (!have_vulkan()) return;
   // 400x400x250 floats = 160 MB > lavapipe's 128 MiB: mostly constant, one sphere in the middle.
   Volume v = make_volume(400, 400, 250);
@@ -213,7 +213,7 @@ TEST_CASE("vulkan scan equals the CPU twin, multi-level and chunked", "[vulkan]"
   }
 }
 
-TEST_CASE("forced device failures: an Error for vulkan, a one-line CPU fallback for auto", "[vulkan]") {
+TEST_CASE("vulkan: forced device failures: an Error for vulkan, a one-line CPU fallback for auto", "[vulkan]") {
   if (!have_vulkan()) return;
   const Volume v = sphere(19, 21, 23, 7.5f);
   const ref::ClassifyParams p{0.f, 0.f, false};
@@ -253,7 +253,7 @@ TEST_CASE("forced device failures: an Error for vulkan, a one-line CPU fallback 
   compare(v, p);
 }
 
-TEST_CASE("backend choice: auto skips CPU devices, --device and IVMESH_DEVICE choose", "[vulkan]") {
+TEST_CASE("vulkan backend choice: auto skips CPU devices, --device and IVMESH_DEVICE choose", "[vulkan]") {
   if (!have_vulkan()) return;
   const auto devices = list_devices();
   bool only_cpu = true;
@@ -280,7 +280,7 @@ TEST_CASE("backend choice: auto skips CPU devices, --device and IVMESH_DEVICE ch
   CHECK_THROWS_AS(parse_backend("gpu"), Error);
 }
 
-TEST_CASE("classify timings: lavapipe vs the CPU twin", "[.bench][vulkan]") {
+TEST_CASE("vulkan classify timings: lavapipe vs the CPU twin", "[.bench][vulkan]") {
   if (!have_vulkan()) return;
   for (int64_t n : {129, 257}) {
     const Volume v = sphere(n, n, n, 0.35f * float(n));

@@ -41,9 +41,14 @@ struct DeviceSession {
 namespace {
 
 constexpr uint32_t k_poison = 0xDEADBEEFu;
+constexpr uint64_t k_scan_items = 16;  // elements per invocation in shaders/scan.comp (ITEMS)
 
 std::mutex g_cache_mutex;
 std::shared_ptr<DeviceSession> g_cache;  // the last session, reused while its options match
+// The last failed context creation (no loader, no device, no hardware GPU), so that `auto` on a
+// machine without a GPU does not retry the loader on every call.
+std::unique_ptr<host::ContextOptions> g_failed_options;
+std::string g_failed_message;
 
 int device_from_env() {
   const char* e = std::getenv("IVMESH_DEVICE");
@@ -70,9 +75,19 @@ std::shared_ptr<DeviceSession> acquire(BackendChoice& choice) {
   std::lock_guard<std::mutex> lock(g_cache_mutex);
   if (g_cache && same(g_cache->options, o) && !g_cache->ctx->lost()) return choice.session = g_cache;
   g_cache.reset();  // at most one live context
+  if (g_failed_options && same(*g_failed_options, o)) throw device_error(g_failed_message);
   auto s = std::make_shared<DeviceSession>();
   s->options = o;
-  s->ctx = std::make_unique<host::Context>(o);
+  try {
+    s->ctx = std::make_unique<host::Context>(o);
+  } catch (const Error& e) {
+    if (e.kind() == ErrorKind::device) {
+      g_failed_options = std::make_unique<host::ContextOptions>(o);
+      g_failed_message = e.what();
+    }
+    throw;
+  }
+  g_failed_options.reset();
   g_cache = s;
   return choice.session = s;
 }
@@ -120,7 +135,7 @@ const host::Buffer& record_scan(host::Context& ctx, host::Recorder& rec, const h
                                 uint32_t n, std::deque<host::Buffer>& scratch, bool poison) {
   if (n == 0) throw internal_error("vulkan: scan of an empty array");
   auto& pipe = ctx.pipeline("scan", 3, 8);
-  const uint64_t block = 4ull * pipe.workgroup_size();
+  const uint64_t block = k_scan_items * pipe.workgroup_size();
   const uint64_t groups = (uint64_t(n) + block - 1) / block;
   host::Buffer& sums = scratch.emplace_back(ctx, groups * 4, "scan block sums");
   if (poison) {

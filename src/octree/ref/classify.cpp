@@ -17,6 +17,11 @@ void classify_row(const float* r00, const float* r10, const float* r01, const fl
     c1[i] = uint8_t((v0 >= a1 ? 1u : 0u) | (v1 >= a1 ? 2u : 0u) | (v2 >= a1 ? 4u : 0u) | (v3 >= a1 ? 8u : 0u) |
                     (v4 >= a1 ? 16u : 0u) | (v5 >= a1 ? 32u : 0u) | (v6 >= a1 ? 64u : 0u) |
                     (v7 >= a1 ? 128u : 0u));
+  }
+  // min/max in their own loop: mixing the byte and float stores keeps GCC from vectorizing.
+  for (size_t i = 0; i < cx; ++i) {
+    const float v0 = r00[i], v1 = r00[i + 1], v2 = r10[i], v3 = r10[i + 1];
+    const float v4 = r01[i], v5 = r01[i + 1], v6 = r11[i], v7 = r11[i + 1];
     float m = v0, M = v0;
     m = v1 < m ? v1 : m;
     M = v1 > M ? v1 : M;
