@@ -39,10 +39,16 @@ class ByteSource {
   virtual bool truncated() const { return false; }  // compressed input cut off (for messages)
 };
 // Bytes [offset, offset + length) of `path`; the caller has checked the range against the size.
-std::unique_ptr<ByteSource> file_source(const std::string& path, uint64_t offset, uint64_t length);
+// `name` is what messages call the file (the header, for detached data); empty: `path`.
+std::unique_ptr<ByteSource> file_source(const std::string& path, uint64_t offset, uint64_t length,
+                                        const std::string& name = "");
 // The inflated stream starting at `offset` of `path`.
 std::unique_ptr<ByteSource> inflate_source(const std::string& path, uint64_t offset, ZFormat format,
-                                           uint64_t compressed_limit = UINT64_MAX);
+                                           uint64_t compressed_limit = UINT64_MAX, const std::string& name = "");
+// For detached data: input Error naming the header when the data file is missing or not a file.
+void check_data_file(const std::string& header, const std::string& data_path);
+// How messages name detached data: "header (data file D)", or just the header when attached.
+std::string data_display_name(const std::string& header, const std::string& data_path);
 // Reads and discards n bytes; input Error naming `name` and `what` if the source ends first.
 void skip_bytes(ByteSource& src, uint64_t n, const std::string& name, const std::string& what);
 // Reads exactly n bytes into a buffer (small reads such as a NIfTI header).

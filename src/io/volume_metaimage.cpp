@@ -155,6 +155,7 @@ Volume read_metaimage(const std::string& path, const VolumeReadOptions& o, Volum
     if (lower(data_file) == "list" || data_file.find('%') != std::string::npos)
       throw input_error(path + ": MetaImage ElementDataFile '" + data_file + "' (lists and patterns) is not supported");
     data_path = sibling_path(path, data_file);
+    check_data_file(path, data_path);
     offset = 0;
   }
   const uint64_t dsize = file_size(data_path);
@@ -181,7 +182,7 @@ Volume read_metaimage(const std::string& path, const VolumeReadOptions& o, Volum
     const std::string what = std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" +
                              std::to_string(v.dims[2]) + " " + v.sample_type;
     check_data_range(path, data_path, offset, bytes, what);
-    auto src = file_source(data_path, offset, bytes);
+    auto src = file_source(data_path, offset, bytes, data_display_name(path, data_path));
     read_samples(*src, v, *type, msb, path);
   } else {
     info.encoding = "zlib";
@@ -195,7 +196,7 @@ Volume read_metaimage(const std::string& path, const VolumeReadOptions& o, Volum
                           " is more than the " + std::to_string(limit) + " bytes left in " + data_path);
       limit = uint64_t(*compressed_size);
     }
-    auto src = inflate_source(data_path, offset, ZFormat::auto_detect, limit);
+    auto src = inflate_source(data_path, offset, ZFormat::auto_detect, limit, data_display_name(path, data_path));
     read_samples(*src, v, *type, msb, path);
   }
   return v;

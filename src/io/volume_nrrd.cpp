@@ -224,6 +224,7 @@ Volume read_nrrd(const std::string& path, const VolumeReadOptions& o, VolumeFile
     if (data_file == "LIST" || data_file.find('%') != std::string::npos || split_ws(data_file).size() > 1)
       throw input_error(path + ": NRRD 'data file: " + data_file + "' (lists and patterns) is not supported");
     data_path = sibling_path(path, data_file);
+    check_data_file(path, data_path);
     offset = 0;
   }
   if (line_skip < 0) throw input_error(path + ": NRRD line skip " + std::to_string(line_skip) + " is negative");
@@ -263,7 +264,7 @@ Volume read_nrrd(const std::string& path, const VolumeReadOptions& o, VolumeFile
                              std::to_string(v.dims[2]) + " " + v.sample_type;
     check_data_range(path, data_path, offset, bytes, what);
     info.data_offset = offset;
-    auto src = file_source(data_path, offset, bytes);
+    auto src = file_source(data_path, offset, bytes, data_display_name(path, data_path));
     read_samples(*src, v, *type, big, path);
   } else {
     if (byte_skip < 0)
@@ -274,7 +275,7 @@ Volume read_nrrd(const std::string& path, const VolumeReadOptions& o, VolumeFile
     info.data_offset = offset;
     if (file_size(data_path) < offset)
       throw input_error(path + ": data is truncated (the compressed data is missing)");
-    auto src = inflate_source(data_path, offset, ZFormat::auto_detect);
+    auto src = inflate_source(data_path, offset, ZFormat::auto_detect, UINT64_MAX, data_display_name(path, data_path));
     skip_bytes(*src, uint64_t(byte_skip), path, "gzip data (byte skip)");
     read_samples(*src, v, *type, big, path);
   }

@@ -92,10 +92,20 @@ void seek(std::FILE* f, uint64_t offset, const std::string& name) {
 
 namespace {
 
+FilePtr open_named(const std::string& path, const std::string& name) {
+  try {
+    return open_file(path);
+  } catch (const Error& e) {
+    if (name == path) throw;
+    throw input_error(name + ": " + e.what());
+  }
+}
+
 class FileSource final : public ByteSource {
  public:
-  FileSource(const std::string& path, uint64_t offset, uint64_t length) : f_(open_file(path)), left_(length) {
-    seek(f_.get(), offset, path);
+  FileSource(const std::string& path, uint64_t offset, uint64_t length, const std::string& name)
+      : f_(open_named(path, name)), left_(length) {
+    seek(f_.get(), offset, name);
   }
   size_t read(uint8_t* dst, size_t n) override {
     const size_t want = size_t(std::min<uint64_t>(n, left_));
@@ -116,10 +126,10 @@ class FileSource final : public ByteSource {
 
 class InflateSource final : public ByteSource {
  public:
-  InflateSource(const std::string& path, uint64_t offset, ZFormat format, uint64_t limit)
-      : f_(open_file(path)) {
-    seek(f_.get(), offset, path);
-    inflater_ = std::make_unique<Inflater>(f_.get(), path, format, limit);
+  InflateSource(const std::string& path, uint64_t offset, ZFormat format, uint64_t limit, const std::string& name)
+      : f_(open_named(path, name)) {
+    seek(f_.get(), offset, name);
+    inflater_ = std::make_unique<Inflater>(f_.get(), name, format, limit);
   }
   size_t read(uint8_t* dst, size_t n) override { return inflater_->read(dst, n); }
   bool truncated() const override { return inflater_->truncated(); }
@@ -139,13 +149,25 @@ std::string short_read_message(const ByteSource& src, const std::string& name, c
 
 }  // namespace
 
-std::unique_ptr<ByteSource> file_source(const std::string& path, uint64_t offset, uint64_t length) {
-  return std::make_unique<FileSource>(path, offset, length);
+std::unique_ptr<ByteSource> file_source(const std::string& path, uint64_t offset, uint64_t length,
+                                        const std::string& name) {
+  return std::make_unique<FileSource>(path, offset, length, name.empty() ? path : name);
 }
 
 std::unique_ptr<ByteSource> inflate_source(const std::string& path, uint64_t offset, ZFormat format,
-                                           uint64_t compressed_limit) {
-  return std::make_unique<InflateSource>(path, offset, format, compressed_limit);
+                                           uint64_t compressed_limit, const std::string& name) {
+  return std::make_unique<InflateSource>(path, offset, format, compressed_limit, name.empty() ? path : name);
+}
+
+void check_data_file(const std::string& header, const std::string& data_path) {
+  std::error_code ec;
+  const auto st = fs::status(data_path, ec);
+  if (ec || !fs::exists(st)) throw input_error(header + ": data file " + data_path + ": no such file");
+  if (!fs::is_regular_file(st)) throw input_error(header + ": data file " + data_path + " is not a regular file");
+}
+
+std::string data_display_name(const std::string& header, const std::string& data_path) {
+  return data_path == header ? header : header + " (data file " + data_path + ")";
 }
 
 void skip_bytes(ByteSource& src, uint64_t n, const std::string& name, const std::string& what) {
@@ -232,7 +254,10 @@ void convert_any(SampleType t, const uint8_t* in, size_t n, bool swap, float* ou
 void read_samples(ByteSource& src, Volume& vol, SampleType t, bool big_endian, const std::string& name) {
   const size_t es = sample_size(t);
   const size_t n = vol.size();
-  vol.data.resize(n);
+  // Reserve (address space only) and grow chunk by chunk, so a compressed stream that ends early
+  // costs only the bytes it really held.
+  vol.data.clear();
+  vol.data.reserve(n);
   vol.sample_type = sample_type_name(t);
   const bool swap = es > 1 && big_endian == host_is_little();
   const size_t per_chunk = std::max<size_t>(1, (size_t(1) << 20) / es);
@@ -243,6 +268,7 @@ void read_samples(ByteSource& src, Volume& vol, SampleType t, bool big_endian, c
     const size_t got = src.read(buf.data(), k * es);
     if (got < k * es)
       throw input_error(short_read_message(src, name, "sample data", uint64_t(done) * es + got, uint64_t(n) * es));
+    vol.data.resize(done + k);
     convert_any(t, buf.data(), k, swap, vol.data.data() + done);
     done += k;
   }
