@@ -513,8 +513,14 @@ Mesh read_vtu(const std::string& path) {
         if (lt == std::string::npos) bad(path, "unterminated DataArray '" + a.name + "'");
         a.content_end = lt;
         pos = lt;
-        if (!next_tag(path, text, pos, tag) || tag.name != "DataArray" || !tag.closing)
-          bad(path, "DataArray '" + a.name + "' is not closed");
+        // Skip child elements (VTK writes <InformationKey> after the values) up to </DataArray>.
+        for (;;) {
+          if (!next_tag(path, text, pos, tag)) bad(path, "DataArray '" + a.name + "' is not closed");
+          if (tag.name == "DataArray") {
+            if (!tag.closing) bad(path, "DataArray '" + a.name + "' is not closed");
+            break;
+          }
+        }
       }
       if (in_piece) arrays.push_back(a);
     } else if (tag.name == "AppendedData" && !tag.closing) {

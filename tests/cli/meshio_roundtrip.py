@@ -156,6 +156,41 @@ back = via_ivmesh(p, "meshio.mesh")
 if back is not None:
     same_volume_mesh(back, "ivmesh reading meshio.mesh", "medit:ref", "medit:ref")
 
+# VTK itself (ParaView's reader), when Debian's python3-vtk9 is installed: it must read both VTU
+# encodings, and what it writes (zlib-compressed appended raw, and ascii) must read through ivmesh.
+try:
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+except ImportError:
+    vtk = None
+    print("python vtk not installed: skipping the VTK reader check")
+if vtk is not None:
+    for f in ("out_mixed.vtu", "out_b64.vtu"):
+        r = vtk.vtkXMLUnstructuredGridReader()
+        r.SetFileName(os.path.join(T, f))
+        r.Update()
+        g = r.GetOutput()
+        check(r.GetErrorCode() == 0 and g.GetNumberOfPoints() == 12 and g.GetNumberOfCells() == 24, f"VTK reads {f}")
+        if g.GetNumberOfCells() == 24:
+            types = list(vtk_to_numpy(g.GetCellTypesArray()))
+            check(types == [10] * 6 + [12] + [5] * 12 + [9] * 5, f"VTK {f}: cell types {types}")
+            tags = list(vtk_to_numpy(g.GetCellData().GetArray("tag")))
+            check(tags == [0] * 7 + TAG["triangle"] + TAG["quad"], f"VTK {f}: tags")
+            check(np.array_equal(vtk_to_numpy(g.GetPoints().GetData()), ref.points), f"VTK {f}: coordinates")
+            for mode, name in ((0, "vtk_ascii.vtu"), (2, "vtk_zlib.vtu")):
+                w = vtk.vtkXMLUnstructuredGridWriter()
+                w.SetFileName(os.path.join(T, name))
+                w.SetInputData(g)
+                w.SetDataMode(mode)
+                if mode == 2:
+                    w.SetCompressorTypeToZLib()
+                    w.SetHeaderTypeToUInt64()
+                w.Write()
+                back = via_ivmesh(os.path.join(T, name), name)
+                if back is not None:
+                    same_volume_mesh(back, "ivmesh reading " + name, "medit:ref", "medit:ref", exact=(mode == 2))
+            break
+
 if failures:
     print(f"{len(failures)} check(s) failed")
     sys.exit(1)

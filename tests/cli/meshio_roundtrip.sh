@@ -99,7 +99,23 @@ if command -v gmsh >/dev/null 2>&1; then
   gmsh "$T/out_mixed.msh" -0 -o "$T/gmsh_copy.msh" -format msh41 >"$T/gmsh.log" 2>&1 ||
     { cat "$T/gmsh.log"; echo "gmsh could not open the MSH file"; exit 1; }
   if grep -qi "error" "$T/gmsh.log"; then cat "$T/gmsh.log"; echo "gmsh reported errors"; exit 1; fi
-  echo "gmsh opened the MSH file"
+  # What gmsh writes back (several node blocks, its own entities) must read through ivmesh too.
+  "$IVMESH" convert "$T/gmsh_copy.msh" "$T/gmsh_back.mesh"
+  "$PY" - "$T/gmsh_back.mesh" <<'PYEOF'
+import sys, warnings
+warnings.filterwarnings("ignore")
+import meshio
+m = meshio.read(sys.argv[1])
+counts, refs = {}, {}
+for block, ref in zip(m.cells, m.cell_data["medit:ref"]):
+    counts[block.type] = counts.get(block.type, 0) + len(block.data)
+    refs.setdefault(block.type, []).extend(int(r) for r in ref)
+assert len(m.points) == 12, len(m.points)
+assert counts == {"tetra": 6, "hexahedron": 1, "triangle": 12, "quad": 5}, counts
+assert refs["tetra"] == [1, 1, 1, 2, 2, 2] and refs["hexahedron"] == [3], refs
+assert refs["triangle"] == [1] * 4 + [4] * 8 and refs["quad"] == [2, 2, 4, 4, 4], refs
+PYEOF
+  echo "gmsh opened the MSH file, and ivmesh read gmsh's rewrite of it"
 else
   echo "gmsh not installed: skipping the gmsh check"
 fi
