@@ -436,3 +436,48 @@ TEST_CASE("base64 decodes separately padded segments", "[io][mesh]") {
   base64_encode_append(enc, "hello", 5);
   CHECK(enc == "aGVsbG8=");
 }
+
+TEST_CASE("msh reader handles Gmsh's own layout", "[io][mesh]") {
+  // Several node blocks with sparse tags and parametric coordinates, point and line elements to be
+  // skipped, an entity without a physical group, an unknown section, elements out of tag order.
+  TempDir dir;
+  const std::string p = dir.file("gmsh.msh");
+  spit(p,
+       "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Comments\nanything $Nodes here\n$EndComments\n"
+       "$PhysicalNames\n2\n2 7 \"outer\"\n3 9 \"solid\"\n$EndPhysicalNames\n"
+       "$Entities\n1 1 2 1\n"
+       "5 0 0 0 0\n"
+       "1 0 0 0 1 0 0 0 2 5 -5\n"
+       "1 0 0 0 1 1 0 1 7 3 1 2 3\n"
+       "2 0 0 0 1 0 1 0 0\n"
+       "1 0 0 0 1 1 1 1 9 1 1\n"
+       "$EndEntities\n"
+       "$Nodes\n3 4 10 40\n"
+       "0 5 0 1\n10\n0 0 0\n"
+       "2 1 1 2\n20\n30\n1 0 0 0.5 0.25\n0 1 0 0 1\n"
+       "3 1 0 1\n40\n0 0 1\n"
+       "$EndNodes\n"
+       "$Elements\n4 5 1 9\n"
+       "0 5 15 1\n9 10\n"
+       "1 1 1 1\n8 10 20\n"
+       "2 1 2 1\n5 10 30 20\n"
+       "3 1 4 2\n3 10 20 30 40\n1 10 30 40 20\n"
+       "$EndElements\n$NodeData\n1\n\"x\"\n$EndNodeData\n");
+  const Mesh m = read_mesh(p);
+  REQUIRE(m.num_vertices() == 4);
+  CHECK(m.x == std::vector<double>{0, 1, 0, 0});
+  CHECK(m.z == std::vector<double>{0, 0, 0, 1});
+  CHECK(m.tets == std::vector<uint32_t>{0, 2, 3, 1, 0, 1, 2, 3});  // tag 1 before tag 3
+  CHECK(m.tet_region == std::vector<int32_t>{9, 9});               // physical tag: "solid" is no ivmesh name
+  CHECK(m.tris == std::vector<uint32_t>{0, 2, 1});
+  CHECK(m.tri_tag == std::vector<int32_t>{3});                     // "outer" decodes to tag 3
+  // Rejected: other versions, binary, a node tag that no node has.
+  spit(p, "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n");
+  CHECK_THROWS_WITH(read_mesh(p), Catch::Contains("only 4.1"));
+  spit(p, "$MeshFormat\n4.1 1 8\n$EndMeshFormat\n");
+  CHECK_THROWS_WITH(read_mesh(p), Catch::Contains("binary"));
+  spit(p,
+       "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 1 1 1\n3 1 0 1\n1\n0 0 0\n$EndNodes\n"
+       "$Elements\n1 1 1 1\n2 1 2 1\n1 1 1 2\n$EndElements\n");
+  CHECK_THROWS_WITH(read_mesh(p), Catch::Contains("element 1 refers to vertex 2, but there are only 1 vertices"));
+}
