@@ -182,7 +182,10 @@ std::string met_header(const TypeCase& t, bool big, bool compressed, const std::
   h += "ElementSpacing = 0.5 1.25 2\nOffset = " + num(kOrigin[0]) + " " + num(kOrigin[1]) + " " + num(kOrigin[2]) + "\n";
   h += "TransformMatrix =";
   for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) h += " " + num(kDir[r][c]);  // rows of the file's matrix are the axes
+    for (int r = 0; r < 3; ++r) {  // rows of the file's matrix are the axes
+      h += ' ';
+      h += num(kDir[r][c]);
+    }
   h += "\nAnatomicalOrientation = RAI\n";
   h += std::string("BinaryDataByteOrderMSB = ") + (big ? "True" : "False") + "\n";
   h += std::string("CompressedData = ") + (compressed ? "True" : "False") + "\n";
@@ -265,7 +268,7 @@ void require_error(const std::string& path, const std::string& fault, ErrorKind 
 
 }  // namespace
 
-TEST_CASE("NRRD: every type, both endians, attached/detached, raw/gzip, both spacing forms", "[io][volume]") {
+TEST_CASE("volume io: NRRD: every type, both endians, attached/detached, raw/gzip, both spacing forms", "[io][volume]") {
   TempDir dir;
   int files = 0;
   for (const auto& t : kTypes)
@@ -306,7 +309,7 @@ TEST_CASE("NRRD: every type, both endians, attached/detached, raw/gzip, both spa
   CHECK(files == 128);
 }
 
-TEST_CASE("NRRD: type aliases, CRLF lines, byte skip, line skip, negative spacing", "[io][volume]") {
+TEST_CASE("volume io: NRRD: type aliases, CRLF lines, byte skip, line skip, negative spacing", "[io][volume]") {
   TempDir dir;
   const std::pair<const char*, const char*> aliases[] = {
       {"unsigned char", "uint8"}, {"uint8_t", "uint8"}, {"int8_t", "int8"},  {"signed char", "int8"},
@@ -366,7 +369,7 @@ TEST_CASE("NRRD: type aliases, CRLF lines, byte skip, line skip, negative spacin
   }
 }
 
-TEST_CASE("MetaImage: every type, both endians, .mha/.mhd, raw/compressed", "[io][volume]") {
+TEST_CASE("volume io: MetaImage: every type, both endians, .mha/.mhd, raw/compressed", "[io][volume]") {
   TempDir dir;
   int files = 0;
   for (const auto& t : kTypes)
@@ -402,7 +405,7 @@ TEST_CASE("MetaImage: every type, both endians, .mha/.mhd, raw/compressed", "[io
   CHECK(files == 96);
 }
 
-TEST_CASE("MetaImage: Position/Rotation keys, ElementByteOrderMSB, HeaderSize", "[io][volume]") {
+TEST_CASE("volume io: MetaImage: Position/Rotation keys, ElementByteOrderMSB, HeaderSize", "[io][volume]") {
   TempDir dir;
   const Samples s = make_samples("uint16");
   const std::string p = dir.file("alt.mhd");
@@ -420,7 +423,7 @@ TEST_CASE("MetaImage: Position/Rotation keys, ElementByteOrderMSB, HeaderSize", 
   check_values(read_volume(dir.file("end.mhd")), s.expected);
 }
 
-TEST_CASE("NIfTI-1: every type, both endians, .nii/.nii.gz, sform/qform/pixdim", "[io][volume]") {
+TEST_CASE("volume io: NIfTI-1: every type, both endians, .nii/.nii.gz, sform/qform/pixdim", "[io][volume]") {
   TempDir dir;
   int files = 0;
   for (const auto& t : kTypes)
@@ -447,7 +450,7 @@ TEST_CASE("NIfTI-1: every type, both endians, .nii/.nii.gz, sform/qform/pixdim",
   CHECK(files == 96);
 }
 
-TEST_CASE("NIfTI-1: qfac -1 flips the third axis, scl_slope/scl_inter apply, dim[0] = 4 with one frame", "[io][volume]") {
+TEST_CASE("volume io: NIfTI-1: qfac -1 flips the third axis, scl_slope/scl_inter apply, dim[0] = 4 with one frame", "[io][volume]") {
   TempDir dir;
   const TypeCase& t = kTypes[3];  // int16
   const Samples s = make_samples(t.name);
@@ -485,7 +488,7 @@ TEST_CASE("NIfTI-1: qfac -1 flips the third axis, scl_slope/scl_inter apply, dim
   }
 }
 
-TEST_CASE("raw: every type, both endians, header bytes, .raw.gz, forced raw", "[io][volume]") {
+TEST_CASE("volume io: raw: every type, both endians, header bytes, .raw.gz, forced raw", "[io][volume]") {
   TempDir dir;
   for (const auto& t : kTypes)
     for (bool big : {false, true}) {
@@ -515,7 +518,7 @@ TEST_CASE("raw: every type, both endians, header bytes, .raw.gz, forced raw", "[
     }
 }
 
-TEST_CASE("write_nrrd round-trips through the reader, raw and gzip, plain and oriented", "[io][volume]") {
+TEST_CASE("volume io: write_nrrd round-trips through the reader, raw and gzip, plain and oriented", "[io][volume]") {
   TempDir dir;
   Volume v = make_volume(3, 4, 5);
   for (size_t i = 0; i < v.data.size(); ++i) v.data[i] = float(i) * 0.25f - 3.1f;
@@ -541,7 +544,7 @@ TEST_CASE("write_nrrd round-trips through the reader, raw and gzip, plain and or
   CHECK(entries == 0);  // no temporaries left behind
 }
 
-TEST_CASE("volume errors: missing file, unknown extension, raw options", "[io][volume][errors]") {
+TEST_CASE("volume io: volume errors: missing file, unknown extension, raw options", "[io][volume][errors]") {
   TempDir dir;
   for (const char* ext : {".nrrd", ".nhdr", ".mha", ".mhd", ".nii", ".nii.gz", ".raw", ".xyz"})
     require_error(dir.file(std::string("missing") + ext), "no such file");
@@ -563,7 +566,7 @@ TEST_CASE("volume errors: missing file, unknown extension, raw options", "[io][v
   require_error(dir.file("r.raw"), "does not match", ErrorKind::input, o);
 }
 
-TEST_CASE("volume errors: unsupported types and encodings", "[io][volume][errors]") {
+TEST_CASE("volume io: volume errors: unsupported types and encodings", "[io][volume][errors]") {
   TempDir dir;
   const auto nrrd = [&](const std::string& name, const std::string& fields, const std::vector<uint8_t>& data) {
     const std::string p = dir.file(name);
@@ -595,7 +598,7 @@ TEST_CASE("volume errors: unsupported types and encodings", "[io][volume][errors
   require_error(dir.file("pair.nii"), ".hdr/.img");
 }
 
-TEST_CASE("volume errors: bad magic, truncated headers and data, corrupt or short compressed streams", "[io][volume][errors]") {
+TEST_CASE("volume io: volume errors: bad magic, truncated headers and data, corrupt or short compressed streams", "[io][volume][errors]") {
   TempDir dir;
   const Samples s = make_samples("int16");
   const std::string h = "NRRD0004\ntype: int16\ndimension: 3\nsizes: 3 4 5\nendian: little\n";
@@ -667,7 +670,7 @@ TEST_CASE("volume errors: bad magic, truncated headers and data, corrupt or shor
   require_error(dir.file("text.nii.gz"), "corrupt");
 }
 
-TEST_CASE("volume errors: bad dims, memory bound and malformed numbers", "[io][volume][errors]") {
+TEST_CASE("volume io: volume errors: bad dims, memory bound and malformed numbers", "[io][volume][errors]") {
   TempDir dir;
   const auto nrrd = [&](const std::string& name, const std::string& sizes, const std::string& extra = "") {
     const std::string p = dir.file(name);
@@ -710,7 +713,7 @@ TEST_CASE("volume errors: bad dims, memory bound and malformed numbers", "[io][v
   require_error(dir.file("pix.nii"), "pixdim[2] = 0");
 }
 
-TEST_CASE("NaN and Inf samples are refused with count and first index, or replaced with nan_as", "[io][volume][errors]") {
+TEST_CASE("volume io: NaN and Inf samples are refused with count and first index, or replaced with nan_as", "[io][volume][errors]") {
   TempDir dir;
   std::vector<float> vals(kN, 1.0f);
   vals[14] = std::numeric_limits<float>::quiet_NaN();  // index 14 = (2,0,1)
@@ -740,7 +743,7 @@ TEST_CASE("NaN and Inf samples are refused with count and first index, or replac
   require_error(q, "1 sample is NaN or infinite (first at index 5 = (2,1,0))");
 }
 
-TEST_CASE("readers never crash on truncated or bit-flipped files", "[io][volume][errors]") {
+TEST_CASE("volume io: readers never crash on truncated or bit-flipped files", "[io][volume][errors]") {
   TempDir dir;
   const Samples s = make_samples("int16");
   const TypeCase& t = kTypes[3];
@@ -801,7 +804,7 @@ Range range_of(const Volume& v) {
 }
 }  // namespace
 
-TEST_CASE("real volumes in shared/data read with the documented dims, types, spacing and ranges", "[io][volume][data]") {
+TEST_CASE("volume io: real volumes in shared/data read with the documented dims, types, spacing and ranges", "[io][volume][data]") {
   struct Expect {
     const char* file;
     std::array<int64_t, 3> dims;
