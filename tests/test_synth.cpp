@@ -195,6 +195,17 @@ TEST_CASE("synth: phantom surface points and exact distance", "[synth]") {
     CHECK(d >= c - 0.03);
     CHECK(d >= std::abs(phantom_sdf(q)) - 1e-12);  // |F| is a lower bound (1-Lipschitz)
   }
+  // Near the surface |F| is within a factor √3 of the distance (90° edges and corners only).
+  for (size_t s = 0; s < pts.size(); s += 3) {
+    const Vec3 q = pts[s] + 0.04 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const double d = phantom_surface_distance(q), f = std::abs(phantom_sdf(q));
+    CHECK(d >= f - 1e-12);
+    CHECK(d <= std::sqrt(3.0) * f + 1e-9);
+  }
+  // The phantom as an analytic case: distances in voxels.
+  const AnalyticCase pc = make_phantom_case(65);
+  CHECK(pc.genus == std::vector<int>{0, 1});
+  CHECK(pc.distance_to_surface(phantom_to_index(65, top + Vec3(0, 0, 0.1))) == Approx(3.0));
 }
 
 TEST_CASE("synth: analytic cases are self-consistent", "[synth]") {

@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "synth/phantom.hpp"
 
 namespace ivmesh {
 
@@ -346,6 +347,21 @@ AnalyticCase make_fig11_padded(bool tunnel) {
   return c;
 }
 
+AnalyticCase make_phantom_case(int n) {
+  AnalyticCase c;
+  c.name = "phantom";
+  c.volume = make_phantom(n);
+  const PhantomTruth t = phantom_truth(n);
+  c.components = t.components;
+  c.genus = t.genus;
+  c.pieces = t.pieces;
+  c.volume_exact = t.volume;
+  c.field = [n](Vec3 idx) { return phantom_value(n, idx); };
+  const double h = phantom_scale(n);
+  c.distance_to_surface = [n, h](Vec3 idx) { return h * phantom_surface_distance(phantom_to_normalized(n, idx)); };
+  return c;
+}
+
 std::vector<AnalyticCase> analytic_catalogue(int64_t n) {
   if (n < 33) throw usage_error("analytic_catalogue: needs n ≥ 33");
   const double e = double(n - 1);
@@ -359,6 +375,7 @@ std::vector<AnalyticCase> analytic_catalogue(int64_t n) {
   // exactly 24 samples, say, many samples would sit exactly on F = ±t (cos 60° = ½).
   out.push_back(make_gyroid(cube_grid(n), e / 2.2, 0.35));
   out.push_back(make_schwarz_p(cube_grid(n), e / 2.2, 0.45));
+  out.push_back(make_phantom_case(int(std::min<int64_t>(n, kPhantomMaxSize))));
   out.push_back(make_fig11_cell(false));
   out.push_back(make_fig11_cell(true));
   out.push_back(make_fig11_padded(false));

@@ -132,7 +132,12 @@ AnalyticCase make_fig11_cell(bool tunnel);
 // is the trilinear interpolant's (numeric quadrature).
 AnalyticCase make_fig11_padded(bool tunnel);
 
-// Every case above at a moderate size on a cube grid of n samples (n ≥ 33), for sweeping tests.
+// The bundled phantom (synth/phantom.hpp) as a case: n³ samples, iso 0, 2 components with genus
+// {0, 1}, exact volume h³·V₁ and exact distance (voxels). Spacing 1 (the phantom is in voxels).
+AnalyticCase make_phantom_case(int n);
+
+// Every case above (phantom included) at a moderate size on a cube grid of n samples (n ≥ 33), plus
+// the four Fig. 11 volumes, for sweeping tests.
 std::vector<AnalyticCase> analytic_catalogue(int64_t n = 49);
 
 }  // namespace ivmesh
