@@ -104,7 +104,7 @@ void expect_valid_closed_ball(const json& r, double volume) {
 
 }  // namespace
 
-TEST_CASE("cube split into 5 and into 6 tets is valid", "[check]") {
+TEST_CASE("check: cube split into 5 and into 6 tets is valid", "[check]") {
   const json r5 = check_mesh(five_tet_cube());
   expect_valid_closed_ball(r5, 1.0);
   CHECK(r5["counts"]["tets"] == 5);
@@ -120,7 +120,7 @@ TEST_CASE("cube split into 5 and into 6 tets is valid", "[check]") {
   CHECK(r6["boundary"]["components"][0]["tag"].is_null());
 }
 
-TEST_CASE("hex cube and 2x2x2 hex block are valid", "[check]") {
+TEST_CASE("check: hex cube and 2x2x2 hex block are valid", "[check]") {
   Lattice a;
   a.hex(0, 0, 0);
   const json r1 = check_mesh(a.m);
@@ -136,7 +136,7 @@ TEST_CASE("hex cube and 2x2x2 hex block are valid", "[check]") {
   CHECK(r8["boundary"]["faces"] == 24);
 }
 
-TEST_CASE("a ring of cubes has genus 1 (tets and hexes)", "[check]") {
+TEST_CASE("check: a ring of cubes has genus 1 (tets and hexes)", "[check]") {
   for (bool hex : {false, true}) {
     Lattice l;
     for (int j = 0; j < 3; ++j)
@@ -152,7 +152,7 @@ TEST_CASE("a ring of cubes has genus 1 (tets and hexes)", "[check]") {
   }
 }
 
-TEST_CASE("an inverted tet is found", "[check]") {
+TEST_CASE("check: an inverted tet is found", "[check]") {
   Lattice l;
   l.kuhn_cube(0, 0, 0);
   std::swap(l.m.tets[4 * 2 + 1], l.m.tets[4 * 2 + 2]);
@@ -163,7 +163,7 @@ TEST_CASE("an inverted tet is found", "[check]") {
   CHECK(r["quality"]["joe_liu"]["min"].get<double>() < 0);
 }
 
-TEST_CASE("a zero-volume tet is found", "[check]") {
+TEST_CASE("check: a zero-volume tet is found", "[check]") {
   Mesh m = five_tet_cube();
   const uint32_t v = m.add_vertex(0.5, 0.5, 0);  // in the plane of 0,1,2
   m.tets.insert(m.tets.end(), {0, 1, 2, v});
@@ -172,7 +172,7 @@ TEST_CASE("a zero-volume tet is found", "[check]") {
   CHECK(r["zero_volume"] == 1);
 }
 
-TEST_CASE("a face shared by three tets is nonconforming", "[check]") {
+TEST_CASE("check: a face shared by three tets is nonconforming", "[check]") {
   Mesh m;
   const uint32_t a = m.add_vertex(0, 0, 0), b = m.add_vertex(1, 0, 0), c = m.add_vertex(0, 1, 0);
   const uint32_t d = m.add_vertex(0.2, 0.2, 1), e = m.add_vertex(0.2, 0.2, -1), f = m.add_vertex(0.3, 0.3, 2);
@@ -185,7 +185,7 @@ TEST_CASE("a face shared by three tets is nonconforming", "[check]") {
   CHECK(r["nonconforming_detail"]["shared_3plus"] == 1);
 }
 
-TEST_CASE("two tets on the same side of their shared face are nonconforming", "[check]") {
+TEST_CASE("check: two tets on the same side of their shared face are nonconforming", "[check]") {
   Mesh m;
   const uint32_t a = m.add_vertex(0, 0, 0), b = m.add_vertex(1, 0, 0), c = m.add_vertex(0, 1, 0);
   const uint32_t d = m.add_vertex(0.2, 0.2, 1), f = m.add_vertex(0.3, 0.3, 2);
@@ -196,7 +196,7 @@ TEST_CASE("two tets on the same side of their shared face are nonconforming", "[
   CHECK(r["nonconforming_detail"]["same_side"] == 1);
 }
 
-TEST_CASE("a hanging node on an edge is found", "[check]") {
+TEST_CASE("check: a hanging node on an edge is found", "[check]") {
   Mesh m;
   const uint32_t a = m.add_vertex(0, 0, 0), b = m.add_vertex(2, 0, 0), c = m.add_vertex(1, 2, 0);
   const uint32_t d = m.add_vertex(1, 0.5, 1), e = m.add_vertex(1, 0.5, -1);
@@ -213,7 +213,7 @@ TEST_CASE("a hanging node on an edge is found", "[check]") {
   CHECK(r["examples"]["hanging_nodes"][0] == mid);
 }
 
-TEST_CASE("a hanging node inside a face (coarse against fine) is found", "[check]") {
+TEST_CASE("check: a hanging node inside a face (coarse against fine) is found", "[check]") {
   // A big tet on z >= 0 with base (0,0,0),(2,0,0),(0,2,0); below it, the same base split into 4
   // triangles by its edge midpoints, each coned to a point below: midpoints hang on the big face.
   Mesh m;
@@ -249,7 +249,7 @@ void mirrored_kuhn_cube(Lattice& l, int i, int j, int k) {
 }
 }  // namespace
 
-TEST_CASE("mismatched diagonals on a shared square face are found", "[check]") {
+TEST_CASE("check: mismatched diagonals on a shared square face are found", "[check]") {
   // On the outside: the square's edges get four boundary faces.
   Lattice two;
   two.kuhn_cube(0, 0, 0);
@@ -274,7 +274,7 @@ TEST_CASE("mismatched diagonals on a shared square face are found", "[check]") {
   CHECK(r["boundary"]["components"].size() > 1);
 }
 
-TEST_CASE("a hex glued to tet triangles is nonconforming", "[check]") {
+TEST_CASE("check: a hex glued to tet triangles is nonconforming", "[check]") {
   Lattice l;
   l.hex(0, 0, 0);
   l.kuhn_cube(1, 0, 0);
@@ -286,7 +286,7 @@ TEST_CASE("a hex glued to tet triangles is nonconforming", "[check]") {
   CHECK(r["boundary"]["components"][0]["genus"] == 0);
 }
 
-TEST_CASE("stored boundary faces: tags, match, and an opened boundary", "[check]") {
+TEST_CASE("check: stored boundary faces: tags, match, and an opened boundary", "[check]") {
   Lattice l;
   for (int i = 0; i < 2; ++i) l.kuhn_cube(i, 0, 0);
   store_boundary(l.m, 1);
@@ -315,7 +315,7 @@ TEST_CASE("stored boundary faces: tags, match, and an opened boundary", "[check]
   CHECK(r["boundary"]["stored_faces_flipped"] == 1);
 }
 
-TEST_CASE("surface-only meshes: closed cube, and an open one", "[check]") {
+TEST_CASE("check: surface-only meshes: closed cube, and an open one", "[check]") {
   Lattice l;
   l.kuhn_cube(0, 0, 0);
   store_boundary(l.m, 1);
@@ -340,7 +340,7 @@ TEST_CASE("surface-only meshes: closed cube, and an open one", "[check]") {
   CHECK(r["boundary"]["components"][0]["genus"].is_null());
 }
 
-TEST_CASE("two blocks touching at one vertex are not vertex-manifold", "[check]") {
+TEST_CASE("check: two blocks touching at one vertex are not vertex-manifold", "[check]") {
   Lattice l;
   l.kuhn_cube(0, 0, 0);
   l.kuhn_cube(1, 1, 1);
@@ -359,7 +359,7 @@ TEST_CASE("two blocks touching at one vertex are not vertex-manifold", "[check]"
   CHECK(re["boundary"]["nonmanifold_edges"] == 1);
 }
 
-TEST_CASE("duplicate element and unused vertex are found", "[check]") {
+TEST_CASE("check: duplicate element and unused vertex are found", "[check]") {
   Lattice l;
   l.kuhn_cube(0, 0, 0);
   Mesh d = l.m;
@@ -375,14 +375,14 @@ TEST_CASE("duplicate element and unused vertex are found", "[check]") {
   CHECK(r["examples"]["unused_vertices"][0] == 8);
 }
 
-TEST_CASE("an element referencing a missing vertex is an input error", "[check]") {
+TEST_CASE("check: an element referencing a missing vertex is an input error", "[check]") {
   Lattice l;
   l.kuhn_cube(0, 0, 0);
   l.m.tets[3] = 99;
   CHECK_THROWS_AS(check_mesh(l.m), Error);
 }
 
-TEST_CASE("iso distance maps physical coordinates back to index space", "[check]") {
+TEST_CASE("check: iso distance maps physical coordinates back to index space", "[check]") {
   Lattice l;
   l.kuhn_cube(0, 0, 0);
   store_boundary(l.m, 1);
@@ -406,7 +406,7 @@ TEST_CASE("iso distance maps physical coordinates back to index space", "[check]
   CHECK(r["iso_distance_vox"]["count"] == 0);
 }
 
-TEST_CASE("check output does not depend on the thread count", "[check]") {
+TEST_CASE("check: check output does not depend on the thread count", "[check]") {
   Lattice l;
   for (int k = 0; k < 6; ++k)
     for (int j = 0; j < 6; ++j)

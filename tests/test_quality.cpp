@@ -5,7 +5,7 @@
 
 using namespace ivmesh;
 
-TEST_CASE("regular tet metrics", "[quality]") {
+TEST_CASE("quality: regular tet metrics", "[quality]") {
   const Vec3 a(1, 1, 1), b(1, -1, -1), c(-1, 1, -1), d(-1, -1, 1);
   // orient: make it positive
   const bool pos = orient6(a, b, c, d) > 0;
@@ -23,7 +23,7 @@ TEST_CASE("regular tet metrics", "[quality]") {
   CHECK(qi.radius_ratio == Approx(-1.0));
 }
 
-TEST_CASE("right-corner tet metrics", "[quality]") {
+TEST_CASE("quality: right-corner tet metrics", "[quality]") {
   const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0), d(0, 0, 1);
   const TetQuality q = tet_quality(a, b, c, d);
   CHECK(q.volume == Approx(1.0 / 6.0));
@@ -37,14 +37,14 @@ TEST_CASE("right-corner tet metrics", "[quality]") {
   CHECK(tet_dihedral_range(a, b, c, d)[1] == Approx(90.0));
 }
 
-TEST_CASE("degenerate tet metrics are zero", "[quality]") {
+TEST_CASE("quality: degenerate tet metrics are zero", "[quality]") {
   const TetQuality q = tet_quality({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0});
   CHECK(q.volume == 0.0);
   CHECK(q.joe_liu == 0.0);
   CHECK(q.radius_ratio == 0.0);
 }
 
-TEST_CASE("hex metrics: unit cube, box, sheared and inverted", "[quality]") {
+TEST_CASE("quality: hex metrics: unit cube, box, sheared and inverted", "[quality]") {
   std::array<Vec3, 8> p = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0),
                            Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(1, 1, 1), Vec3(0, 1, 1)};
   HexQuality q = hex_quality(p);
@@ -76,7 +76,7 @@ TEST_CASE("hex metrics: unit cube, box, sheared and inverted", "[quality]") {
   CHECK(hex_volume(m) == Approx(-1.0));
 }
 
-TEST_CASE("stats and histogram", "[quality]") {
+TEST_CASE("quality: stats and histogram", "[quality]") {
   Stats s;
   Histogram h(0, 1, 4);
   for (double v : {0.1, 0.3, 0.6, 0.9, -1.0, 2.0}) {
