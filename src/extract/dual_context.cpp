@@ -21,10 +21,11 @@ LeafKind DualContext::kind(const Leaf& l) const {
   return n == 0 ? LeafKind::empty : (n == 8 ? LeafKind::interior : LeafKind::boundary);
 }
 
-uint32_t DualContext::add_vertex(Vec3 p, bool movable, Vec3 anchor) {
+uint32_t DualContext::add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size) {
   const uint32_t id = mesh_.add_vertex(p.x, p.y, p.z);
   anchor_.push_back(anchor);
   movable_.push_back(movable ? 1 : 0);
+  cell_size_.push_back(cell_size);
   return id;
 }
 
@@ -68,7 +69,7 @@ uint32_t DualContext::minimizer(const Leaf& l) {
   const double eps = 1e-4 * size;
   for (int a = 0; a < 3; ++a) x[a] = std::clamp(x[a], eps, size - eps);
   const Vec3 centre = corner + Vec3(0.5 * size, 0.5 * size, 0.5 * size);
-  const uint32_t id = add_vertex(corner + x, true, centre);
+  const uint32_t id = add_vertex(corner + x, true, centre, size);
   leaf_ids_.insert(key, id);
   return id;
 }

@@ -47,14 +47,16 @@ class DualContext {
   // Vertices that may be moved toward their anchor (leaf centre) to untangle inverted elements.
   const std::vector<Vec3>& anchors() const { return anchor_; }
   const std::vector<uint8_t>& movable() const { return movable_; }
+  const std::vector<double>& cell_sizes() const { return cell_size_; }  // index units; 0: fixed
 
  private:
-  uint32_t add_vertex(Vec3 p, bool movable, Vec3 anchor);
+  uint32_t add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size = 0);
   const LeafSet& L_;
   Mesh& mesh_;
   HashMap64 lattice_ids_, leaf_ids_, five_tet_memo_;
   std::vector<Vec3> anchor_;
   std::vector<uint8_t> movable_;
+  std::vector<double> cell_size_;
 };
 
 // Joe-Liu quality of the tet (a,b,c,d), negative when inverted (for diagonal choices).

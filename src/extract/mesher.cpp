@@ -44,6 +44,7 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
   const bool hex = params.element == ElementType::hex;
   const LeafSet leaves(sampler, params.topology_subdivision && !hex);
   r.counters["split_cells"] = double(leaves.split_count());
+  r.counters["tie_breaks"] = double(leaves.tie_breaks());
   lap("subdivide");
   DualContext ctx(leaves, r.mesh);
   if (hex) {
@@ -58,7 +59,7 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     r.counters["five_tet_cells"] = double(ts.five_tet_leaves);
     r.counters["steiner_cells"] = double(ts.steiner_leaves);
     lap("extract");
-    const UntangleStats us = untangle(r.mesh, ctx.anchors(), ctx.movable());
+    const UntangleStats us = untangle(r.mesh, ctx.anchors(), ctx.cell_sizes());
     r.counters["inverted_raw"] = double(us.inverted_before);
     r.counters["inverted_after_untangle"] = double(us.inverted_after);
     r.counters["untangled_vertices"] = double(us.vertices_moved);

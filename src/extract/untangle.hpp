@@ -1,6 +1,7 @@
-// Validity repair for raw minimisers: a QEF minimiser can sit where one of its tets inverts. Such
-// vertices are pulled toward their cell's centre (halving the offset each round, finally snapping
-// to it); with every minimiser at its cell centre the case table's tets are all positive.
+// Validity repair for raw minimisers: a QEF minimiser can sit where one of its tets inverts or
+// flattens. Each such vertex is moved, within its own cell, to the best of a few candidate
+// positions (its current place, the cell centre, and a 5×5×5 grid over the cell's inner part):
+// the one whose surrounding tets have the best worst Joe-Liu. Rounds repeat until no tet is bad.
 #pragma once
 #include <vector>
 
@@ -13,6 +14,7 @@ struct UntangleStats {
   size_t inverted_before = 0, inverted_after = 0, vertices_moved = 0;
 };
 
-UntangleStats untangle(Mesh& mesh, const std::vector<Vec3>& anchor, const std::vector<uint8_t>& movable);
+// anchor: cell centre of each vertex; cell_size: its cell's edge (0 for vertices that stay put).
+UntangleStats untangle(Mesh& mesh, const std::vector<Vec3>& anchor, const std::vector<double>& cell_size);
 
 }  // namespace ivmesh

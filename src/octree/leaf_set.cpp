@@ -48,11 +48,8 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide) : s_(sampler) {
     std::vector<Leaf> touched;
     for (const Leaf& f : failing) {
       if (f.level == 0) {
-        const Vec3 p = lattice_to_index(f.corner());
-        throw resource_error("topology subdivision did not converge " + std::to_string(kDepth) +
-                             " levels below the voxel near index (" + std::to_string(int(p.x)) + ", " +
-                             std::to_string(int(p.y)) + ", " + std::to_string(int(p.z)) +
-                             "): the field has a saddle at the isovalue there; try a slightly different isovalue");
+        tie_break(f, touched);
+        continue;
       }
       split(f, touched);
     }
@@ -61,6 +58,42 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide) : s_(sampler) {
     candidates.clear();
     for (const Leaf& t : touched)
       if (!is_split(t) && in_corners(t) != 8) candidates.push_back(t);
+  }
+}
+
+void LeafSet::tie_break(const Leaf& f, std::vector<Leaf>& touched) {
+  if (++tie_breaks_ > kMaxTieBreaks) {
+    const Vec3 p = lattice_to_index(f.corner());
+    throw resource_error("topology subdivision did not converge " + std::to_string(kDepth) +
+                         " levels below the voxel near index (" + std::to_string(int(p.x)) + ", " +
+                         std::to_string(int(p.y)) + ", " + std::to_string(int(p.z)) +
+                         "): the field has saddles at the isovalue; try a slightly different isovalue");
+  }
+  // Move one corner across its isovalue: among the moves that make this cell manifold, the corner
+  // nearest its isovalue (smallest |F − α|, ties by corner order); failing that, the nearest one.
+  int best = -1, best_fixing = -1;
+  double best_d = 1e300, best_fixing_d = 1e300;
+  uint8_t best_state = 0, best_fixing_state = 0;
+  for (int pass = 0; pass < 2 && best < 0; ++pass)  // points not moved yet first
+    for (int c = 0; c < 8; ++c) {
+      const LPoint p{f.x + (c & 1), f.y + ((c >> 1) & 1), f.z + ((c >> 2) & 1)};
+      double d;
+      uint8_t st;
+      if (!s_.flip_candidate(p, pass == 1, d, st)) continue;
+      if (d < best_d) best = c, best_d = d, best_state = st;
+      s_.set_probe(p, st);
+      const bool fixes = !needs_split(f);
+      s_.clear_probe();
+      if (fixes && d < best_fixing_d) best_fixing = c, best_fixing_d = d, best_fixing_state = st;
+    }
+  if (best_fixing >= 0) best = best_fixing, best_state = best_fixing_state;
+  const LPoint p{f.x + (best & 1), f.y + ((best >> 1) & 1), f.z + ((best >> 2) & 1)};
+  s_.override_state(p, best_state);
+  // Every leaf that has this point on its boundary must be tested again.
+  for (int o = 0; o < 8; ++o) {
+    const Leaf l = locate(2 * int64_t(p.x) + ((o & 1) ? 1 : -1), 2 * int64_t(p.y) + ((o & 2) ? 1 : -1),
+                          2 * int64_t(p.z) + ((o & 4) ? 1 : -1));
+    if (l.valid()) touched.push_back(l);
   }
 }
 

@@ -43,6 +43,7 @@ class LeafSet {
   bool is_split(const Leaf& l) const;
   bool voxel_split(int64_t i, int64_t j, int64_t k) const { return voxel_split_[vindex(i, j, k)] != 0; }
   size_t split_count() const { return split_list_.size(); }
+  size_t tie_breaks() const { return tie_breaks_; }
   // The leaf across face (axis, side ±1) of l, located at the face centre.
   Leaf face_neighbour(const Leaf& l, int axis, int side) const;
   // The leaves around the edge from p along axis with length len, in the order of the quadrants
@@ -65,6 +66,9 @@ class LeafSet {
  private:
   size_t vindex(int64_t i, int64_t j, int64_t k) const { return size_t(i + nc_[0] * (j + nc_[1] * k)); }
   void split(const Leaf& l, std::vector<Leaf>& touched);
+  void tie_break(const Leaf& finest, std::vector<Leaf>& touched);
+  static constexpr size_t kMaxTieBreaks = 20000;
+  size_t tie_breaks_ = 0;
   bool needs_split(const Leaf& l) const;
   template <class F>
   void visit(const Leaf& l, F& f) const;

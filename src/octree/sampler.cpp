@@ -56,7 +56,31 @@ uint8_t FieldSampler::state_at_index(Vec3 p) const {
   return s;
 }
 
+void FieldSampler::override_state(const LPoint& p, uint8_t state) const { overrides_.set(point_key(p), state); }
+
+bool FieldSampler::flip_candidate(const LPoint& p, bool allow_moved, double& distance, uint8_t& flipped) const {
+  if (!allow_moved && overrides_.size() != 0 && overrides_.find(point_key(p)) != ~0u) return false;
+  const uint8_t s = state(p);
+  if (s == st_void || s == st_outer) return false;
+  const double f = value(p);
+  const double d1 = std::abs(f - spec_.iso1);
+  const double d2 = spec_.mode == MeshMode::interval ? std::abs(f - spec_.iso2) : 1e300;
+  if (s == st_in) {
+    distance = std::min(d1, d2);
+    flipped = d1 <= d2 ? st_out1 : st_out2;
+  } else {
+    distance = s == st_out1 ? d1 : d2;
+    flipped = st_in;
+  }
+  return true;
+}
+
 uint8_t FieldSampler::state(const LPoint& p) const {
+  if (probing_ && p == probe_) return probe_state_;
+  if (overrides_.size() != 0) {
+    const uint32_t o = overrides_.find(point_key(p));
+    if (o != ~0u) return uint8_t(o);
+  }
   if ((p.x | p.y | p.z) % kVoxel == 0) {
     const int64_t i = p.x / kVoxel, j = p.y / kVoxel, k = p.z / kVoxel;
     return sample_state_[size_t(i + ext(0) * (j + ext(1) * k))];
@@ -108,7 +132,7 @@ Hermite FieldSampler::crossing(const LPoint& in, const LPoint& out) const {
   const double alpha = tag == st_out2 ? spec_.iso2 : spec_.iso1;
   const double fa = value(in), fb = value(out);
   double t = (fb != fa) ? (alpha - fa) / (fb - fa) : 0.5;
-  t = std::clamp(t, 0.0, 1.0);
+  if (!(t >= 0 && t <= 1)) t = 0.5;  // an overridden (tie-broken) end: no root between the values
   h.pos = a + t * (b - a);
   Vec3 g = trilinear_gradient(vol_, h.pos);  // physical units (1/spacing)
   double len = norm(g);
