@@ -1,12 +1,191 @@
-// ivmesh mesh (stub until its issue lands).
+// ivmesh mesh INPUT --mode M --iso A [--iso2 B] --element E --out FILE [--report R.json]:
+// reads the volume, meshes it (src/extract), maps it to physical space, checks it with the
+// independent checker and writes it atomically. Prints a one-screen summary.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "check/checker.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
+#include "extract/mesher.hpp"
+#include "io/atomic_file.hpp"
+#include "io/mesh_writer.hpp"
+#include "io/volume_reader.hpp"
+#include "volume_options.hpp"
 
 namespace ivmesh::cli {
+namespace {
+
+MeshMode parse_mode(const std::string& m) {
+  if (m == "interior") return MeshMode::interior;
+  if (m == "exterior") return MeshMode::exterior;
+  if (m == "interval") return MeshMode::interval;
+  return MeshMode::surface;
+}
+
+ElementType parse_element(const std::string& e) {
+  if (e == "tet") return ElementType::tet;
+  if (e == "hex") return ElementType::hex;
+  if (e == "tri") return ElementType::tri;
+  return ElementType::quad;
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string fmt(const nlohmann::json& v, const char* f = "%.4g") {
+  if (!v.is_number()) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, f, v.get<double>());
+  return b;
+}
+
+}  // namespace
 
 int cmd_mesh(const std::vector<std::string>& argv) {
-  Args args("mesh", argv, {}, 0, 16, "mesh");
-  throw usage_error("mesh: not implemented yet");
+  auto spec = volume_option_specs();
+  const std::vector<OptionSpec> own = {
+      {"mode", true, "interior|exterior|interval|surface (default interior)"},
+      {"iso", true, "isovalue α (the lower one in interval mode)"},
+      {"iso2", true, "upper isovalue (interval mode)"},
+      {"below", false, "interior is F <= iso instead of F >= iso"},
+      {"element", true, "tet|hex|tri|quad (default tet; surface mode: tri or quad)"},
+      {"outer", true, "exterior mode's outer boundary: sphere|box (default sphere)"},
+      {"radius", true, "outer sphere radius, physical units (default: just inside the volume)"},
+      {"no-topology", false, "skip the topology subdivision of ambiguous cells (paper §5)"},
+      {"out", true, "output mesh: .vtu .msh .mesh .inp .off .stl .ply .obj"},
+      {"report", true, "write a JSON report (parameters, counts, timings, quality, check)"},
+      {"base64", false, "VTU: inline base64 instead of appended raw data"},
+      {"no-check", false, "skip the checker (no check in the report)"},
+      {"quiet", false, "print nothing on success"},
+  };
+  spec.insert(spec.end(), own.begin(), own.end());
+  Args args("mesh", argv, spec, 1, 1, "mesh INPUT --iso A [--mode M] [--iso2 B] [--element E] --out FILE [options]");
+  if (args.help_requested()) {
+    std::printf("%s", args.help_text().c_str());
+    return 0;
+  }
+  const std::string input = args.positional()[0];
+  MeshParams p;
+  p.region.mode = parse_mode(args.get_choice("mode", "interior", {"interior", "exterior", "interval", "surface"}));
+  if (!args.has("iso")) throw usage_error("mesh: --iso is required");
+  p.region.iso1 = parse_double(args.get("iso"), "--iso");
+  if (p.region.mode == MeshMode::interval) {
+    if (!args.has("iso2")) throw usage_error("mesh: interval mode needs --iso2");
+    p.region.iso2 = parse_double(args.get("iso2"), "--iso2");
+  } else if (args.has("iso2")) {
+    throw usage_error("mesh: --iso2 is only for --mode interval");
+  }
+  p.region.below = args.has("below");
+  p.element = parse_element(args.get_choice("element", p.region.mode == MeshMode::surface ? "tri" : "tet",
+                                            {"tet", "hex", "tri", "quad"}));
+  p.region.outer = args.get_choice("outer", "sphere", {"sphere", "box"}) == "box" ? OuterKind::box : OuterKind::sphere;
+  if (args.has("outer") && p.region.mode != MeshMode::exterior)
+    throw usage_error("mesh: --outer is only for --mode exterior");
+  if (args.has("radius")) {
+    p.region.sphere_radius = args.get_double("radius", 0, 1e-300, 1e300);
+    if (p.region.mode != MeshMode::exterior || p.region.outer != OuterKind::sphere)
+      throw usage_error("mesh: --radius is only for --mode exterior --outer sphere");
+  }
+  p.topology_subdivision = !args.has("no-topology");
+  if (!args.has("out")) throw usage_error("mesh: --out FILE is required");
+  const std::string out = args.get("out");
+  if (!is_mesh_write_extension(out))
+    throw usage_error("mesh: --out " + out + ": unknown mesh extension (use .vtu .msh .mesh .inp .off .stl .ply .obj)");
+  const bool surface_elem = p.element == ElementType::tri || p.element == ElementType::quad;
+  const std::string ext = out.substr(out.find_last_of('.') + 1);
+  if (!surface_elem && (ext == "off" || ext == "stl" || ext == "ply" || ext == "obj"))
+    throw usage_error("mesh: --out " + out + " is a surface format; volume elements need .vtu .msh .mesh or .inp");
+  validate_params(p);
+
+  nlohmann::json report;
+  auto t0 = std::chrono::steady_clock::now();
+  const Volume volume = read_volume(input, volume_options_from(args));
+  report["timings_ms"]["read"] = ms_since(t0);
+
+  MeshResult r = mesh_volume(volume, p);
+  for (auto& [k, v] : r.timings_ms) report["timings_ms"][k] = v;
+  t0 = std::chrono::steady_clock::now();
+  apply_physical_transform(r.mesh, volume);
+  report["timings_ms"]["transform"] = ms_since(t0);
+
+  nlohmann::json check;
+  if (!args.has("no-check")) {
+    t0 = std::chrono::steady_clock::now();
+    CheckOptions co;
+    co.volume = &volume;
+    co.iso1 = p.region.iso1;
+    if (p.region.mode == MeshMode::interval) co.iso2 = p.region.iso2;
+    check = check_mesh(r.mesh, co);
+    report["timings_ms"]["check"] = ms_since(t0);
+  }
+  t0 = std::chrono::steady_clock::now();
+  MeshWriteOptions wo;
+  wo.vtu_base64 = args.has("base64");
+  write_mesh(out, r.mesh, wo);
+  report["timings_ms"]["write"] = ms_since(t0);
+
+  report["input"] = {{"file", input}, {"dims", volume.dims}, {"spacing", volume.spacing},
+                     {"origin", volume.origin}, {"type", volume.sample_type}};
+  report["parameters"] = {{"mode", to_string(p.region.mode)}, {"iso", p.region.iso1},
+                          {"element", to_string(p.element)}, {"below", p.region.below},
+                          {"topology_subdivision", p.topology_subdivision}, {"output", out}};
+  if (p.region.mode == MeshMode::interval) report["parameters"]["iso2"] = p.region.iso2;
+  if (p.region.mode == MeshMode::exterior)
+    report["parameters"]["outer"] = p.region.outer == OuterKind::box ? "box" : "sphere";
+  report["counts"] = {{"vertices", r.mesh.num_vertices()}, {"tets", r.mesh.num_tets()},
+                      {"hexes", r.mesh.num_hexes()}, {"triangles", r.mesh.num_tris()},
+                      {"quads", r.mesh.num_quads()}};
+  for (auto& [k, v] : r.counters) report["extraction"][k] = v;
+  if (!check.is_null()) {
+    // No quality improvement stage yet: the mesh written is the extracted one.
+    report["quality_before"] = check["quality"];
+    report["quality_after"] = check["quality"];
+    report["check"] = check;
+  }
+  if (args.has("report")) {
+    AtomicFile f(args.get("report"), false);
+    f.stream() << report.dump(2) << "\n";
+    f.commit();
+  }
+  if (!args.has("quiet")) {
+    const auto& c = report["counts"];
+    std::printf("ivmesh mesh: %s -> %s\n", input.c_str(), out.c_str());
+    std::printf("  input     %lld x %lld x %lld, %s\n", (long long)volume.dims[0], (long long)volume.dims[1],
+                (long long)volume.dims[2], volume.sample_type.c_str());
+    std::printf("  mesh      %zu vertices, %zu tets, %zu hexes, %zu triangles, %zu quads\n",
+                c["vertices"].get<size_t>(), c["tets"].get<size_t>(), c["hexes"].get<size_t>(),
+                c["triangles"].get<size_t>(), c["quads"].get<size_t>());
+    if (!check.is_null()) {
+      const auto& q = check["quality"];
+      std::printf("  check     %s", check["valid"].get<bool>() ? "valid" : "INVALID");
+      for (const auto& comp : check["boundary"]["components"])
+        std::printf("; component tag %s genus %s", comp["tag"].dump().c_str(), comp["genus"].dump().c_str());
+      std::printf("\n  quality   Joe-Liu min %s mean %s; dihedral %s..%s deg; edge ratio max %s\n",
+                  fmt(q["joe_liu"]["min"]).c_str(), fmt(q["joe_liu"]["mean"]).c_str(),
+                  fmt(q["dihedral_deg"]["min"], "%.1f").c_str(), fmt(q["dihedral_deg"]["max"], "%.1f").c_str(),
+                  fmt(q["edge_ratio"]["max"]).c_str());
+      if (check.contains("iso_distance_vox"))
+        std::printf("  fidelity  boundary to isosurface: max %s, mean %s voxels\n",
+                    fmt(check["iso_distance_vox"]["max"]).c_str(), fmt(check["iso_distance_vox"]["mean"]).c_str());
+    }
+    double total = 0;
+    std::string stages;
+    for (auto& [k, v] : report["timings_ms"].items()) {
+      total += v.get<double>();
+      stages += " " + k + " " + fmt(v, "%.0f");
+    }
+    std::printf("  time      %.0f ms (%s ms)\n", total, stages.c_str() + 1);
+  }
+  if (!check.is_null() && !check["valid"].get<bool>()) {
+    std::fprintf(stderr, "ivmesh: warning: the mesh written to %s failed the checker (see --report)\n", out.c_str());
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace ivmesh::cli

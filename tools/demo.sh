@@ -8,4 +8,7 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc)" --target ivmesh
 mkdir -p out
 ./build/ivmesh phantom --size 65 --out out/phantom.nrrd
-./build/ivmesh info out/phantom.nrrd
+./build/ivmesh info out/phantom.nrrd | head -8
+./build/ivmesh mesh out/phantom.nrrd --mode interior --iso 0 --element tet \
+  --out out/demo.vtu --report out/demo-report.json
+echo "wrote out/demo.vtu (open it in ParaView) and out/demo-report.json"
