@@ -71,6 +71,8 @@ void apply_nonfinite_policy(Volume& vol, const VolumeReadOptions& options, const
 // Strict header numbers: the whole token must be a number; input Error naming file and field.
 double header_double(std::string_view text, const std::string& name, const std::string& field);
 int64_t header_int(std::string_view text, const std::string& name, const std::string& field);
+// A header value fit for a one-line message: non-printable bytes as '?', at most 60 characters.
+std::string shown(std::string_view s);
 std::vector<std::string> split_ws(std::string_view s);
 std::string trim(std::string_view s);
 std::string lower(std::string_view s);

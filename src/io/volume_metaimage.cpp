@@ -32,7 +32,7 @@ bool met_bool(const std::string& v, const std::string& name, const std::string& 
   const std::string l = lower(v);
   if (l == "true" || l == "1" || l == "yes") return true;
   if (l == "false" || l == "0" || l == "no") return false;
-  throw input_error(name + ": MetaImage " + key + " must be True or False, not '" + v + "'");
+  throw input_error(name + ": MetaImage " + key + " must be True or False, not '" + shown(v) + "'");
 }
 
 std::vector<double> met_numbers(const std::string& v, size_t count, const std::string& name, const std::string& key) {
@@ -72,7 +72,7 @@ Volume read_metaimage(const std::string& path, const VolumeReadOptions& o, Volum
     const size_t eq = line.find('=');
     if (eq == std::string::npos) {
       throw input_error(path + ": not a MetaImage header (line " +
-                        (line.size() <= 80 ? "'" + line + "'" : std::string("of binary data")) + " is not 'Key = Value')");
+                        ("'" + shown(line) + "'") + " is not 'Key = Value')");
     }
     const std::string key = trim(line.substr(0, eq));
     const std::string value = trim(line.substr(eq + 1));
@@ -113,7 +113,7 @@ Volume read_metaimage(const std::string& path, const VolumeReadOptions& o, Volum
   if (type_s.empty()) throw input_error(path + ": MetaImage header has no ElementType");
   const auto type = met_type(type_s);
   if (!type)
-    throw input_error(path + ": unsupported MetaImage ElementType '" + type_s +
+    throw input_error(path + ": unsupported MetaImage ElementType '" + shown(type_s) +
                       "' (supported: MET_UCHAR, MET_CHAR, MET_USHORT, MET_SHORT, MET_UINT, MET_INT, MET_FLOAT, MET_DOUBLE)");
   const auto ds = split_ws(dimsize_s);
   if (ds.size() != 3)

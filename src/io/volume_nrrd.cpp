@@ -131,7 +131,7 @@ Volume read_nrrd(const std::string& path, const VolumeReadOptions& o, VolumeFile
       for (const char ch : line) binary |= (static_cast<unsigned char>(ch) < 0x20 && ch != '\t') || ch == 0x7f;
       if (binary)
         throw input_error(path + ": NRRD header is malformed (binary data before the empty line ending it?)");
-      throw input_error(path + ": malformed NRRD header line '" + line + "' (expected 'field: value')");
+      throw input_error(path + ": malformed NRRD header line '" + shown(line) + "' (expected 'field: value')");
     }
     const std::string field = lower(trim(line.substr(0, colon)));
     const std::string value = trim(line.substr(colon + 2));
@@ -160,7 +160,7 @@ Volume read_nrrd(const std::string& path, const VolumeReadOptions& o, VolumeFile
   if (type_s.empty()) throw input_error(path + ": NRRD header has no 'type' field");
   const auto type = nrrd_type(type_s);
   if (!type)
-    throw input_error(path + ": unsupported NRRD sample type '" + type_s +
+    throw input_error(path + ": unsupported NRRD sample type '" + shown(type_s) +
                       "' (supported: int8/uint8/int16/uint16/int32/uint32/float/double and their aliases)");
   // Dimension and sizes.
   if (!dimension) throw input_error(path + ": NRRD header has no 'dimension' field");
@@ -211,12 +211,12 @@ Volume read_nrrd(const std::string& path, const VolumeReadOptions& o, VolumeFile
   bool gz = false;
   if (encoding == "gzip" || encoding == "gz") gz = true;
   else if (encoding != "raw")
-    throw input_error(path + ": unsupported NRRD encoding '" + encoding + "' (supported: raw, gzip)");
+    throw input_error(path + ": unsupported NRRD encoding '" + shown(encoding) + "' (supported: raw, gzip)");
   bool big = false;
   if (sample_size(*type) > 1) {
     if (endian == "big") big = true;
     else if (!endian.empty() && endian != "little")
-      throw input_error(path + ": NRRD endian '" + endian + "' is not little or big");
+      throw input_error(path + ": NRRD endian '" + shown(endian) + "' is not little or big");
   }
   std::string data_path = path;
   uint64_t offset = data_start;

@@ -302,7 +302,7 @@ double header_double(std::string_view text, const std::string& name, const std::
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
-    throw input_error(name + ": malformed number '" + s + "' in " + field);
+    throw input_error(name + ": malformed number '" + shown(s) + "' in " + field);
   return v;
 }
 
@@ -312,8 +312,15 @@ int64_t header_int(std::string_view text, const std::string& name, const std::st
   char* end = nullptr;
   const long long v = std::strtoll(s.c_str(), &end, 10);
   if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
-    throw input_error(name + ": malformed integer '" + s + "' in " + field);
+    throw input_error(name + ": malformed integer '" + shown(s) + "' in " + field);
   return int64_t(v);
+}
+
+std::string shown(std::string_view s) {
+  std::string r;
+  for (const char c : s.substr(0, 60)) r += (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) ? '?' : c;
+  if (s.size() > 60) r += "...";
+  return r;
 }
 
 std::vector<std::string> split_ws(std::string_view s) {
@@ -394,7 +401,7 @@ Volume read_volume(const std::string& path, const VolumeReadOptions& options, Vo
   const std::string name = detail::lower(std::filesystem::path(path).filename().string());
   Volume v;
   if (options.force_raw) {
-    v = detail::read_raw(path, options, false, info);
+    v = detail::read_raw(path, options, ends_with(name, ".gz"), info);
   } else if (ends_with(name, ".raw")) {
     v = detail::read_raw(path, options, false, info);
   } else if (ends_with(name, ".raw.gz")) {
