@@ -64,22 +64,23 @@ BoundaryResult analyze_boundary(const Mesh& m, const std::vector<BFace>& faces, 
     k[1] = std::max(a, b);
     return true;
   };
-  const Grouping ge = group_rows<2>(4 * nf, nb, edge_key);
+  const auto ge = group_rows<2>(4 * nf, nb, edge_key);
   UnionFind uf(nf);
   size_t open_edges = 0, nonmanifold_edges = 0, misoriented = 0;
-  std::vector<uint32_t> edge_face;  // first face of each edge, for per-component edge counts
-  edge_face.reserve(ge.runs());
-  for (size_t r = 0; r < ge.runs(); ++r) {
-    const uint32_t b = ge.run_begin[r], e = ge.run_begin[r + 1];
+  // Per edge: its first face and whether it is open, for per-component edge counts.
+  std::vector<uint32_t> edge_face;
+  std::vector<uint8_t> edge_open;
+  ge.for_each_run([&](uint32_t b, uint32_t e) {
     const uint32_t c = e - b;
-    edge_face.push_back(ge.rows[b] / 4);
-    for (uint32_t i = b + 1; i < e; ++i) uf.unite(ge.rows[b] / 4, ge.rows[i] / 4);
+    edge_face.push_back(ge.row(b) / 4);
+    edge_open.push_back(c == 1 ? 1 : 0);
+    for (uint32_t i = b + 1; i < e; ++i) uf.unite(ge.row(b) / 4, ge.row(i) / 4);
     if (c == 1) {
       ++open_edges;
     } else if (c >= 3) {
       ++nonmanifold_edges;
     } else {
-      const uint32_t r0 = ge.rows[b], r1 = ge.rows[b + 1];
+      const uint32_t r0 = ge.row(b), r1 = ge.row(b + 1);
       const BFace &f0 = faces[r0 / 4], &f1 = faces[r1 / 4];
       const uint32_t a0 = f0.v[r0 % 4], a1 = f1.v[r1 % 4];
       if (a0 == a1) {
@@ -90,7 +91,7 @@ BoundaryResult analyze_boundary(const Mesh& m, const std::vector<BFace>& faces, 
         if (l > 0 && dot(n0, n1) < -(1.0 - 1e-8) * l) ++res.folds;
       }
     }
-  }
+  });
 
   // Vertex → incident faces (CSR).
   std::vector<uint32_t> vstart(nv + 1, 0);
@@ -208,10 +209,10 @@ BoundaryResult analyze_boundary(const Mesh& m, const std::vector<BFace>& faces, 
     ++F[c];
     if (res.face_tag[f] != 0) ++tagcount[c][res.face_tag[f]];
   }
-  for (size_t r = 0; r < ge.runs(); ++r) {
+  for (size_t r = 0; r < edge_face.size(); ++r) {
     const uint32_t c = comp_of_root[root[edge_face[r]]];
     ++E[c];
-    if (ge.run_begin[r + 1] - ge.run_begin[r] == 1) ++open[c];
+    open[c] += edge_open[r];
   }
   {
     std::vector<uint32_t> seen;

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -24,63 +25,106 @@ namespace ivmesh::check_detail {
 inline constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 inline constexpr size_t kMaxExamples = 10;
 
-// Rows grouped by equal keys: rows[run_begin[r] .. run_begin[r+1]) hold run r.
+// Rows grouped by equal keys, runs in lexicographic key order, rows inside a run by increasing id.
+// Kept lean (this is the checker's largest allocation: 12 bytes a tet face): one entry per row with
+// the key's tail and the row id, whose top bit marks the first row of a run.
+template <int W>
 struct Grouping {
-  std::vector<uint32_t> rows;
-  std::vector<uint32_t> run_begin;  // one more entry than runs
-  size_t runs() const { return run_begin.empty() ? 0 : run_begin.size() - 1; }
+  struct Entry {
+    std::array<uint32_t, W - 1> k;
+    uint32_t row;
+  };
+  static constexpr uint32_t kStart = 0x80000000u;
+  std::unique_ptr<Entry[]> e;
+  size_t n = 0;
+  uint32_t row(size_t i) const { return e[i].row & ~kStart; }
+  // f(b, e) for each run [b, e), in order.
+  template <class F>
+  void for_each_run(F f) const {
+    size_t b = 0;
+    while (b < n) {
+      size_t x = b + 1;
+      while (x < n && !(e[x].row & kStart)) ++x;
+      f(uint32_t(b), uint32_t(x));
+      b = x;
+    }
+  }
 };
 
 // key(row, out) fills out[0..W) with the row's ids sorted ascending (out[0] < nbuckets) and returns
-// false to leave the row out.
+// false to leave the row out. A parallel, stable counting sort by out[0] (per-slab bucket offsets,
+// merged in slab order), then a sort of each bucket by the remaining ids (ties keep row order):
+// the result is the same for any thread count.
 template <int W, class KeyFn>
-Grouping group_rows(size_t n, uint32_t nbuckets, KeyFn key) {
-  if (n >= size_t(kNone)) throw resource_error("check: too many faces/elements for 32-bit row ids");
-  std::vector<uint32_t> start(size_t(nbuckets) + 1, 0);
-  std::array<uint32_t, W> k{};
-  for (size_t r = 0; r < n; ++r)
-    if (key(uint32_t(r), k.data())) ++start[size_t(k[0]) + 1];
-  for (size_t b = 0; b < nbuckets; ++b) start[b + 1] += start[b];
-  Grouping g;
-  g.rows.resize(start[nbuckets]);
+Grouping<W> group_rows(size_t n, uint32_t nbuckets, KeyFn key) {
+  static_assert(W >= 2);
+  using Entry = typename Grouping<W>::Entry;
+  if (n >= size_t(Grouping<W>::kStart)) throw resource_error("check: too many faces/elements for 31-bit row ids");
+  const size_t nb = nbuckets;
+  const int slabs = int(std::max<size_t>(1, std::min<size_t>({size_t(thread_count()), 8, n / 65536 + 1})));
+  // counts[s * (nb + 1) + b]: rows of slab s in bucket b, turned into that slab's write offsets.
+  std::vector<uint32_t> counts(size_t(slabs) * (nb + 1), 0);
+  parallel_slabs(n, slabs, [&](int s, size_t r0, size_t r1) {
+    uint32_t* c = &counts[size_t(s) * (nb + 1)];
+    std::array<uint32_t, W> k{};
+    for (size_t r = r0; r < r1; ++r)
+      if (key(uint32_t(r), k.data())) ++c[k[0]];
+  });
+  std::vector<uint32_t> start(nb + 1, 0);
   {
-    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (size_t r = 0; r < n; ++r)
-      if (key(uint32_t(r), k.data())) g.rows[fill[k[0]]++] = uint32_t(r);
+    uint32_t total = 0;
+    for (size_t b = 0; b < nb; ++b) {
+      start[b] = total;
+      for (int s = 0; s < slabs; ++s) {
+        uint32_t& c = counts[size_t(s) * (nb + 1) + b];
+        const uint32_t here = c;
+        c = total;
+        total += here;
+      }
+    }
+    start[nb] = total;
   }
-  // Sort each bucket by the remaining ids; mark run starts.
-  std::vector<uint8_t> is_start(g.rows.size(), 0);
-  const int slabs = std::max(1, std::min(thread_count(), int(nbuckets / 1024 + 1)));
-  parallel_slabs(nbuckets, slabs, [&](int, size_t b0, size_t b1) {
-    struct Entry {
-      std::array<uint32_t, W> k;
-      uint32_t row;
-    };
-    std::vector<Entry> buf;
+  Grouping<W> g;
+  g.n = start[nb];
+  g.e.reset(new Entry[g.n]);  // left uninitialized: every entry is written below
+  Entry* entries = g.e.get();
+  parallel_slabs(n, slabs, [&](int s, size_t r0, size_t r1) {
+    uint32_t* c = &counts[size_t(s) * (nb + 1)];
+    std::array<uint32_t, W> k{};
+    for (size_t r = r0; r < r1; ++r)
+      if (key(uint32_t(r), k.data())) {
+        Entry& en = entries[c[k[0]]++];
+        for (int i = 1; i < W; ++i) en.k[size_t(i - 1)] = k[size_t(i)];
+        en.row = uint32_t(r);
+      }
+  });
+  counts.clear();
+  counts.shrink_to_fit();
+  const int bslabs = std::max(1, std::min(thread_count(), int(nb / 1024 + 1)));
+  parallel_slabs(nb, bslabs, [&](int, size_t b0, size_t b1) {
     for (size_t b = b0; b < b1; ++b) {
       const uint32_t s = start[b], e = start[b + 1];
       if (s == e) continue;
-      buf.clear();
-      for (uint32_t i = s; i < e; ++i) {
-        Entry en;
-        en.row = g.rows[i];
-        key(en.row, en.k.data());
-        buf.push_back(en);
+      Entry* first = entries + s;
+      const uint32_t len = e - s;
+      if (len > 32) {
+        std::stable_sort(first, first + len, [](const Entry& x, const Entry& y) { return x.k < y.k; });
+      } else {  // stable insertion sort
+        for (uint32_t i = 1; i < len; ++i) {
+          const Entry x = first[i];
+          uint32_t j = i;
+          while (j > 0 && x.k < first[j - 1].k) {
+            first[j] = first[j - 1];
+            --j;
+          }
+          first[j] = x;
+        }
       }
-      std::sort(buf.begin(), buf.end(), [](const Entry& x, const Entry& y) {
-        if (x.k != y.k) return x.k < y.k;
-        return x.row < y.row;
-      });
-      for (uint32_t i = s; i < e; ++i) {
-        const Entry& en = buf[i - s];
-        g.rows[i] = en.row;
-        is_start[i] = (i == s || buf[i - s - 1].k != en.k) ? 1 : 0;
-      }
+      first[0].row |= Grouping<W>::kStart;
+      for (uint32_t i = 1; i < len; ++i)
+        if (first[i].k != first[i - 1].k) first[i].row |= Grouping<W>::kStart;
     }
   });
-  for (size_t i = 0; i < g.rows.size(); ++i)
-    if (is_start[i]) g.run_begin.push_back(uint32_t(i));
-  g.run_begin.push_back(uint32_t(g.rows.size()));
   return g;
 }
 

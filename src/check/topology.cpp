@@ -27,14 +27,13 @@ bool same_cycle(const uint32_t* a, const uint32_t* b, int n) {
 }
 
 template <int W>
-size_t count_duplicates(const Grouping& g, std::vector<uint64_t>& ex) {
+size_t count_duplicates(const Grouping<W>& g, std::vector<uint64_t>& ex) {
   size_t d = 0;
-  for (size_t r = 0; r < g.runs(); ++r) {
-    const uint32_t b = g.run_begin[r], e = g.run_begin[r + 1];
-    if (e - b < 2) continue;
+  g.for_each_run([&](uint32_t b, uint32_t e) {
+    if (e - b < 2) return;
     d += e - b - 1;
-    for (uint32_t i = b + 1; i < e && ex.size() < kMaxExamples; ++i) ex.push_back(g.rows[i]);
-  }
+    for (uint32_t i = b + 1; i < e && ex.size() < kMaxExamples; ++i) ex.push_back(g.row(i));
+  });
   return d;
 }
 
@@ -71,12 +70,12 @@ TopologyResult analyze_topology(const Mesh& m) {
   }
 
   if (surface_only) {
-    const Grouping gt = group_rows<3>(m.num_tris(), nb, [&](uint32_t r, uint32_t* k) {
+    const auto gt = group_rows<3>(m.num_tris(), nb, [&](uint32_t r, uint32_t* k) {
       for (int i = 0; i < 3; ++i) k[i] = m.tris[3 * size_t(r) + size_t(i)];
       sort3(k);
       return true;
     });
-    const Grouping gq = group_rows<4>(m.num_quads(), nb, [&](uint32_t r, uint32_t* k) {
+    const auto gq = group_rows<4>(m.num_quads(), nb, [&](uint32_t r, uint32_t* k) {
       for (int i = 0; i < 4; ++i) k[i] = m.quads[4 * size_t(r) + size_t(i)];
       sort_small<4>(k);
       return true;
@@ -106,24 +105,18 @@ TopologyResult analyze_topology(const Mesh& m) {
   }
 
   const size_t nt = m.num_tets(), nh = m.num_hexes();
+  std::vector<uint64_t> ex_dup;
   // Duplicate elements (same vertex set).
   {
-    const Grouping gt = group_rows<4>(nt, nb, [&](uint32_t r, uint32_t* k) {
-      for (int i = 0; i < 4; ++i) k[i] = m.tets[4 * size_t(r) + size_t(i)];
-      sort_small<4>(k);
-      return true;
-    });
-    std::vector<uint64_t> ex;
-    res.duplicate_elements = count_duplicates<4>(gt, ex);
-    const Grouping gh = group_rows<8>(nh, nb, [&](uint32_t r, uint32_t* k) {
+    // Tets: found through their faces below (two tets sharing a face and its opposite vertex).
+    const auto gh = group_rows<8>(nh, nb, [&](uint32_t r, uint32_t* k) {
       for (int i = 0; i < 8; ++i) k[i] = m.hexes[8 * size_t(r) + size_t(i)];
       sort_small<8>(k);
       return true;
     });
     std::vector<uint64_t> exh;
     res.duplicate_elements += count_duplicates<8>(gh, exh);
-    for (auto h : exh) ex.push_back(nt + h);  // hexes numbered after tets
-    add_examples(res.examples, "duplicate_elements", ex);
+    for (auto h : exh) ex_dup.push_back(nt + h);  // hexes numbered after tets
   }
 
   // Faces.
@@ -137,64 +130,119 @@ TopologyResult analyze_topology(const Mesh& m) {
   };
   if (4 * nt >= size_t(kNone) || 6 * nh >= size_t(kNone))
     throw resource_error("check: too many faces for 32-bit row ids");
-  const Grouping gf = group_rows<3>(4 * nt, nb, [&](uint32_t r, uint32_t* k) {
-    tet_face(r, k);
-    sort3(k);
-    return true;
-  });
-  const Grouping gq = group_rows<4>(6 * nh, nb, [&](uint32_t r, uint32_t* k) {
+  const auto gq = group_rows<4>(6 * nh, nb, [&](uint32_t r, uint32_t* k) {
     hex_face(r, k);
     sort_small<4>(k);
     return true;
   });
   std::vector<uint64_t> ex_nc;  // element ids (hexes after tets)
-  // Once-used triangles, in sorted key order (the grouping order is lexicographic by key).
+  // Once-used triangles, in sorted key order.
   struct Tri {
     std::array<uint32_t, 3> k;
     uint32_t row;
     bool consumed;
   };
   std::vector<Tri> once_tris;
-  for (size_t r = 0; r < gf.runs(); ++r) {
-    const uint32_t b = gf.run_begin[r], e = gf.run_begin[r + 1];
-    if (e - b == 1) {
-      Tri t;
-      tet_face(gf.rows[b], t.k.data());
-      sort3(t.k.data());
-      t.row = gf.rows[b];
-      t.consumed = false;
-      once_tris.push_back(t);
-    } else if (e - b == 2) {
-      uint32_t a[3], c[3];
-      tet_face(gf.rows[b], a);
-      tet_face(gf.rows[b + 1], c);
-      if (same_cycle(a, c, 3)) {
-        ++res.same_side;
-        if (ex_nc.size() < kMaxExamples) ex_nc.push_back(gf.rows[b + 1] / 4);
+  std::vector<uint32_t> dup_tets;
+  {
+    // Tet faces are matched per smallest vertex a: the tets around a (vertex → tet incidence, 4
+    // bytes a corner: the smallest structure that finds them) give every face whose smallest
+    // vertex is a; those few faces are sorted by (b, c, row) and scanned for runs. Vertex ranges
+    // run in parallel and their results are concatenated in vertex order.
+    std::vector<uint32_t> vstart(nv + 1, 0);
+    for (uint32_t v : m.tets) ++vstart[size_t(v) + 1];
+    for (size_t v = 0; v < nv; ++v) vstart[v + 1] += vstart[v];
+    std::unique_ptr<uint32_t[]> inc(new uint32_t[vstart[nv]]);
+    {
+      std::vector<uint32_t> fill(vstart.begin(), vstart.end() - 1);
+      for (size_t i = 0; i < m.tets.size(); ++i) inc[fill[m.tets[i]]++] = uint32_t(i / 4);
+    }
+    struct Slab {
+      std::vector<Tri> once;
+      std::vector<uint32_t> dups;
+      std::vector<uint64_t> ex;
+      size_t same_side = 0, shared_3plus = 0;
+    };
+    const int slabs = std::max(1, std::min(thread_count(), int(nv / 4096 + 1)));
+    std::vector<Slab> out(static_cast<size_t>(slabs));
+    parallel_slabs(nv, slabs, [&](int si, size_t v0, size_t v1) {
+      Slab& o = out[size_t(si)];
+      struct F {
+        uint32_t b, c, row;
+      };
+      std::vector<F> buf;
+      for (size_t a = v0; a < v1; ++a) {
+        buf.clear();
+        for (uint32_t i = vstart[a]; i < vstart[a + 1]; ++i) {
+          const uint32_t t = inc[i];
+          const uint32_t* tv = &m.tets[4 * size_t(t)];
+          for (int l = 0; l < 4; ++l) {
+            if (tv[l] == a) continue;  // face l does not hold vertex l
+            uint32_t k[3] = {tv[kTetFaces[l][0]], tv[kTetFaces[l][1]], tv[kTetFaces[l][2]]};
+            sort3(k);
+            if (k[0] == a) buf.push_back({k[1], k[2], 4 * t + uint32_t(l)});
+          }
+        }
+        std::sort(buf.begin(), buf.end(), [](const F& x, const F& y) {
+          return x.b != y.b ? x.b < y.b : x.c != y.c ? x.c < y.c : x.row < y.row;
+        });
+        for (size_t rb = 0; rb < buf.size();) {
+          size_t re = rb + 1;
+          while (re < buf.size() && buf[re].b == buf[rb].b && buf[re].c == buf[rb].c) ++re;
+          // Duplicate tets: a tet whose face 0 shares its run with a smaller tet's face that has
+          // the same opposite vertex (then both have the same vertex set); counted once, there.
+          for (size_t i = rb + 1; i < re; ++i) {
+            if (buf[i].row % 4 != 0) continue;
+            for (size_t j = rb; j < i; ++j)
+              if (m.tets[buf[j].row / 4 * 4 + buf[j].row % 4] == m.tets[buf[i].row / 4 * 4]) {
+                o.dups.push_back(buf[i].row / 4);
+                break;
+              }
+          }
+          if (re - rb == 1) {
+            o.once.push_back({{uint32_t(a), buf[rb].b, buf[rb].c}, buf[rb].row, false});
+          } else if (re - rb == 2) {
+            uint32_t x[3], y[3];
+            tet_face(buf[rb].row, x);
+            tet_face(buf[rb + 1].row, y);
+            if (same_cycle(x, y, 3)) {
+              ++o.same_side;
+              if (o.ex.size() < kMaxExamples) o.ex.push_back(buf[rb + 1].row / 4);
+            }
+          } else {
+            ++o.shared_3plus;
+            if (o.ex.size() < kMaxExamples) o.ex.push_back(buf[rb + 2].row / 4);
+          }
+          rb = re;
+        }
       }
-    } else {
-      ++res.shared_3plus;
-      if (ex_nc.size() < kMaxExamples) ex_nc.push_back(gf.rows[b + 2] / 4);
+    });
+    for (Slab& o : out) {
+      once_tris.insert(once_tris.end(), o.once.begin(), o.once.end());
+      dup_tets.insert(dup_tets.end(), o.dups.begin(), o.dups.end());
+      for (auto x : o.ex)
+        if (ex_nc.size() < kMaxExamples) ex_nc.push_back(x);
+      res.same_side += o.same_side;
+      res.shared_3plus += o.shared_3plus;
     }
   }
   std::vector<uint32_t> once_quads;
-  for (size_t r = 0; r < gq.runs(); ++r) {
-    const uint32_t b = gq.run_begin[r], e = gq.run_begin[r + 1];
+  gq.for_each_run([&](uint32_t b, uint32_t e) {
     if (e - b == 1) {
-      once_quads.push_back(gq.rows[b]);
+      once_quads.push_back(gq.row(b));
     } else if (e - b == 2) {
       uint32_t a[4], c[4];
-      hex_face(gq.rows[b], a);
-      hex_face(gq.rows[b + 1], c);
+      hex_face(gq.row(b), a);
+      hex_face(gq.row(b + 1), c);
       if (same_cycle(a, c, 4)) {
         ++res.same_side;
-        if (ex_nc.size() < kMaxExamples) ex_nc.push_back(nt + gq.rows[b + 1] / 6);
+        if (ex_nc.size() < kMaxExamples) ex_nc.push_back(nt + gq.row(b + 1) / 6);
       }
     } else {
       ++res.shared_3plus;
-      if (ex_nc.size() < kMaxExamples) ex_nc.push_back(nt + gq.rows[b + 2] / 6);
+      if (ex_nc.size() < kMaxExamples) ex_nc.push_back(nt + gq.row(b + 2) / 6);
     }
-  }
+  });
   // A hex quad matched by tet triangles (either diagonal) is a nonconforming interface.
   std::vector<uint8_t> quad_consumed(once_quads.size(), 0);
   if (!once_tris.empty()) {
@@ -223,6 +271,12 @@ TopologyResult analyze_topology(const Mesh& m) {
       }
     }
   }
+  std::sort(dup_tets.begin(), dup_tets.end());
+  std::vector<uint64_t> ex;
+  res.duplicate_elements += dup_tets.size();
+  for (size_t i = 0; i < dup_tets.size() && i < kMaxExamples; ++i) ex.push_back(dup_tets[i]);
+  for (auto h : ex_dup) ex.push_back(h);
+  add_examples(res.examples, "duplicate_elements", ex);
   res.nonconforming_faces = res.shared_3plus + res.same_side + res.quad_vs_tris;
   add_examples(res.examples, "nonconforming_faces", ex_nc);
 

@@ -7,22 +7,8 @@ namespace ivmesh {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kTetEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-// For tet edge e, the two vertices not on it.
-constexpr int kTetOpposite[6][2] = {{2, 3}, {1, 3}, {1, 2}, {0, 3}, {0, 2}, {0, 1}};
 
 double signed_pow23(double v) { return v >= 0 ? std::cbrt(v * v) : -std::cbrt(v * v); }
-
-// Interior dihedral angle (radians) at edge (p, q) between the faces towards r and s.
-double dihedral_at(Vec3 p, Vec3 q, Vec3 r, Vec3 s) {
-  const Vec3 e = q - p;
-  const double ee = dot(e, e);
-  if (ee <= 0) return 0;
-  Vec3 u = r - p, w = s - p;
-  u = u - (dot(u, e) / ee) * e;
-  w = w - (dot(w, e) / ee) * e;
-  return std::atan2(norm(cross(u, w)), dot(u, w));
-}
 
 }  // namespace
 
@@ -37,32 +23,40 @@ std::array<double, 2> tet_dihedral_range(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
 }
 
 TetQuality tet_quality(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
-  const Vec3 p[4] = {a, b, c, d};
   TetQuality q;
-  const double v6 = orient6(a, b, c, d);
-  q.volume = v6 / 6.0;
-  double lmin2 = std::numeric_limits<double>::infinity(), lmax2 = 0, lsum2 = 0;
-  double dmin = kPi, dmax = 0;
-  for (int e = 0; e < 6; ++e) {
-    const Vec3 p0 = p[kTetEdges[e][0]], p1 = p[kTetEdges[e][1]];
-    const double l2 = norm2(p1 - p0);
-    lmin2 = std::min(lmin2, l2);
-    lmax2 = std::max(lmax2, l2);
-    lsum2 += l2;
-    const double t = dihedral_at(p0, p1, p[kTetOpposite[e][0]], p[kTetOpposite[e][1]]);
-    dmin = std::min(dmin, t);
-    dmax = std::max(dmax, t);
+  const Vec3 u = b - a, v = c - a, w = d - a, bc = c - b, bd = d - b, cd = d - c;
+  const double l2[6] = {norm2(u), norm2(v), norm2(w), norm2(bc), norm2(bd), norm2(cd)};
+  double lmin2 = l2[0], lmax2 = l2[0], lsum2 = 0;
+  for (double x : l2) {
+    lmin2 = std::min(lmin2, x);
+    lmax2 = std::max(lmax2, x);
+    lsum2 += x;
   }
+  // Face normals, all pointing into the tet for positive orientation (all out when inverted):
+  // n[i] is the normal of the face opposite vertex i. Every pair of faces meets at one edge, and
+  // the interior dihedral there is the angle θ with cos θ = −n_i·n_j / (|n_i||n_j|), whatever the
+  // orientation.
+  const Vec3 n[4] = {-1.0 * cross(bc, bd), cross(v, w), cross(w, u), cross(u, v)};
+  double len[4];
+  for (int i = 0; i < 4; ++i) len[i] = norm(n[i]);
+  double cmin = 2, cmax = -2;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      const double l = len[i] * len[j];
+      const double cs = l > 0 ? std::clamp(-dot(n[i], n[j]) / l, -1.0, 1.0) : 1.0;
+      cmin = std::min(cmin, cs);
+      cmax = std::max(cmax, cs);
+    }
+  const double v6 = dot(n[3], w);
+  q.volume = v6 / 6.0;
   q.max_edge = std::sqrt(lmax2);
   q.edge_ratio = lmin2 > 0 ? std::sqrt(lmax2 / lmin2) : std::numeric_limits<double>::infinity();
   q.joe_liu = lsum2 > 0 ? 12.0 * signed_pow23(3.0 * q.volume) / lsum2 : 0.0;
-  q.min_dihedral = dmin * 180.0 / kPi;
-  q.max_dihedral = dmax * 180.0 / kPi;
+  q.min_dihedral = std::acos(cmax) * 180.0 / kPi;
+  q.max_dihedral = std::acos(cmin) * 180.0 / kPi;
   // r_in = 3|V| / area; r_circ = |l_u² (v×w) + l_v² (w×u) + l_w² (u×v)| / (2 |det(u, v, w)|).
-  const Vec3 u = b - a, v = c - a, w = d - a;
-  const double area = 0.5 * (norm(cross(u, v)) + norm(cross(u, w)) + norm(cross(v, w)) +
-                             norm(cross(c - b, d - b)));
-  const Vec3 num = norm2(u) * cross(v, w) + norm2(v) * cross(w, u) + norm2(w) * cross(u, v);
+  const double area = 0.5 * (len[0] + len[1] + len[2] + len[3]);
+  const Vec3 num = l2[0] * n[1] + l2[1] * n[2] + l2[2] * n[3];
   const double av6 = std::fabs(v6);
   if (av6 > 0 && area > 0) {
     const double r_in = 3.0 * (av6 / 6.0) / area;
