@@ -80,3 +80,35 @@ if(IVMESH_TESTS)
       SKIP_RETURN_CODE 77)
   endforeach()
 endif()
+
+# ---- Hardening: fuzz targets and the soak helper (owned by the hardening work; see tools/fuzz.sh,
+# tools/soak.sh) ------------------------------------------------------------------------------------
+# ivmesh_soak_volume (tools/soak/make_volume.cpp) writes a random smoothed-noise NRRD from a seed and
+# prints the mesh parameters chosen for it; tools/soak.sh drives it.
+add_executable(ivmesh_soak_volume ${CMAKE_SOURCE_DIR}/tools/soak/make_volume.cpp)
+target_link_libraries(ivmesh_soak_volume PRIVATE ivmesh_lib)
+# IVMESH_FUZZ=ON (with clang; tools/fuzz.sh sets it up in build-fuzz): the library is compiled with
+# -fsanitize=fuzzer-no-link,address,undefined and each fuzz/fuzz_*.cpp becomes a libFuzzer target
+# (fuzz/seeds.cpp becomes ivmesh_fuzz_seeds, which writes the seed corpora).
+option(IVMESH_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(IVMESH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "IVMESH_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  set(IVMESH_FUZZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(ivmesh_lib PRIVATE -fsanitize=fuzzer-no-link ${IVMESH_FUZZ_SAN})
+  target_link_options(ivmesh_lib INTERFACE -fsanitize=address,undefined)
+  file(GLOB IVMESH_FUZZ_TARGETS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+  foreach(f ${IVMESH_FUZZ_TARGETS})
+    get_filename_component(name ${f} NAME_WE)
+    add_executable(${name} ${f})
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/fuzz)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${IVMESH_FUZZ_SAN})
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer ${IVMESH_FUZZ_SAN})
+    target_link_libraries(${name} PRIVATE ivmesh_lib)
+  endforeach()
+  add_executable(ivmesh_fuzz_seeds ${CMAKE_SOURCE_DIR}/fuzz/seeds.cpp)
+  target_compile_options(ivmesh_fuzz_seeds PRIVATE ${IVMESH_FUZZ_SAN})
+  target_link_libraries(ivmesh_fuzz_seeds PRIVATE ivmesh_lib)
+endif()
+# ---- end of the hardening block ----------------------------------------------------------------

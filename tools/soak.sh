@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# tools/soak.sh [--count N] [--seed S] [--timeout T] [--keep]
+# Meshes N random volumes (case i uses seed S+i; default N=100, S from the clock, printed) and checks
+# every result. Each case: build-soak/ivmesh_soak_volume writes a random smoothed-noise NRRD
+# (tools/soak/make_volume.cpp: 9..65 per axis, anisotropic spacing, mirrored frames, isovalues in
+# and outside the data range, interior/interval/surface/exterior, tet/hex/tri/quad), then
+#   timeout T ivmesh mesh VOL --mode M --iso A [--iso2 B] [--below] --element E --out X.vtu --report R.json
+#   timeout T ivmesh check X.vtu --json
+# Outcomes: a valid mesh (mesh exit 0, check exit 0), or a clear refusal (mesh exit 2 and exactly one
+# stderr line "ivmesh: ..."). Failures: a crash (exit 3 or >= 128), a hang (timeout), a refusal
+# without its one line, a tet mesh that either checker finds invalid, the two checkers disagreeing,
+# or `check` unable to read the mesh ivmesh wrote. Known limitation, counted, not failed: hex meshes
+# that are invalid ("hex invalid": uniform dual-contouring hexes can invert, no repair yet). Surface
+# meshes (tri/quad) may be open at the volume's edge: check's exit 0 or 1 is accepted for them.
+# A failing case prints its seed and a one-line command reproducing it; its files are kept in
+# build-soak/failures/SEED/. Exit 0 when no case failed.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+count=100 seed=$(( $(date +%s) % 1000000007 )) tlimit=60 keep=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --count) count=$2; shift 2 ;;
+    --seed) seed=$2; shift 2 ;;
+    --timeout) tlimit=$2; shift 2 ;;
+    --keep) keep=1; shift ;;
+    *) echo "usage: tools/soak.sh [--count N] [--seed S] [--timeout T] [--keep]" >&2; exit 2 ;;
+  esac
+done
+B=build-soak
+if [ ! -f "$B/build.ninja" ]; then
+  cmake -S . -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=Release -DIVMESH_TESTS=OFF >/dev/null || exit 2
+fi
+cmake --build "$B" -j "${IVMESH_JOBS:-2}" --target ivmesh ivmesh_soak_volume >/dev/null || { echo "soak: build failed" >&2; exit 2; }
+IV=$B/ivmesh GEN=$B/ivmesh_soak_volume
+work=$(mktemp -d "${TMPDIR:-/tmp}/ivmesh_soak.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+echo "soak: $count cases, seeds $seed..$((seed + count - 1)), ${tlimit}s limit per command"
+
+n_valid=0 n_refused=0 n_hexbad=0 n_surf_open=0 n_fail=0 n_unexpected_ok=0
+declare -A by_kind
+fails=()
+start=$SECONDS
+for ((i = 0; i < count; i++)); do
+  s=$((seed + i))
+  vol=$work/v.nrrd out=$work/m.vtu rep=$work/r.json
+  rm -f "$vol" "$out" "$rep"
+  params=$("$GEN" "$s" "$vol") || { echo "soak: generator failed for seed $s" >&2; n_fail=$((n_fail + 1)); continue; }
+  DIMS= SPACING= SMOOTH= MODE= ISO= ISO2= BELOW= ELEMENT= OUTER= EXPECT=
+  eval "$params"
+  args=(--mode "$MODE" --iso "$ISO" --element "$ELEMENT")
+  [ -n "$ISO2" ] && args+=(--iso2 "$ISO2")
+  [ "$BELOW" = 1 ] && args+=(--below)
+  [ "$MODE" = exterior ] && args+=(--outer "$OUTER")
+  cmd="$IV mesh VOL.nrrd ${args[*]} --out X.vtu --report R.json"
+  repro="$GEN $s VOL.nrrd && $cmd && $IV check X.vtu --json"
+  timeout "$tlimit" "$IV" mesh "$vol" "${args[@]}" --out "$out" --report "$rep" --quiet >"$work/mesh.out" 2>"$work/mesh.err"
+  mrc=$?
+  why=
+  crc=-
+  case $mrc in
+    0|1)
+      if [ ! -s "$out" ]; then why="mesh exit $mrc but no output file"
+      else
+        timeout "$tlimit" "$IV" check "$out" --json >"$work/check.json" 2>"$work/check.err"
+        crc=$?
+        if [ $crc -ge 2 ]; then why="check exit $crc on the mesh ivmesh wrote"
+        elif [ "$ELEMENT" = tri ] || [ "$ELEMENT" = quad ]; then
+          [ $crc -eq 1 ] && n_surf_open=$((n_surf_open + 1)) || n_valid=$((n_valid + 1))
+        elif [ $crc -ne $mrc ]; then
+          if [ "$ELEMENT" = hex ]; then n_hexbad=$((n_hexbad + 1)); why=hexbad
+          else why="checkers disagree: mesh exit $mrc (built-in check), ivmesh check exit $crc"; fi
+        elif [ $crc -eq 1 ]; then
+          if [ "$ELEMENT" = hex ]; then n_hexbad=$((n_hexbad + 1)); why=hexbad
+          else why="invalid $ELEMENT mesh"; fi
+        else n_valid=$((n_valid + 1)); [ "$EXPECT" = refuse ] && n_unexpected_ok=$((n_unexpected_ok + 1))
+        fi
+      fi ;;
+    2)
+      lines=$(wc -l <"$work/mesh.err")
+      if [ "$lines" -eq 1 ] && grep -q '^ivmesh: ' "$work/mesh.err"; then
+        n_refused=$((n_refused + 1))
+        k=$(sed -e 's/^ivmesh: //' -e 's/[-0-9.e+]\{2,\}/N/g' "$work/mesh.err" | cut -c1-70)
+        by_kind[$k]=$(( ${by_kind[$k]:-0} + 1 ))
+      else why="exit 2 without exactly one 'ivmesh: ...' line"; fi ;;
+    124|137) why="hang: no result within ${tlimit}s" ;;
+    *) why="crash: mesh exit $mrc" ;;
+  esac
+  if [ "$why" = hexbad ]; then
+    echo "soak: hex invalid (known limitation): seed $s $params"
+    echo "      problems: $(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(d.get("problems", d.get("errors", "?")))' "$work/check.json" 2>/dev/null | cut -c1-300)"
+  elif [ -n "$why" ]; then
+    n_fail=$((n_fail + 1)); fails+=("$s")
+    echo "soak: FAIL seed $s: $why"
+    echo "      params: $params"
+    echo "      reproduce: tools/soak.sh --count 1 --seed $s   (or: $repro)"
+    sed 's/^/      mesh stderr: /' "$work/mesh.err" | head -5
+    [ -s "$work/check.json" ] && echo "      check: $(cut -c1-600 "$work/check.json")"
+    keepdir=$B/failures/$s
+    mkdir -p "$keepdir" && cp "$work"/* "$keepdir"/ 2>/dev/null
+  fi
+  rm -f "$work/check.json" "$work/check.err"
+  [ $(( (i + 1) % 100 )) -eq 0 ] && echo "soak: $((i + 1))/$count done ($((SECONDS - start))s): valid $n_valid, refused $n_refused, hex invalid $n_hexbad, open surfaces $n_surf_open, FAILED $n_fail"
+done
+echo "soak: $count cases in $((SECONDS - start))s: valid $n_valid, refused $n_refused (clear one-line refusals), hex invalid $n_hexbad (known, not failed), surfaces open at the edge $n_surf_open, FAILED $n_fail"
+[ $n_unexpected_ok -gt 0 ] && echo "soak: $n_unexpected_ok cases the generator expected to be refused were meshed validly"
+for k in "${!by_kind[@]}"; do echo "soak: refusal x${by_kind[$k]}: $k"; done | sort
+[ $n_fail -gt 0 ] && echo "soak: failing seeds: ${fails[*]}"
+[ $n_fail -eq 0 ]
