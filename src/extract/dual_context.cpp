@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "core/qef.hpp"
 
@@ -14,9 +16,83 @@ double joe_liu_signed(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
   return 12.0 * std::cbrt(9.0 * v * v) / l2;
 }
 
-DualContext::DualContext(const LeafSet& leaves, Mesh& mesh) : L_(leaves), mesh_(mesh) {}
+DualContext::DualContext(const LeafSet& leaves, Mesh& mesh) : L_(leaves), mesh_(mesh) {
+  const FieldSampler& S = sampler();
+  for (int a = 0; a < 3; ++a) nc_[a] = L_.cells(a), ns_[a] = S.ext(a);
+  const size_t ncell = size_t(nc_[0] * nc_[1] * nc_[2]);
+  mask_.assign(ncell, 0);
+  regular_.assign(ncell, 1);
+  sample_ids_.assign(size_t(ns_[0] * ns_[1] * ns_[2]), ~0u);
+  cell_ids_.assign(ncell, ~0u);
+  // In-corner masks from the sample states, row by row.
+  const uint8_t* st = S.sample_states();
+  const int64_t sx = ns_[0], sxy = ns_[0] * ns_[1];
+  for (int64_t k = 0; k < nc_[2]; ++k)
+    for (int64_t j = 0; j < nc_[1]; ++j) {
+      const uint8_t* r00 = st + j * sx + k * sxy;
+      const uint8_t *r10 = r00 + sx, *r01 = r00 + sxy, *r11 = r00 + sx + sxy;
+      uint8_t* out = &mask_[cell_index(0, j, k)];
+      for (int64_t i = 0; i < nc_[0]; ++i)
+        out[i] = uint8_t((r00[i] == st_in) | (r00[i + 1] == st_in) << 1 | (r10[i] == st_in) << 2 |
+                         (r10[i + 1] == st_in) << 3 | (r01[i] == st_in) << 4 | (r01[i + 1] == st_in) << 5 |
+                         (r11[i] == st_in) << 6 | (r11[i + 1] == st_in) << 7);
+    }
+  // Tie-break overrides at sample points change the masks of the cells around them.
+  for (const LPoint& p : S.override_points()) {
+    if (((p.x | p.y | p.z) & (kVoxel - 1)) != 0) continue;
+    const int64_t i = p.x >> kDepth, j = p.y >> kDepth, k = p.z >> kDepth;
+    for (int c = 0; c < 8; ++c) {
+      const int64_t ci = i - 1 + (c & 1), cj = j - 1 + ((c >> 1) & 1), ck = k - 1 + ((c >> 2) & 1);
+      if (ci < 0 || cj < 0 || ck < 0 || ci >= nc_[0] || cj >= nc_[1] || ck >= nc_[2]) continue;
+      const int bit = (1 - (c & 1)) | (1 - ((c >> 1) & 1)) << 1 | (1 - ((c >> 2) & 1)) << 2;
+      uint8_t& m = mask_[cell_index(ci, cj, ck)];
+      m = uint8_t((m & ~(1 << bit)) | ((S.state(p) == st_in) << bit));
+    }
+  }
+  // Cells within one cell of a split voxel take the general path.
+  // IVMESH_NO_FAST_PATH=1 sends every cell through the general path (for comparing the two).
+  if (std::getenv("IVMESH_NO_FAST_PATH")) std::fill(regular_.begin(), regular_.end(), 0);
+  for (const Leaf& l : L_.splits()) {
+    if (l.level != kDepth) continue;
+    const int64_t i = l.x >> kDepth, j = l.y >> kDepth, k = l.z >> kDepth;
+    for (int64_t dk = -1; dk <= 1; ++dk)
+      for (int64_t dj = -1; dj <= 1; ++dj)
+        for (int64_t di = -1; di <= 1; ++di) {
+          const int64_t a = i + di, b = j + dj, c = k + dk;
+          if (a < 0 || b < 0 || c < 0 || a >= nc_[0] || b >= nc_[1] || c >= nc_[2]) continue;
+          regular_[cell_index(a, b, c)] = 0;
+        }
+  }
+}
+
+uint32_t DualContext::sample_vertex(int64_t i, int64_t j, int64_t k) {
+  uint32_t& id = sample_ids_[size_t(i + ns_[0] * (j + ns_[1] * k))];
+  if (id == ~0u) {
+    const Vec3 x(double(i - 1), double(j - 1), double(k - 1));
+    id = add_vertex(x, false, x);
+  }
+  return id;
+}
+
+uint32_t DualContext::cell_minimizer(int64_t i, int64_t j, int64_t k) {
+  uint32_t& id = cell_ids_[cell_index(i, j, k)];
+  if (id == ~0u) {
+    const Leaf l{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth};
+    if (regular_[cell_index(i, j, k)]) {
+      id = solve_minimizer(l, nullptr);
+    } else {
+      const LeafBoundary B = L_.boundary(l);
+      id = solve_minimizer(l, &B);
+    }
+  }
+  return id;
+}
 
 LeafKind DualContext::kind(const Leaf& l) const {
+  if (l.level == kDepth) {
+    const uint8_t m = mask_[cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth)];
+    return m == 0 ? LeafKind::empty : (m == 255 ? LeafKind::interior : LeafKind::boundary);
+  }
   const int n = L_.in_corners(l);
   return n == 0 ? LeafKind::empty : (n == 8 ? LeafKind::interior : LeafKind::boundary);
 }
@@ -30,6 +106,7 @@ uint32_t DualContext::add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_
 }
 
 uint32_t DualContext::lattice_vertex(const LPoint& p) {
+  if (((p.x | p.y | p.z) & (kVoxel - 1)) == 0) return sample_vertex(p.x >> kDepth, p.y >> kDepth, p.z >> kDepth);
   const uint64_t key = point_key(p);
   const uint32_t found = lattice_ids_.find(key);
   if (found != ~0u) return found;
@@ -40,38 +117,66 @@ uint32_t DualContext::lattice_vertex(const LPoint& p) {
 }
 
 uint32_t DualContext::minimizer(const Leaf& l) {
+  if (l.level == kDepth) return cell_minimizer(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth);
   const uint64_t key = leaf_key(l);
   const uint32_t found = leaf_ids_.find(key);
   if (found != ~0u) return found;
+  const LeafBoundary B = L_.boundary(l);
+  const uint32_t id = solve_minimizer(l, &B);
+  leaf_ids_.insert(key, id);
+  return id;
+}
+
+// The QEF minimiser over the Hermite data of the leaf's boundary edges: its minimal edges from
+// `generic`, or, for a regular voxel cell (nullptr), its own 12 edges.
+uint32_t DualContext::solve_minimizer(const Leaf& l, const LeafBoundary* generic) {
   const FieldSampler& S = sampler();
   const Vec3 corner = lattice_to_index(l.corner());
   const double size = double(l.size()) / kVoxel;
   const auto& sp = S.volume().spacing;
-  const LeafBoundary B = L_.boundary(l);
   Qef q;
-  for (int e = 0; e < B.nedges; ++e) {
-    const uint8_t a = B.edge[size_t(e)][0], b = B.edge[size_t(e)][1];
-    const bool ia = B.state[a] == st_in, ib = B.state[b] == st_in;
-    if (ia == ib) continue;
-    const Hermite h = ia ? S.crossing(B.point[a], B.point[b]) : S.crossing(B.point[b], B.point[a]);
+  auto add = [&](const LPoint& in, const LPoint& out) {
+    const Hermite h = S.crossing(in, out);
     const Vec3 rel = h.pos - corner;
     q.add({rel.x * sp[0], rel.y * sp[1], rel.z * sp[2]}, h.normal);
+  };
+  if (generic) {
+    const LeafBoundary& B = *generic;
+    for (int e = 0; e < B.nedges; ++e) {
+      const uint8_t a = B.edge[size_t(e)][0], b = B.edge[size_t(e)][1];
+      const bool ia = B.state[a] == st_in, ib = B.state[b] == st_in;
+      if (ia != ib) ia ? add(B.point[a], B.point[b]) : add(B.point[b], B.point[a]);
+    }
+  } else {
+    // The 12 edges in the order LeafSet::boundary lists them (axis a; then the b, c offsets).
+    static constexpr int kEdge[12][2] = {{0, 1}, {4, 5}, {2, 3}, {6, 7}, {0, 2}, {1, 3},
+                                         {4, 6}, {5, 7}, {0, 4}, {2, 6}, {1, 5}, {3, 7}};
+    const unsigned m = mask_[cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth)];
+    auto corner_point = [&](int c) {
+      return LPoint{l.x + (c & 1) * kVoxel, l.y + ((c >> 1) & 1) * kVoxel, l.z + ((c >> 2) & 1) * kVoxel};
+    };
+    bool in[8];
+    for (int c = 0; c < 8; ++c) in[c] = ((m >> c) & 1u) != 0;
+    for (int e = 0; e < 12; ++e) {
+      const int c0 = kEdge[e][0], c1 = kEdge[e][1];
+      if (in[c0] == in[c1]) continue;
+      if (in[c0]) add(corner_point(c0), corner_point(c1));
+      else add(corner_point(c1), corner_point(c0));
+    }
   }
   Vec3 x = q.solve(0.1);
   x = {x.x / sp[0], x.y / sp[1], x.z / sp[2]};
   bool inside = true;
   for (int a = 0; a < 3; ++a) inside &= x[a] >= 0 && x[a] <= size;
   if (!inside) {  // outside its cell: the mass point (which lies in the cell)
-    const Vec3 m = q.mass_point();
-    x = {m.x / sp[0], m.y / sp[1], m.z / sp[2]};
+    const Vec3 mp = q.mass_point();
+    x = {mp.x / sp[0], mp.y / sp[1], mp.z / sp[2]};
   }
   // Keep it strictly inside the cell so no element degenerates onto a cell face.
   const double eps = 1e-4 * size;
   for (int a = 0; a < 3; ++a) x[a] = std::clamp(x[a], eps, size - eps);
   const Vec3 centre = corner + Vec3(0.5 * size, 0.5 * size, 0.5 * size);
-  const uint32_t id = add_vertex(corner + x, true, centre, size);
-  leaf_ids_.insert(key, id);
-  return id;
+  return add_vertex(corner + x, true, centre, size);
 }
 
 bool DualContext::five_tet(const Leaf& l) {

@@ -28,6 +28,16 @@ class DualContext {
   Mesh& mesh() { return mesh_; }
 
   LeafKind kind(const Leaf& l) const;
+  // Voxel cells of the extended grid: in-corner mask (bit c = corner dx | dy<<1 | dz<<2), and
+  // whether no split cell lies in its 3×3×3 neighbourhood (then the uniform fast path applies).
+  size_t cell_index(int64_t i, int64_t j, int64_t k) const { return size_t(i + nc_[0] * (j + nc_[1] * k)); }
+  uint8_t mask(size_t cell) const { return mask_[cell]; }
+  bool regular(size_t cell) const { return regular_[cell] != 0; }
+  int64_t cells(int a) const { return nc_[a]; }
+  // Vertex of the extended sample (i, j, k) (dense table).
+  uint32_t sample_vertex(int64_t i, int64_t j, int64_t k);
+  // Minimiser of an unsplit voxel cell (dense table).
+  uint32_t cell_minimizer(int64_t i, int64_t j, int64_t k);
   // The vertex of a lattice point (created on first use).
   uint32_t lattice_vertex(const LPoint& p);
   // The QEF minimiser of a boundary leaf (created on first use).
@@ -51,12 +61,18 @@ class DualContext {
 
  private:
   uint32_t add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size = 0);
+ public:
+  uint32_t solve_minimizer(const Leaf& l, const LeafBoundary* generic);
+ private:
   const LeafSet& L_;
   Mesh& mesh_;
   HashMap64 lattice_ids_, leaf_ids_, five_tet_memo_;
   std::vector<Vec3> anchor_;
   std::vector<uint8_t> movable_;
   std::vector<double> cell_size_;
+  int64_t nc_[3], ns_[3];
+  std::vector<uint8_t> mask_, regular_;
+  std::vector<uint32_t> sample_ids_, cell_ids_;
 };
 
 // Joe-Liu quality of the tet (a,b,c,d), negative when inverted (for diagonal choices).

@@ -40,6 +40,12 @@ struct Emitter {
     if (k < 3) return;  // cannot happen on a balanced leaf set; the checker would report the hole
     uint32_t mz[4];
     for (int i = 0; i < k; ++i) mz[i] = ctx.minimizer(d[forward ? i : k - 1 - i]);
+    polygon(mz, k, v, tag);
+  }
+
+  // The polygon of minimisers (counter-clockwise seen from outside) coned to the in end v; a quad
+  // is split along the diagonal with the better worst Joe-Liu.
+  void polygon(const uint32_t* mz, int k, uint32_t v, int tag) {
     ++stats.sign_change_edges;
     if (surface) {
       if (!surface->keep_tag[tag]) return;
@@ -54,10 +60,23 @@ struct Emitter {
       tri(mz[0], mz[1], mz[2], tag);
       return;
     }
-    const Vec3 pv = P(v), p0 = P(mz[0]), p1 = P(mz[1]), p2 = P(mz[2]), p3 = P(mz[3]);
-    const double q0 = std::min(joe_liu_signed(pv, p0, p1, p2), joe_liu_signed(pv, p0, p2, p3));
-    const double q1 = std::min(joe_liu_signed(pv, p0, p1, p3), joe_liu_signed(pv, p1, p2, p3));
-    if (q1 > q0) {
+    const Vec3 p0 = P(mz[0]), p1 = P(mz[1]), p2 = P(mz[2]), p3 = P(mz[3]);
+    bool use1;
+    if (surface) {  // no apex: compare the two triangulations' worst triangle by its normal agreement
+      const Vec3 n0 = cross(p1 - p0, p2 - p0), n1 = cross(p2 - p0, p3 - p0);
+      const Vec3 n2 = cross(p1 - p0, p3 - p0), n3 = cross(p2 - p1, p3 - p1);
+      auto cosang = [](Vec3 a, Vec3 b) {
+        const double l = norm(a) * norm(b);
+        return l > 0 ? dot(a, b) / l : -1.0;
+      };
+      use1 = cosang(n2, n3) > cosang(n0, n1);
+    } else {
+      const Vec3 pv = P(v);
+      const double q0 = std::min(joe_liu_signed(pv, p0, p1, p2), joe_liu_signed(pv, p0, p2, p3));
+      const double q1 = std::min(joe_liu_signed(pv, p0, p1, p3), joe_liu_signed(pv, p1, p2, p3));
+      use1 = q1 > q0;
+    }
+    if (use1) {
       if (!surface) tet(v, mz[0], mz[1], mz[3]), tet(v, mz[1], mz[2], mz[3]);
       tri(mz[0], mz[1], mz[3], tag);
       tri(mz[1], mz[2], mz[3], tag);
@@ -234,27 +253,141 @@ struct Emitter {
         }
       }
   }
+
+  // The uniform fast path for a regular voxel cell (no split cell within one cell of it): its
+  // rings are voxel cells, it owns the 3 edges at its (+b, +c) corner per axis and its 3 high
+  // faces, and an interior cell is 5 tets. Same results as the general path on such cells.
+  void regular_cell(int64_t i, int64_t j, int64_t k) {
+    const size_t ci = ctx.cell_index(i, j, k);
+    const uint8_t m = ctx.mask(ci);
+    const int64_t I[3] = {i, j, k};
+    const uint8_t* st = ctx.sampler().sample_states();
+    const int64_t sx = ctx.sampler().ext(0), sxy = sx * ctx.sampler().ext(1);
+    auto sstate = [&](int64_t a, int64_t b, int64_t c) { return st[a + sx * b + sxy * c]; };
+    const bool overrides = !ctx.sampler().override_points().empty();
+    auto state_at = [&](int64_t a, int64_t b, int64_t c) -> uint8_t {
+      if (!overrides) return sstate(a, b, c);
+      return ctx.sampler().state({int32_t(a * kVoxel), int32_t(b * kVoxel), int32_t(c * kVoxel)});
+    };
+    for (int a = 0; a < 3; ++a) {
+      const int b = (a + 1) % 3, c = (a + 2) % 3;
+      const int c0 = (1 << b) | (1 << c), c1 = c0 | (1 << a);
+      const bool in0 = (m >> c0) & 1, in1 = (m >> c1) & 1;
+      if (!in0 && !in1) continue;
+      if (surface && in0 == in1) continue;
+      // Ring cells around the edge: quadrants (−,−) (+,−) (+,+) (−,+) in (b, c); this cell is (−,−).
+      int64_t q[4][3];
+      static const int db[4] = {0, 1, 1, 0}, dc[4] = {0, 0, 1, 1};
+      for (int r = 0; r < 4; ++r) {
+        q[r][0] = I[0], q[r][1] = I[1], q[r][2] = I[2];
+        q[r][b] += db[r];
+        q[r][c] += dc[r];
+      }
+      int64_t p0[3] = {I[0], I[1], I[2]};
+      p0[b] += 1;
+      p0[c] += 1;
+      int64_t p1[3] = {p0[0], p0[1], p0[2]};
+      p1[a] += 1;
+      if (in0 != in1) {
+        uint32_t mz[4];
+        for (int r = 0; r < 4; ++r) {
+          const int rr = in0 ? r : 3 - r;
+          mz[r] = ctx.cell_minimizer(q[rr][0], q[rr][1], q[rr][2]);
+        }
+        const uint8_t sout = in0 ? state_at(p1[0], p1[1], p1[2]) : state_at(p0[0], p0[1], p0[2]);
+        const uint32_t v = surface ? 0 : (in0 ? ctx.sample_vertex(p0[0], p0[1], p0[2]) : ctx.sample_vertex(p1[0], p1[1], p1[2]));
+        polygon(mz, 4, v, sout);
+      } else {
+        uint32_t va = ~0u, vb = ~0u;
+        for (int r = 0; r < 4; ++r) {
+          const int s2 = (r + 1) % 4;
+          const size_t cr = ctx.cell_index(q[r][0], q[r][1], q[r][2]), cs = ctx.cell_index(q[s2][0], q[s2][1], q[s2][2]);
+          const uint8_t mr = ctx.mask(cr), ms = ctx.mask(cs);
+          if (mr == 0 || mr == 255 || ms == 0 || ms == 255) continue;
+          // The face between quadrants r and r+1: normal b for r even, c for r odd; its corners
+          // are the edge's two ends and the two points one step along the other axis.
+          const int other = (r % 2 == 0) ? c : b;
+          const int dir = (r == 0 || r == 3) ? -1 : 1;  // 0→1: c<0; 1→2: b>0; 2→3: c>0; 3→0: b<0
+          const int sgn = (r == 0) ? -1 : (r == 1 ? 1 : (r == 2 ? 1 : -1));
+          (void)dir;
+          int64_t e0[3] = {p0[0], p0[1], p0[2]}, e1[3] = {p1[0], p1[1], p1[2]};
+          e0[other] += sgn;
+          e1[other] += sgn;
+          if (state_at(e0[0], e0[1], e0[2]) == st_in && state_at(e1[0], e1[1], e1[2]) == st_in) continue;
+          if (va == ~0u) va = ctx.sample_vertex(p0[0], p0[1], p0[2]), vb = ctx.sample_vertex(p1[0], p1[1], p1[2]);
+          tet(va, vb, ctx.cell_minimizer(q[r][0], q[r][1], q[r][2]), ctx.cell_minimizer(q[s2][0], q[s2][1], q[s2][2]));
+          ++stats.interior_edges;
+        }
+      }
+    }
+    if (surface) return;
+    // High faces (normal n, at +1): interior when the 4 corners are in.
+    for (int n = 0; n < 3; ++n) {
+      const int u = (n + 1) % 3, v = (n + 2) % 3;
+      const int f = 1 << n;
+      if (((m >> f) & (m >> (f | (1 << u))) & (m >> (f | (1 << v))) & (m >> (f | (1 << u) | (1 << v))) & 1) == 0) continue;
+      int64_t J[3] = {I[0], I[1], I[2]};
+      J[n] += 1;
+      if (J[n] >= ctx.cells(n)) continue;
+      const size_t cj = ctx.cell_index(J[0], J[1], J[2]);
+      ++stats.interior_faces;
+      const uint8_t mj = ctx.mask(cj);
+      const bool bl = m != 255, bh = mj != 255 && mj != 0;
+      if (!bl && !bh) continue;
+      LPoint f0{int32_t(I[0] * kVoxel), int32_t(I[1] * kVoxel), int32_t(I[2] * kVoxel)};
+      f0[n] += kVoxel;
+      Tri3 tris[8];
+      const int nt = ctx.face_triangles(n, f0, kVoxel, tris);
+      if (bl) {
+        const uint32_t mz = ctx.cell_minimizer(I[0], I[1], I[2]);
+        for (int t = 0; t < nt; ++t) cone(mz, tris[t], false);
+      }
+      if (bh) {
+        const uint32_t mz = ctx.cell_minimizer(J[0], J[1], J[2]);
+        for (int t = 0; t < nt; ++t) cone(mz, tris[t], true);
+      }
+    }
+    if (m == 255) {
+      interior_leaf(Leaf{int32_t(I[0] * kVoxel), int32_t(I[1] * kVoxel), int32_t(I[2] * kVoxel), kDepth});
+    }
+  }
 };
 
 }  // namespace
 
+// Voxel cells in z, y, x order; split voxels leaf by leaf (depth-first), regular cells by the
+// uniform fast path.
+template <class E>
+static void walk(DualContext& ctx, E& e, bool surface) {
+  const LeafSet& L = ctx.leaves();
+  for (int64_t k = 0; k < ctx.cells(2); ++k)
+    for (int64_t j = 0; j < ctx.cells(1); ++j)
+      for (int64_t i = 0; i < ctx.cells(0); ++i) {
+        const size_t c = ctx.cell_index(i, j, k);
+        if (L.voxel_split(i, j, k) || !ctx.regular(c)) {
+          L.for_each_leaf_in_voxel(i, j, k, [&](const Leaf& l) {
+            const LeafKind kd = ctx.kind(l);
+            if (kd == LeafKind::empty || (surface && kd != LeafKind::boundary)) return;
+            e.edges_of(l);
+            if (surface) return;
+            e.faces_of(l);
+            if (kd == LeafKind::interior) e.interior_leaf(l);
+          });
+        } else if (ctx.mask(c) != 0 && !(surface && ctx.mask(c) == 255)) {
+          e.regular_cell(i, j, k);
+        }
+      }
+}
+
 TetStats tetrahedralize(DualContext& ctx) {
   Emitter e{ctx, ctx.mesh(), {}, nullptr};
-  ctx.leaves().for_each_leaf([&](const Leaf& l) {
-    const LeafKind k = ctx.kind(l);
-    if (k == LeafKind::empty) return;
-    e.edges_of(l);
-    e.faces_of(l);
-    if (k == LeafKind::interior) e.interior_leaf(l);
-  });
+  walk(ctx, e, false);
   return e.stats;
 }
 
 void extract_surface(DualContext& ctx, const SurfaceRequest& request) {
   Emitter e{ctx, ctx.mesh(), {}, &request};
-  ctx.leaves().for_each_leaf([&](const Leaf& l) {
-    if (ctx.kind(l) == LeafKind::boundary) e.edges_of(l);
-  });
+  walk(ctx, e, true);
 }
 
 }  // namespace ivmesh

@@ -43,6 +43,7 @@ class LeafSet {
   bool is_split(const Leaf& l) const;
   bool voxel_split(int64_t i, int64_t j, int64_t k) const { return voxel_split_[vindex(i, j, k)] != 0; }
   size_t split_count() const { return split_list_.size(); }
+  const std::vector<Leaf>& splits() const { return split_list_; }
   size_t tie_breaks() const { return tie_breaks_; }
   // The leaf across face (axis, side ±1) of l, located at the face centre.
   Leaf face_neighbour(const Leaf& l, int axis, int side) const;

@@ -56,7 +56,10 @@ uint8_t FieldSampler::state_at_index(Vec3 p) const {
   return s;
 }
 
-void FieldSampler::override_state(const LPoint& p, uint8_t state) const { overrides_.set(point_key(p), state); }
+void FieldSampler::override_state(const LPoint& p, uint8_t state) const {
+  if (overrides_.find(point_key(p)) == ~0u) override_points_.push_back(p);
+  overrides_.set(point_key(p), state);
+}
 
 bool FieldSampler::flip_candidate(const LPoint& p, bool allow_moved, double& distance, uint8_t& flipped) const {
   if (!allow_moved && overrides_.size() != 0 && overrides_.find(point_key(p)) != ~0u) return false;
@@ -81,8 +84,8 @@ uint8_t FieldSampler::state(const LPoint& p) const {
     const uint32_t o = overrides_.find(point_key(p));
     if (o != ~0u) return uint8_t(o);
   }
-  if ((p.x | p.y | p.z) % kVoxel == 0) {
-    const int64_t i = p.x / kVoxel, j = p.y / kVoxel, k = p.z / kVoxel;
+  if (((p.x | p.y | p.z) & (kVoxel - 1)) == 0) {
+    const int64_t i = p.x >> kDepth, j = p.y >> kDepth, k = p.z >> kDepth;
     return sample_state_[size_t(i + ext(0) * (j + ext(1) * k))];
   }
   return state_at_index(lattice_to_index(p));

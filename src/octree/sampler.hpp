@@ -31,6 +31,10 @@ class FieldSampler {
   int64_t ext(int a) const { return vol_.dims[a] + 2; }
 
   uint8_t state(const LPoint& p) const;
+  // States of the extended samples (x fastest, ext(0)·ext(1)·ext(2)), before tie-break overrides;
+  // the lattice points that were overridden are listed by override_points().
+  const uint8_t* sample_states() const { return sample_state_.data(); }
+  const std::vector<LPoint>& override_points() const { return override_points_; }
   double value(const LPoint& p) const;  // clamped trilinear F
   // Hermite data on the edge from `in` (state in) to `out` (state out).
   Hermite crossing(const LPoint& in, const LPoint& out) const;
@@ -55,6 +59,7 @@ class FieldSampler {
   uint8_t void_state_;   // st_void, or st_outer for exterior --outer box
   std::vector<uint8_t> sample_state_;  // states of the extended samples (x fastest)
   mutable HashMap64 overrides_{4};
+  mutable std::vector<LPoint> override_points_;
   mutable LPoint probe_{0, 0, 0};
   mutable uint8_t probe_state_ = 0;
   mutable bool probing_ = false;
