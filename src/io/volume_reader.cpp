@@ -255,9 +255,12 @@ void read_samples(ByteSource& src, Volume& vol, SampleType t, bool big_endian, c
   const size_t es = sample_size(t);
   const size_t n = vol.size();
   // Reserve (address space only) and grow chunk by chunk, so a compressed stream that ends early
-  // costs only the bytes it really held.
+  // costs only the bytes it really held. The up-front reservation is capped at the default memory
+  // bound (half the RAM): a header claiming more (allowed by a raised --max-memory) on a short
+  // compressed stream must end in "truncated", not in a failed 32 GB reservation; past the cap the
+  // storage grows geometrically.
   vol.data.clear();
-  vol.data.reserve(n);
+  vol.data.reserve(size_t(std::min<uint64_t>(n, default_max_memory_bytes() / sizeof(float))));
   vol.sample_type = sample_type_name(t);
   const bool swap = es > 1 && big_endian == host_is_little();
   const size_t per_chunk = std::max<size_t>(1, (size_t(1) << 20) / es);
@@ -268,6 +271,7 @@ void read_samples(ByteSource& src, Volume& vol, SampleType t, bool big_endian, c
     const size_t got = src.read(buf.data(), k * es);
     if (got < k * es)
       throw input_error(short_read_message(src, name, "sample data", uint64_t(done) * es + got, uint64_t(n) * es));
+    if (done + k > vol.data.capacity()) vol.data.reserve(std::min(n, std::max(done + k, 2 * vol.data.capacity())));
     vol.data.resize(done + k);
     convert_any(t, buf.data(), k, swap, vol.data.data() + done);
     done += k;
