@@ -202,32 +202,27 @@ struct Emitter {
       }
   }
 
+  // Five tets with alternating parity: the central tet on the corners of even global parity, one
+  // corner tet at each other corner (so every face's diagonal joins its even corners).
+  void five_tets(const Leaf& l) {
+    const int32_t s = l.size();
+    ++stats.five_tet_leaves;
+    uint32_t v[8];
+    for (int c = 0; c < 8; ++c)
+      v[c] = ctx.lattice_vertex({l.x + ((c & 1) ? s : 0), l.y + ((c & 2) ? s : 0), l.z + ((c & 4) ? s : 0)});
+    const bool even = ((l.x / s + l.y / s + l.z / s) & 1) == 0;
+    // Positively oriented on the ideal cube (checked by the tests).
+    static const int even_tets[5][4] = {{0, 3, 6, 5}, {1, 0, 5, 3}, {2, 0, 3, 6}, {4, 0, 6, 5}, {7, 3, 5, 6}};
+    static const int odd_tets[5][4] = {{1, 2, 4, 7}, {0, 1, 2, 4}, {3, 1, 7, 2}, {5, 1, 4, 7}, {6, 2, 7, 4}};
+    const int(*t)[4] = even ? even_tets : odd_tets;
+    for (int i = 0; i < 5; ++i) tet(v[t[i][0]], v[t[i][1]], v[t[i][2]], v[t[i][3]]);
+  }
+
   // (d): an interior leaf.
   void interior_leaf(const Leaf& l) {
     const int32_t s = l.size();
-    auto corner = [&](int c) {
-      return ctx.lattice_vertex({l.x + ((c & 1) ? s : 0), l.y + ((c & 2) ? s : 0), l.z + ((c & 4) ? s : 0)});
-    };
     if (ctx.five_tet(l)) {
-      ++stats.five_tet_leaves;
-      const bool even = ((l.x / s + l.y / s + l.z / s) & 1) == 0;
-      // Central tet on the corners of even global parity, one corner tet at each other corner.
-      static const int ce[4] = {0, 3, 5, 6}, co[4] = {1, 2, 4, 7};
-      const int* central = even ? ce : co;
-      const int* others = even ? co : ce;
-      auto emit = [&](int a, int b, int c, int d) {
-        // Orientation from the ideal cube positions (combinatorial, not the vertex coordinates).
-        auto cp = [](int k) { return Vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1); };
-        if (orient6(cp(a), cp(b), cp(c), cp(d)) > 0) tet(corner(a), corner(b), corner(c), corner(d));
-        else tet(corner(a), corner(c), corner(b), corner(d));
-      };
-      emit(central[0], central[1], central[2], central[3]);
-      for (int i = 0; i < 4; ++i) {
-        const int o = others[i];
-        int nbr[3], k = 0;
-        for (int bit = 0; bit < 3; ++bit) nbr[k++] = o ^ (1 << bit);
-        emit(o, nbr[0], nbr[1], nbr[2]);
-      }
+      five_tets(l);
       return;
     }
     ++stats.steiner_leaves;
@@ -347,9 +342,7 @@ struct Emitter {
         for (int t = 0; t < nt; ++t) cone(mz, tris[t], true);
       }
     }
-    if (m == 255) {
-      interior_leaf(Leaf{int32_t(I[0] * kVoxel), int32_t(I[1] * kVoxel), int32_t(I[2] * kVoxel), kDepth});
-    }
+    if (m == 255) five_tets(Leaf{int32_t(I[0] * kVoxel), int32_t(I[1] * kVoxel), int32_t(I[2] * kVoxel), kDepth});
   }
 };
 

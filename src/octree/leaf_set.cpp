@@ -24,20 +24,21 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide) : s_(sampler) {
 
   // Candidates: voxel cells with an in and an out corner, or corners on both sides of the interval.
   std::vector<Leaf> candidates;
+  const uint8_t* st = s_.sample_states();
+  const int64_t sx = s_.ext(0), sxy = s_.ext(0) * s_.ext(1);
   for (int64_t k = 0; k < nc_[2]; ++k)
-    for (int64_t j = 0; j < nc_[1]; ++j)
+    for (int64_t j = 0; j < nc_[1]; ++j) {
+      const uint8_t* r[4] = {st + j * sx + k * sxy, st + (j + 1) * sx + k * sxy, st + j * sx + (k + 1) * sxy,
+                             st + (j + 1) * sx + (k + 1) * sxy};
       for (int64_t i = 0; i < nc_[0]; ++i) {
-        int in = 0, out1 = 0, out2 = 0;
-        for (int c = 0; c < 8; ++c) {
-          const uint8_t st = s_.state({int32_t((i + (c & 1)) * kVoxel), int32_t((j + ((c >> 1) & 1)) * kVoxel),
-                                       int32_t((k + ((c >> 2) & 1)) * kVoxel)});
-          in += st == st_in;
-          out1 += st == st_out1;
-          out2 += st == st_out2;
-        }
-        if ((in > 0 && in < 8) || (out1 > 0 && out2 > 0))
+        // Bits of the states present among the 8 corners.
+        unsigned seen = 0;
+        for (int q = 0; q < 4; ++q) seen |= (1u << r[q][i]) | (1u << r[q][i + 1]);
+        const bool in = seen & (1u << st_in), out = seen & ~(1u << st_in);
+        if ((in && out) || ((seen & (1u << st_out1)) && (seen & (1u << st_out2))))
           candidates.push_back(Leaf{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth});
       }
+    }
   // Rounds: test every candidate against the current leaf set, then split all that fail (with 2:1
   // balance), then retest what the splits touched. The fixed point does not depend on order.
   while (!candidates.empty()) {
