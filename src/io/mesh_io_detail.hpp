@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -73,8 +74,14 @@ class OutBuf {
 // Lower-case extension including the dot (".vtu"), or "" when there is none.
 std::string lower_extension(const std::string& path);
 
-// The whole file in memory. Throws input Error naming the file when it cannot be opened or read.
-std::string read_whole_file(const std::string& path);
+// The whole file in memory (not zero-filled first: these files reach hundreds of MB). Throws input
+// Error naming the file when it cannot be opened or read.
+struct FileBytes {
+  std::unique_ptr<char[]> bytes;
+  size_t size = 0;
+  std::string_view view() const { return {bytes.get(), size}; }
+};
+FileBytes read_whole_file(const std::string& path);
 
 // "FILE: element N refers to vertex M, but there are only K vertices" (+ " (where)" if given), with
 // N and M in the file's own numbering.

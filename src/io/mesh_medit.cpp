@@ -72,7 +72,8 @@ int skip_width(std::string_view kw, int dim) {
 }  // namespace
 
 Mesh read_medit(const std::string& path) {
-  const std::string text = read_whole_file(path);
+  const FileBytes file = read_whole_file(path);
+  const std::string_view text = file.view();
   Tokenizer t(path, text, '#');
   Mesh m;
   int dim = 3;

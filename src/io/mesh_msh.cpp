@@ -215,7 +215,8 @@ struct ElemRec {
 }  // namespace
 
 Mesh read_msh(const std::string& path) {
-  const std::string text = read_whole_file(path);
+  const FileBytes file = read_whole_file(path);
+  const std::string_view text = file.view();
   Tokenizer t(path, text);
   Mesh m;
   if (t.at_end() || t.peek() != "$MeshFormat") throw input_error(path + ": not a Gmsh MSH file (no $MeshFormat)");
@@ -385,7 +386,15 @@ Mesh read_msh(const std::string& path) {
   for (size_t i = 1; i < node_index.size(); ++i)
     if (node_index[i].first == node_index[i - 1].first)
       throw input_error(path + ": node tag " + std::to_string(node_index[i].first) + " appears twice");
+  // Dense tag -> position table when the tags are compact (the usual case), else binary search.
+  std::vector<int64_t> dense;
+  const uint64_t max_tag = node_index.empty() ? 0 : node_index.back().first;
+  if (max_tag <= 2 * uint64_t(node_index.size()) + 1024) {
+    dense.assign(size_t(max_tag) + 1, -1);
+    for (const auto& [tag, at] : node_index) dense[size_t(tag)] = int64_t(at);
+  }
   auto lookup = [&](uint64_t tag) -> int64_t {
+    if (!dense.empty() || node_index.empty()) return tag < dense.size() ? dense[size_t(tag)] : -1;
     const auto it = std::lower_bound(node_index.begin(), node_index.end(), std::pair<uint64_t, size_t>{tag, 0});
     if (it == node_index.end() || it->first != tag) return -1;
     return int64_t(it->second);

@@ -11,17 +11,19 @@ namespace ivmesh {
 
 namespace detail {
 
-std::string read_whole_file(const std::string& path) {
+FileBytes read_whole_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw input_error(path + ": cannot open (" + std::strerror(errno) + ")");
   in.seekg(0, std::ios::end);
   const auto end = in.tellg();
   if (end < 0) throw input_error(path + ": cannot read (not a regular file?)");
   in.seekg(0, std::ios::beg);
-  std::string data(size_t(end), '\0');
-  if (!data.empty() && !in.read(data.data(), std::streamsize(data.size())))
-    throw input_error(path + ": read failed");
-  return data;
+  FileBytes f;
+  f.size = size_t(end);
+  f.bytes.reset(new char[f.size + 1]);
+  if (f.size > 0 && !in.read(f.bytes.get(), std::streamsize(f.size))) throw input_error(path + ": read failed");
+  f.bytes[f.size] = '\0';
+  return f;
 }
 
 void throw_bad_vertex(const std::string& path, uint64_t element, int64_t vertex, size_t nverts,

@@ -327,8 +327,16 @@ uint64_t get_word(const Ctx& c, const uint8_t* p) {
   return v;
 }
 
-// Given the bytes that start with a data array's header, returns its payload.
-std::vector<uint8_t> unpack(const Ctx& c, const InArray& a, const uint8_t* p, size_t avail) {
+// A data array's bytes: a view into the file, or decoded/inflated bytes it owns.
+struct Payload {
+  std::vector<uint8_t> owned;
+  const uint8_t* data = nullptr;
+  size_t size = 0;
+};
+
+// Given the bytes that start with a data array's header, returns its payload (a view into `p` when
+// uncompressed, so `p` must outlive the result).
+Payload unpack(const Ctx& c, const InArray& a, const uint8_t* p, size_t avail) {
   const size_t hw = c.header64 ? 8 : 4;
   const std::string who = "DataArray '" + a.name + "'";
   if (!c.zlib) {
@@ -336,7 +344,7 @@ std::vector<uint8_t> unpack(const Ctx& c, const InArray& a, const uint8_t* p, si
     const uint64_t n = get_word(c, p);
     if (n > avail - hw) bad(c.path, who + " claims " + std::to_string(n) + " bytes, but only " +
                                         std::to_string(avail - hw) + " are present");
-    return std::vector<uint8_t>(p + hw, p + hw + n);
+    return Payload{{}, p + hw, size_t(n)};
   }
   if (avail < 3 * hw) bad(c.path, who + ": truncated compression header");
   const uint64_t nblocks = get_word(c, p), block = get_word(c, p + hw), last = get_word(c, p + 2 * hw);
@@ -363,7 +371,11 @@ std::vector<uint8_t> unpack(const Ctx& c, const InArray& a, const uint8_t* p, si
     if (rc != Z_OK || dest != us) bad(c.path, who + ": corrupt zlib data (block " + std::to_string(b) + ")");
     pos += size_t(cs);
   }
-  return out;
+  Payload r;
+  r.owned = std::move(out);
+  r.data = r.owned.data();
+  r.size = r.owned.size();
+  return r;
 }
 
 // The array's values converted to T (double or int64_t); `expect` values required.
@@ -389,9 +401,9 @@ std::vector<T> load(const Ctx& c, const InArray& a, uint64_t expect) {
   }
   const size_t es = type_size(a.type);
   if (es == 0) bad(c.path, who + ": unsupported type '" + a.type + "'");
-  std::vector<uint8_t> payload;
+  Payload payload;
+  std::vector<uint8_t> bytes;  // decoded base64, which the payload may view
   if (a.format == "binary") {
-    std::vector<uint8_t> bytes;
     if (!base64_decode(c.text.substr(a.content_begin, a.content_end - a.content_begin), bytes))
       bad(c.path, who + ": invalid base64 data");
     payload = unpack(c, a, bytes.data(), bytes.size());
@@ -405,48 +417,55 @@ std::vector<T> load(const Ctx& c, const InArray& a, uint64_t expect) {
     } else {
       const auto it = std::upper_bound(c.appended_offsets.begin(), c.appended_offsets.end(), a.offset);
       const size_t stop = it == c.appended_offsets.end() ? c.appended_end : c.appended_begin + size_t(*it);
-      std::vector<uint8_t> bytes;
       if (!base64_decode(c.text.substr(at, stop - at), bytes)) bad(c.path, who + ": invalid base64 data");
       payload = unpack(c, a, bytes.data(), bytes.size());
     }
   } else {
     bad(c.path, who + ": unknown format '" + a.format + "'");
   }
-  if (payload.size() != expect * es)
-    bad(c.path, who + " holds " + std::to_string(payload.size() / es) + " values, expected " + std::to_string(expect));
+  if (payload.size != expect * es)
+    bad(c.path, who + " holds " + std::to_string(payload.size / es) + " values, expected " + std::to_string(expect));
   v.resize(size_t(expect));
-  for (size_t i = 0; i < size_t(expect); ++i) {
-    uint8_t b[8];
-    std::memcpy(b, payload.data() + i * es, es);
-    if (c.swap) std::reverse(b, b + es);
-    const std::string& t = a.type;
-    double d = 0;
-    int64_t n = 0;
-    bool is_f = false;
-    if (t == "Float64") { std::memcpy(&d, b, 8); is_f = true; }
-    else if (t == "Float32") { float f; std::memcpy(&f, b, 4); d = f; is_f = true; }
-    else if (t == "Int8") { int8_t x; std::memcpy(&x, b, 1); n = x; }
-    else if (t == "UInt8") { n = b[0]; }
-    else if (t == "Int16") { int16_t x; std::memcpy(&x, b, 2); n = x; }
-    else if (t == "UInt16") { uint16_t x; std::memcpy(&x, b, 2); n = x; }
-    else if (t == "Int32") { int32_t x; std::memcpy(&x, b, 4); n = x; }
-    else if (t == "UInt32") { uint32_t x; std::memcpy(&x, b, 4); n = x; }
-    else if (t == "Int64") { std::memcpy(&n, b, 8); }
-    else { uint64_t x; std::memcpy(&x, b, 8); n = x > uint64_t(INT64_MAX) ? INT64_MAX : int64_t(x); }
-    if constexpr (std::is_same_v<T, double>) {
-      v[i] = is_f ? d : double(n);
-    } else {
-      if (is_f) bad(c.path, who + ": expected integers, the array is " + t);
-      v[i] = n;
-    }
+  const bool is_float = a.type == "Float64" || a.type == "Float32";
+  if constexpr (!std::is_same_v<T, double>) {
+    if (is_float) bad(c.path, who + ": expected integers, the array is " + a.type);
   }
+  // One loop per source type; values are copied out with memcpy (the payload has no alignment).
+  auto convert = [&](auto tag) {
+    using S = decltype(tag);
+    const uint8_t* src = payload.data;
+    for (size_t i = 0; i < size_t(expect); ++i, src += sizeof(S)) {
+      uint8_t b[sizeof(S)];
+      std::memcpy(b, src, sizeof(S));
+      if (c.swap) std::reverse(b, b + sizeof(S));
+      S x;
+      std::memcpy(&x, b, sizeof(S));
+      if constexpr (std::is_same_v<S, uint64_t>) {
+        v[i] = T(x > uint64_t(INT64_MAX) ? INT64_MAX : int64_t(x));
+      } else {
+        v[i] = T(x);
+      }
+    }
+  };
+  const std::string& t = a.type;
+  if (t == "Float64") convert(double{});
+  else if (t == "Float32") convert(float{});
+  else if (t == "Int8") convert(int8_t{});
+  else if (t == "UInt8") convert(uint8_t{});
+  else if (t == "Int16") convert(int16_t{});
+  else if (t == "UInt16") convert(uint16_t{});
+  else if (t == "Int32") convert(int32_t{});
+  else if (t == "UInt32") convert(uint32_t{});
+  else if (t == "Int64") convert(int64_t{});
+  else convert(uint64_t{});
   return v;
 }
 
 }  // namespace
 
 Mesh read_vtu(const std::string& path) {
-  const std::string text = read_whole_file(path);
+  const FileBytes file = read_whole_file(path);
+  const std::string_view text = file.view();
   Ctx c;
   c.path = path;
   c.text = text;
@@ -592,6 +611,16 @@ Mesh read_vtu(const std::string& path) {
     if (v[i] < INT32_MIN || v[i] > INT32_MAX) bad(path, std::string(what) + " of cell " + std::to_string(i) + " is out of range");
     return int32_t(v[i]);
   };
+  size_t per_type[4] = {0, 0, 0, 0};
+  for (const int64_t t : types) per_type[t == 10 ? 0 : t == 12 ? 1 : t == 5 ? 2 : 3] += (t == 10 || t == 12 || t == 5 || t == 9);
+  m.tets.reserve(4 * per_type[0]);
+  m.hexes.reserve(8 * per_type[1]);
+  m.tris.reserve(3 * per_type[2]);
+  m.quads.reserve(4 * per_type[3]);
+  m.tet_region.reserve(per_type[0]);
+  m.hex_region.reserve(per_type[1]);
+  m.tri_tag.reserve(per_type[2]);
+  m.quad_tag.reserve(per_type[3]);
   int64_t prev = 0;
   const size_t nv = m.num_vertices();
   for (size_t i = 0; i < size_t(ncells); ++i) {
