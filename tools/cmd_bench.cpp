@@ -1,12 +1,105 @@
-// ivmesh bench (stub until its issue lands).
+// ivmesh bench [INPUT | --phantom N] [--iso A] [mesh options] [--repeat R] [--json]: times each
+// stage of the mesher and reports rates (voxels/s for the per-cell stages, tets/s for extraction),
+// as a table and as JSON (DESIGN §5). Timing targets live here, never in tests.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <thread>
+
 #include "cli.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "extract/mesher.hpp"
+#include "io/volume_reader.hpp"
+#include "synth/phantom.hpp"
+#include "volume_options.hpp"
 
 namespace ivmesh::cli {
 
 int cmd_bench(const std::vector<std::string>& argv) {
-  Args args("bench", argv, {}, 0, 16, "bench");
-  throw usage_error("bench: not implemented yet");
+  auto spec = volume_option_specs();
+  const std::vector<OptionSpec> own = {
+      {"phantom", true, "bench the bundled phantom of size N instead of a file (default 129)"},
+      {"iso", true, "isovalue (default 0 for the phantom)"},
+      {"mode", true, "interior|exterior|interval|surface (default interior)"},
+      {"iso2", true, "upper isovalue (interval mode)"},
+      {"element", true, "tet|hex|tri|quad (default tet)"},
+      {"repeat", true, "runs per measurement; the fastest is reported (default 3)"},
+      {"json", false, "print one JSON object"},
+  };
+  spec.insert(spec.end(), own.begin(), own.end());
+  Args args("bench", argv, spec, 0, 1, "bench [INPUT | --phantom N] [--iso A] [--repeat R] [--json]");
+  if (args.help_requested()) {
+    std::printf("%s", args.help_text().c_str());
+    return 0;
+  }
+  Volume volume;
+  std::string input;
+  if (!args.positional().empty()) {
+    if (args.has("phantom")) throw usage_error("bench: give either INPUT or --phantom, not both");
+    input = args.positional()[0];
+    volume = read_volume(input, volume_options_from(args));
+    if (!args.has("iso")) throw usage_error("bench: --iso is required with an input file");
+  } else {
+    const int n = int(args.get_int("phantom", 129, 9, 1025));
+    input = "phantom " + std::to_string(n);
+    volume = make_phantom(n);
+  }
+  MeshParams p;
+  const std::string mode = args.get_choice("mode", "interior", {"interior", "exterior", "interval", "surface"});
+  p.region.mode = mode == "interior" ? MeshMode::interior
+                  : mode == "exterior" ? MeshMode::exterior
+                  : mode == "interval" ? MeshMode::interval
+                                       : MeshMode::surface;
+  p.region.iso1 = args.has("iso") ? parse_double(args.get("iso"), "--iso") : 0.0;
+  if (p.region.mode == MeshMode::interval) p.region.iso2 = parse_double(args.get("iso2"), "--iso2");
+  const std::string el = args.get_choice("element", p.region.mode == MeshMode::surface ? "tri" : "tet", {"tet", "hex", "tri", "quad"});
+  p.element = el == "tet" ? ElementType::tet : el == "hex" ? ElementType::hex : el == "tri" ? ElementType::tri : ElementType::quad;
+  const int repeat = int(args.get_int("repeat", 3, 1, 100));
+
+  std::map<std::string, double> best;
+  size_t tets = 0, elements = 0;
+  for (int r = 0; r < repeat; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    MeshResult res = mesh_volume(volume, p);
+    const double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    tets = res.mesh.num_tets();
+    elements = res.mesh.num_tets() + res.mesh.num_hexes() + res.mesh.num_tris() + res.mesh.num_quads();
+    res.timings_ms["total"] = total;
+    for (auto& [k, v] : res.timings_ms) best[k] = best.count(k) ? std::min(best[k], v) : v;
+  }
+  const double voxels = double(volume.size());
+  nlohmann::json j;
+  j["device"] = "cpu";
+  j["backend"] = "cpu";
+  j["threads"] = thread_count();
+  j["input"] = {{"name", input}, {"dims", volume.dims}};
+  j["tets"] = tets;
+  j["elements"] = elements;
+  for (auto& [k, v] : best) {
+    if (k == "total") continue;
+    const bool per_element = k == "extract" || k == "untangle";
+    const double per_s = v > 0 ? (per_element ? double(elements) : voxels) / (v / 1000.0) : 0.0;
+    j["stages"][k] = {{"ms", v}, {"per_s", per_s}, {"unit", per_element ? "elements/s" : "voxels/s"}};
+  }
+  j["octree_ms"] = best["classify"] + best["subdivide"];
+  j["total_ms"] = best["total"];
+  j["voxels_per_s"] = best["total"] > 0 ? voxels / (best["total"] / 1000.0) : 0.0;
+  if (args.has("json")) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("ivmesh bench: %s (%lld x %lld x %lld), %s %s, %d thread(s), best of %d\n", input.c_str(),
+              (long long)volume.dims[0], (long long)volume.dims[1], (long long)volume.dims[2], mode.c_str(),
+              el.c_str(), thread_count(), repeat);
+  std::printf("  %-10s %10s %14s\n", "stage", "ms", "rate");
+  for (auto& [k, v] : j["stages"].items())
+    std::printf("  %-10s %10.1f %14.3g %s\n", k.c_str(), v["ms"].get<double>(), v["per_s"].get<double>(),
+                v["unit"].get<std::string>().c_str());
+  std::printf("  %-10s %10.1f %14.3g voxels/s; %zu elements (%zu tets)\n", "total", best["total"],
+              j["voxels_per_s"].get<double>(), elements, tets);
+  return 0;
 }
 
 }  // namespace ivmesh::cli

@@ -9,6 +9,14 @@
 
 namespace ivmesh {
 
+double joe_liu_cubed(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+  const double v6 = orient6(a, b, c, d);
+  const double l2 = norm2(b - a) + norm2(c - a) + norm2(d - a) + norm2(c - b) + norm2(d - b) + norm2(d - c);
+  // (12 (3V)^{2/3} / Σl²)³ = 1728 · (v6/2)² / (Σl²)³, signed like V.
+  const double q = 432.0 * v6 * v6 / (l2 * l2 * l2);
+  return v6 > 0 ? q : -q;
+}
+
 double joe_liu_signed(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
   const double v = orient6(a, b, c, d) / 6.0;
   if (v <= 0) return v;
@@ -279,7 +287,7 @@ int DualContext::face_triangles(int n, const LPoint& f0, int32_t s, Tri3 out[8])
         for (int i = 0; i < 2; ++i) {
           const Vec3 p0 = lattice_to_index(t[i].p[0]), p1 = lattice_to_index(t[i].p[1]), p2 = lattice_to_index(t[i].p[2]);
           // Low side cones see the face from below (+n outward): (a, p0, p1, p2); high side reversed.
-          w = std::min(w, k == 0 ? joe_liu_signed(a, p0, p1, p2) : joe_liu_signed(a, p0, p2, p1));
+          w = std::min(w, k == 0 ? joe_liu_cubed(a, p0, p1, p2) : joe_liu_cubed(a, p0, p2, p1));
         }
       }
       return w;

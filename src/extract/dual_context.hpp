@@ -77,5 +77,7 @@ class DualContext {
 
 // Joe-Liu quality of the tet (a,b,c,d), negative when inverted (for diagonal choices).
 double joe_liu_signed(Vec3 a, Vec3 b, Vec3 c, Vec3 d);
+// Its cube, signed (monotone in Joe-Liu, no cube root): for comparisons in hot loops.
+double joe_liu_cubed(Vec3 a, Vec3 b, Vec3 c, Vec3 d);
 
 }  // namespace ivmesh

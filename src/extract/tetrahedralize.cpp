@@ -72,8 +72,8 @@ struct Emitter {
       use1 = cosang(n2, n3) > cosang(n0, n1);
     } else {
       const Vec3 pv = P(v);
-      const double q0 = std::min(joe_liu_signed(pv, p0, p1, p2), joe_liu_signed(pv, p0, p2, p3));
-      const double q1 = std::min(joe_liu_signed(pv, p0, p1, p3), joe_liu_signed(pv, p1, p2, p3));
+      const double q0 = std::min(joe_liu_cubed(pv, p0, p1, p2), joe_liu_cubed(pv, p0, p2, p3));
+      const double q1 = std::min(joe_liu_cubed(pv, p0, p1, p3), joe_liu_cubed(pv, p1, p2, p3));
       use1 = q1 > q0;
     }
     if (use1) {

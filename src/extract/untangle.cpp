@@ -10,14 +10,15 @@ namespace {
 
 Vec3 vpos(const Mesh& m, uint32_t v) { return {m.x[v], m.y[v], m.z[v]}; }
 
-// Quality used to judge a tet here: Joe-Liu, ≤ 0 for inverted or flat.
+// Quality used to judge a tet here: Joe-Liu cubed, ≤ 0 for inverted or flat.
 double tet_q(const Mesh& m, size_t t) {
   const uint32_t* q = &m.tets[4 * t];
-  return joe_liu_signed(vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]));
+  return joe_liu_cubed(vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]));
 }
 
-// A tet this flat counts as bad (the checker's zero-volume bound is far below).
-constexpr double kMinQuality = 1e-6;
+// A tet with Joe-Liu below 1e-6 counts as bad (the checker's zero-volume bound is far below); the
+// comparison is on the cube.
+constexpr double kMinQuality = 1e-18;
 
 }  // namespace
 
