@@ -2,7 +2,7 @@
 # Installs the Debian packages ivmesh needs to build and test, when they are missing.
 # Sourced or run by tools/demo.sh and tools/test.sh; extra package names may be passed as arguments.
 set -euo pipefail
-pkgs=(g++ cmake ninja-build pkg-config zlib1g-dev libvulkan-dev mesa-vulkan-drivers glslang-tools
+pkgs=(g++ clang libclang-rt-14-dev cmake ninja-build pkg-config zlib1g-dev libvulkan-dev mesa-vulkan-drivers glslang-tools
       libglm-dev catch2 nlohmann-json3-dev vulkan-tools python3 python3-numpy python3-meshio "$@")
 missing=()
 for p in "${pkgs[@]}"; do

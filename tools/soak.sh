@@ -13,7 +13,7 @@
 # that are invalid ("hex invalid": uniform dual-contouring hexes can invert, no repair yet). Surface
 # meshes (tri/quad) may be open at the volume's edge: check's exit 0 or 1 is accepted for them.
 # A failing case prints its seed and a one-line command reproducing it; its files are kept in
-# build-soak/failures/SEED/. Exit 0 when no case failed.
+# build-soak/failures/SEED/ (or IVMESH_SOAK_BUILD's). Exit 0 when no case failed.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 count=100 seed=$(( $(date +%s) % 1000000007 )) tlimit=60 keep=0
@@ -26,7 +26,7 @@ while [ $# -gt 0 ]; do
     *) echo "usage: tools/soak.sh [--count N] [--seed S] [--timeout T] [--keep]" >&2; exit 2 ;;
   esac
 done
-B=build-soak
+B=${IVMESH_SOAK_BUILD:-build-soak}  # tools/test.sh points this at build/ (already built there)
 if [ ! -f "$B/build.ninja" ]; then
   cmake -S . -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=Release -DIVMESH_TESTS=OFF >/dev/null || exit 2
 fi
@@ -36,6 +36,18 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/ivmesh_soak.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 echo "soak: $count cases, seeds $seed..$((seed + count - 1)), ${tlimit}s limit per command"
 
+# One line from check --json: its problems, the bad counts, and the first examples.
+problems() {
+  python3 - "$1" <<'PY' 2>/dev/null | cut -c1-400
+import json, sys
+d = json.load(open(sys.argv[1]))
+keys = ["inverted", "zero_volume", "nonconforming_faces", "hanging_nodes", "duplicate_elements", "unused_vertices"]
+b = d.get("boundary", {})
+bk = ["open_edges", "nonmanifold_edges", "nonmanifold_vertices", "misoriented_edges", "folds", "stored_faces_unmatched"]
+bad = [f"{k}={d[k]}" for k in keys if d.get(k)] + [f"{k}={b[k]}" for k in bk if b.get(k)]
+print(d.get("problems"), " ".join(bad), "examples:", json.dumps(d.get("examples", {}))[:200])
+PY
+}
 n_valid=0 n_refused=0 n_hexbad=0 n_surf_open=0 n_fail=0 n_unexpected_ok=0
 declare -A by_kind
 fails=()
@@ -79,7 +91,7 @@ for ((i = 0; i < count; i++)); do
       lines=$(wc -l <"$work/mesh.err")
       if [ "$lines" -eq 1 ] && grep -q '^ivmesh: ' "$work/mesh.err"; then
         n_refused=$((n_refused + 1))
-        k=$(sed -e 's/^ivmesh: //' -e 's/[-0-9.e+]\{2,\}/N/g' "$work/mesh.err" | cut -c1-70)
+        k=$(sed -e 's/^ivmesh: //' -e 's/-\{0,1\}[0-9][0-9.e+-]*/N/g' "$work/mesh.err" | cut -c1-70)
         by_kind[$k]=$(( ${by_kind[$k]:-0} + 1 ))
       else why="exit 2 without exactly one 'ivmesh: ...' line"; fi ;;
     124|137) why="hang: no result within ${tlimit}s" ;;
@@ -87,14 +99,14 @@ for ((i = 0; i < count; i++)); do
   esac
   if [ "$why" = hexbad ]; then
     echo "soak: hex invalid (known limitation): seed $s $params"
-    echo "      problems: $(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(d.get("problems", d.get("errors", "?")))' "$work/check.json" 2>/dev/null | cut -c1-300)"
+    echo "      problems: $(problems "$work/check.json")"
   elif [ -n "$why" ]; then
     n_fail=$((n_fail + 1)); fails+=("$s")
     echo "soak: FAIL seed $s: $why"
     echo "      params: $params"
     echo "      reproduce: tools/soak.sh --count 1 --seed $s   (or: $repro)"
     sed 's/^/      mesh stderr: /' "$work/mesh.err" | head -5
-    [ -s "$work/check.json" ] && echo "      check: $(cut -c1-600 "$work/check.json")"
+    [ -s "$work/check.json" ] && echo "      check: $(problems "$work/check.json")"
     keepdir=$B/failures/$s
     mkdir -p "$keepdir" && cp "$work"/* "$keepdir"/ 2>/dev/null
   fi
