@@ -57,7 +57,7 @@ inline std::string put(const std::string& name, std::string_view s) {
 // exhausting libFuzzer's -rss_limit_mb; real allocation bugs still show as ASan/RSS reports.
 inline ivmesh::VolumeReadOptions volume_options() {
   ivmesh::VolumeReadOptions o;
-  o.max_memory_bytes = 64u << 20;
+  o.max_memory_bytes = 16u << 20;  // 16 MiB: 4M samples
   return o;
 }
 
