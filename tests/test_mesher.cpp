@@ -8,8 +8,8 @@
 // Requirements the mesher did not meet when these tests were written sit in their own
 // TEST_CASEs tagged [!mayfail] (they run and report, CI stays green): all hexes positively
 // oriented, box/phantom sharp edges within 0.1 / 0.25 voxel, periodic sheets' iso distance and
-// volume, the cut face of an object on the volume's face (not beyond it), and validity on two real
-// crops (MRI white matter, frog at 0.5). Drop the tag when they pass.
+// volume, the cut face of an object on the volume's face (not beyond it: ivmesh caps it half a voxel
+// beyond, on the image's extent). Drop the tag when they pass.
 //
 // Set IVMESH_TEST_FACTS=1 to print one line of measured figures per mesh to stderr.
 #include <algorithm>
@@ -979,7 +979,7 @@ TEST_CASE("mesher: MRI crop at 5.5 (skin) meshes valid", "[mesher][data]") {
   check_real_crop("mri_t1_colin27.nrrd", 5.5);
 }
 
-TEST_CASE("mesher: MRI crop at 100.5 (white matter) meshes valid", "[mesher][data][!mayfail]") {
+TEST_CASE("mesher: MRI crop at 100.5 (white matter) meshes valid", "[mesher][data]") {
   check_real_crop("mri_t1_colin27.nrrd", 100.5);
 }
 
@@ -992,6 +992,6 @@ TEST_CASE("mesher: frog label crop, skeleton mask (label 13) meshes valid", "[me
   check_real_crop("frog_tissue_labels.nrrd", 0.5, 13);
 }
 
-TEST_CASE("mesher: frog label crop at 0.5 (all tissue) meshes valid", "[mesher][data][!mayfail]") {
+TEST_CASE("mesher: frog label crop at 0.5 (all tissue) meshes valid", "[mesher][data]") {
   check_real_crop("frog_tissue_labels.nrrd", 0.5, 0, 48);
 }

@@ -89,6 +89,26 @@ void LeafSet::tie_break(const Leaf& f, std::vector<Leaf>& touched) {
     }
   if (best_fixing >= 0) best = best_fixing, best_state = best_fixing_state;
   const LPoint p{f.x + (best & 1), f.y + ((best >> 1) & 1), f.z + ((best >> 2) & 1)};
+  // The move must keep every face and cell "interior" exactly when its corners are in, so the point
+  // has to be a corner of every leaf that touches it: coarser leaves having it inside an edge, a
+  // face or themselves are split first, and the cell is tried again in the next round.
+  bool refined = false;
+  for (int o = 0; o < 8; ++o) {
+    const Leaf l = locate(2 * int64_t(p.x) + ((o & 1) ? 1 : -1), 2 * int64_t(p.y) + ((o & 2) ? 1 : -1),
+                          2 * int64_t(p.z) + ((o & 4) ? 1 : -1));
+    if (!l.valid() || l.level == 0) continue;
+    const int32_t s = l.size();
+    const bool corner = (p.x == l.x || p.x == l.x + s) && (p.y == l.y || p.y == l.y + s) && (p.z == l.z || p.z == l.z + s);
+    if (!corner) {
+      split(l, touched);
+      refined = true;
+    }
+  }
+  if (refined) {
+    --tie_breaks_;
+    touched.push_back(f);
+    return;
+  }
   s_.override_state(p, best_state);
   // Every leaf that has this point on its boundary must be tested again.
   for (int o = 0; o < 8; ++o) {
