@@ -117,3 +117,40 @@ TEST_CASE("noise volumes: every tet mesh valid, including subdivided ambiguous c
     require_valid(rep);
   }
 }
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "synth/phantom.hpp"
+
+namespace {
+
+// Each tet as its sorted vertex coordinates: a mesh's elements independent of vertex numbering.
+std::vector<std::array<double, 12>> tet_set(const Mesh& m) {
+  std::vector<std::array<double, 12>> out;
+  for (size_t t = 0; t < m.num_tets(); ++t) {
+    std::array<std::array<double, 3>, 4> v;
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t q = m.tets[4 * t + k];
+      v[size_t(k)] = {m.x[q], m.y[q], m.z[q]};
+    }
+    std::sort(v.begin(), v.end());
+    std::array<double, 12> flat;
+    for (int k = 0; k < 12; ++k) flat[size_t(k)] = v[size_t(k / 3)][size_t(k % 3)];
+    out.push_back(flat);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the uniform fast path makes the same tets as the general path", "[extract]") {
+  const Volume v = make_phantom(41);
+  const MeshResult fast = mesh(v, MeshMode::interior, 0.0);
+  ::setenv("IVMESH_NO_FAST_PATH", "1", 1);
+  const MeshResult general = mesh(v, MeshMode::interior, 0.0);
+  ::unsetenv("IVMESH_NO_FAST_PATH");
+  REQUIRE(fast.mesh.num_tets() == general.mesh.num_tets());
+  CHECK(tet_set(fast.mesh) == tet_set(general.mesh));
+}
