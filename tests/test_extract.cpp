@@ -7,6 +7,7 @@
 #include "check/checker.hpp"
 #include "core/field.hpp"
 #include "extract/mesher.hpp"
+#include "synth/noise.hpp"
 
 using namespace ivmesh;
 
@@ -69,46 +70,11 @@ TEST_CASE("sphere: valid closed genus-0 tet mesh with the right volume", "[extra
   CHECK(rep["iso_distance_vox"]["max"].get<double>() < 0.25);
 }
 
-namespace {
-
-// Smoothed random noise: plenty of ambiguous cells, saddles and surfaces cut by the volume's edge.
-Volume noise_volume(uint64_t seed, std::array<int, 3> d, int smooth) {
-  uint64_t s = seed * 0x9E3779B97F4A7C15ull + 1;
-  auto next = [&] {
-    s ^= s << 13, s ^= s >> 7, s ^= s << 17;
-    return double(s >> 11) / double(1ull << 53) * 2 - 1;
-  };
-  Volume v = make_volume(d[0], d[1], d[2]);
-  for (auto& x : v.data) x = float(next());
-  for (int pass = 0; pass < smooth; ++pass)
-    for (int a = 0; a < 3; ++a) {
-      Volume w = v;
-      for (int k = 0; k < d[2]; ++k)
-        for (int j = 0; j < d[1]; ++j)
-          for (int i = 0; i < d[0]; ++i) {
-            int idx[3] = {i, j, k};
-            double sum = 0;
-            int cnt = 0;
-            for (int o = -1; o <= 1; ++o) {
-              int q[3] = {i, j, k};
-              q[a] = idx[a] + o;
-              if (q[a] < 0 || q[a] >= d[a]) continue;
-              sum += v.at(q[0], q[1], q[2]);
-              ++cnt;
-            }
-            w.at(i, j, k) = float(sum / cnt);
-          }
-      v = w;
-    }
-  return v;
-}
-
-}  // namespace
 
 TEST_CASE("noise volumes: every tet mesh valid, including subdivided ambiguous cells", "[extract][noise]") {
   for (uint64_t seed = 1; seed <= 12; ++seed) {
-    // Smoothing 1-2 passes: unsmoothed noise with a thin interval splits ~10^5 cells (seconds each).
-    Volume v = noise_volume(seed, {int(9 + seed % 5), int(11 + seed % 3), 10}, int(1 + seed % 2));
+    // Smoothed over 1-2 voxels: unsmoothed noise with a thin interval splits ~10^5 cells.
+    Volume v = make_smoothed_noise(seed, {int64_t(9 + seed % 5), int64_t(11 + seed % 3), 10}, 1.5 + 0.5 * double(seed % 2));
     const bool interval = seed % 2 == 0;
     MeshResult r = interval ? mesh(v, MeshMode::interval, -0.05, 0.08) : mesh(v, MeshMode::interior, 0.01);
     INFO("seed " << seed << " split cells " << r.counters["split_cells"] << " steiner " << r.counters["steiner_cells"]
