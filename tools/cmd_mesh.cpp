@@ -162,9 +162,12 @@ int cmd_mesh(const std::vector<std::string>& argv) {
                 c["triangles"].get<size_t>(), c["quads"].get<size_t>());
     if (!check.is_null()) {
       const auto& q = check["quality"];
-      std::printf("  check     %s", check["valid"].get<bool>() ? "valid" : "INVALID");
-      for (const auto& comp : check["boundary"]["components"])
-        std::printf("; component tag %s genus %s", comp["tag"].dump().c_str(), comp["genus"].dump().c_str());
+      const auto& comps = check["boundary"]["components"];
+      std::printf("  check     %s; %zu boundary component(s), genus", check["valid"].get<bool>() ? "valid" : "INVALID",
+                  comps.size());
+      for (size_t i = 0; i < comps.size() && i < 8; ++i) std::printf(" %s", comps[i]["genus"].dump().c_str());
+      if (comps.size() > 8) std::printf(" ...");
+      if (!check["valid"].get<bool>()) std::printf("; problems %s", check["problems"].dump().c_str());
       std::printf("\n  quality   Joe-Liu min %s mean %s; dihedral %s..%s deg; edge ratio max %s\n",
                   fmt(q["joe_liu"]["min"]).c_str(), fmt(q["joe_liu"]["mean"]).c_str(),
                   fmt(q["dihedral_deg"]["min"], "%.1f").c_str(), fmt(q["dihedral_deg"]["max"], "%.1f").c_str(),
