@@ -36,7 +36,7 @@ stage_normal() {
 stage_sanitize() {
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIVMESH_SANITIZE=ON >/dev/null
   cmake --build build-asan -j "$jobs"
-  ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+  IVMESH_SANITIZED=1 ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j "$jobs" -E "$SAN_EXCLUDE"
 }
 stage_fuzz() { IVMESH_JOBS=$jobs bash tools/fuzz.sh all "$fuzz_secs"; }

@@ -24,7 +24,9 @@ refuse() {
   [ "$(wc -l <"$tmp/err")" -eq 1 ] || { cat "$tmp/err" >&2; fail "$what: expected one stderr line"; }
   grep -q '^ivmesh: ' "$tmp/err" || fail "$what: stderr does not start with 'ivmesh: '"
   grep -Eq "$pattern" "$tmp/err" || { cat "$tmp/err" >&2; fail "$what: message does not match /$pattern/"; }
-  if [ -s "$tmp/rss" ]; then
+  # Not under ASan (tools/test.sh --sanitize sets IVMESH_SANITIZED): its shadow memory makes even an
+  # untouched address-space reservation count in RSS.
+  if [ -s "$tmp/rss" ] && [ -z "${IVMESH_SANITIZED:-}" ]; then
     local kb; kb=$(tail -1 "$tmp/rss")
     [ "$kb" -lt "$rss_cap_kb" ] || fail "$what: peak RSS ${kb} KB: allocated before refusing"
   fi
