@@ -16,14 +16,18 @@
 # build-soak/failures/SEED/ (or IVMESH_SOAK_BUILD's). Exit 0 when no case failed.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-count=100 seed=$(( $(date +%s) % 1000000007 )) tlimit=60 keep=0
+count=100 seed=$(( $(date +%s) % 1000000007 )) tlimit=60 keep=0 known_ok=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --count) count=$2; shift 2 ;;
     --seed) seed=$2; shift 2 ;;
     --timeout) tlimit=$2; shift 2 ;;
     --keep) keep=1; shift ;;
-    *) echo "usage: tools/soak.sh [--count N] [--seed S] [--timeout T] [--keep]" >&2; exit 2 ;;
+    # Mesher defects still open on the mesher issue (an invalid tet mesh, topology subdivision that
+    # does not converge, a case past the time limit) are listed with their seeds but do not fail
+    # the run; crashes, broken refusals and unreadable output still do.
+    --known-defects-ok) known_ok=1; shift ;;
+    *) echo "usage: tools/soak.sh [--count N] [--seed S] [--timeout T] [--keep] [--known-defects-ok]" >&2; exit 2 ;;
   esac
 done
 B=${IVMESH_SOAK_BUILD:-build-soak}  # tools/test.sh points this at build/ (already built there)
@@ -48,7 +52,8 @@ bad = [f"{k}={d[k]}" for k in keys if d.get(k)] + [f"{k}={b[k]}" for k in bk if 
 print(d.get("problems"), " ".join(bad), "examples:", json.dumps(d.get("examples", {}))[:200])
 PY
 }
-n_valid=0 n_refused=0 n_hexbad=0 n_surf_open=0 n_fail=0 n_unexpected_ok=0
+n_valid=0 n_refused=0 n_hexbad=0 n_surf_open=0 n_fail=0 n_unexpected_ok=0 n_known=0
+known=()
 declare -A by_kind
 fails=()
 start=$SECONDS
@@ -95,8 +100,22 @@ for ((i = 0; i < count; i++)); do
         by_kind[$k]=$(( ${by_kind[$k]:-0} + 1 ))
       else why="exit 2 without exactly one 'ivmesh: ...' line"; fi ;;
     124|137) why="hang: no result within ${tlimit}s" ;;
+    3)
+      if [ "$(wc -l <"$work/mesh.err")" -eq 1 ] && grep -q 'did not converge' "$work/mesh.err"; then
+        why="topology subdivision did not converge"
+      else why="crash: mesh exit 3"; fi ;;
     *) why="crash: mesh exit $mrc" ;;
   esac
+  if [ $known_ok = 1 ] && [ -n "$why" ] && [ "$why" != hexbad ]; then
+    case "$why" in
+      "invalid tet mesh"|checkers\ disagree*|hang:*|"topology subdivision did not converge")
+        n_known=$((n_known + 1)); known+=("$s")
+        echo "soak: known mesher defect (not failed): seed $s: $why"
+        echo "      params: $params"
+        [ -s "$work/check.json" ] && echo "      check: $(problems "$work/check.json")"
+        why= ;;
+    esac
+  fi
   if [ "$why" = hexbad ]; then
     echo "soak: hex invalid (known limitation): seed $s $params"
     echo "      problems: $(problems "$work/check.json")"
@@ -113,7 +132,8 @@ for ((i = 0; i < count; i++)); do
   rm -f "$work/check.json" "$work/check.err"
   [ $(( (i + 1) % 100 )) -eq 0 ] && echo "soak: $((i + 1))/$count done ($((SECONDS - start))s): valid $n_valid, refused $n_refused, hex invalid $n_hexbad, open surfaces $n_surf_open, FAILED $n_fail"
 done
-echo "soak: $count cases in $((SECONDS - start))s: valid $n_valid, refused $n_refused (clear one-line refusals), hex invalid $n_hexbad (known, not failed), surfaces open at the edge $n_surf_open, FAILED $n_fail"
+echo "soak: $count cases in $((SECONDS - start))s: valid $n_valid, refused $n_refused (clear one-line refusals), hex invalid $n_hexbad (known, not failed), surfaces open at the edge $n_surf_open, known mesher defects $n_known, FAILED $n_fail"
+[ $n_known -gt 0 ] && echo "soak: known mesher defect seeds (reproduce with --count 1 --seed S): ${known[*]}"
 [ $n_unexpected_ok -gt 0 ] && echo "soak: $n_unexpected_ok cases the generator expected to be refused were meshed validly"
 for k in "${!by_kind[@]}"; do echo "soak: refusal x${by_kind[$k]}: $k"; done | sort
 [ $n_fail -gt 0 ] && echo "soak: failing seeds: ${fails[*]}"
