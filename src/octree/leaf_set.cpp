@@ -210,7 +210,6 @@ LeafBoundary LeafSet::boundary(const Leaf& l) const {
   };
   for (int c = 0; c < 8; ++c) add_point((c & 1) * 2, ((c >> 1) & 1) * 2, ((c >> 2) & 1) * 2);
   // Edges: split ones through their midpoint.
-  bool split_edge[3][2][2] = {};
   for (int a = 0; a < 3; ++a) {
     const int b = (a + 1) % 3, c = (a + 2) % 3;
     for (int ib = 0; ib < 2; ++ib)
@@ -221,7 +220,6 @@ LeafBoundary LeafSet::boundary(const Leaf& l) const {
         lo[c] = hi[c] = mid[c] = 2 * ic;
         const LPoint p0{l.x + lo[0] * h, l.y + lo[1] * h, l.z + lo[2] * h};
         const bool sp = l.level > 0 && edge_split(p0, a, s);
-        split_edge[a][ib][ic] = sp;
         const uint8_t P0 = add_point(lo[0], lo[1], lo[2]), P1 = add_point(hi[0], hi[1], hi[2]);
         if (sp) {
           const uint8_t M = add_point(mid[0], mid[1], mid[2]);
@@ -288,7 +286,6 @@ LeafBoundary LeafSet::boundary(const Leaf& l) const {
       }
     }
   }
-  (void)split_edge;
   return B;
 }
 
