@@ -120,3 +120,13 @@ TEST_CASE("the uniform fast path makes the same tets as the general path", "[ext
   REQUIRE(fast.mesh.num_tets() == general.mesh.num_tets());
   CHECK(tet_set(fast.mesh) == tet_set(general.mesh));
 }
+
+TEST_CASE("an empty region is refused, not written as an empty mesh", "[extract]") {
+  // Everything inside the outer sphere is interior, so the exterior region is empty.
+  Volume v = sample(17, [](double, double, double) { return 100.0; });
+  v.at(0, 0, 0) = 0.0f;
+  MeshParams p;
+  p.region.mode = MeshMode::exterior;
+  p.region.iso1 = 50;
+  REQUIRE_THROWS_WITH(mesh_volume(v, p), Catch::Contains("nothing to mesh"));
+}

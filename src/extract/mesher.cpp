@@ -71,6 +71,9 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     extract_surface(ctx, req);
     lap("extract");
   }
+  if (r.mesh.num_tets() + r.mesh.num_hexes() + r.mesh.num_tris() + r.mesh.num_quads() == 0)
+    throw usage_error("nothing to mesh: no cell of the volume lies in the " + to_string(params.region.mode) +
+                      " region for these isovalues");
   return r;
 }
 
