@@ -7,6 +7,7 @@
 #include "check/checker.hpp"
 #include "core/field.hpp"
 #include "extract/mesher.hpp"
+#include "mesh_validity.hpp"
 #include "synth/noise.hpp"
 
 using namespace ivmesh;
@@ -41,14 +42,7 @@ MeshResult mesh(const Volume& v, MeshMode mode, double iso, double iso2 = 0, Ele
 
 void require_valid(const nlohmann::json& r) {
   INFO(r.dump(1).substr(0, 3000));
-  CHECK(r["inverted"] == 0);
-  CHECK(r["zero_volume"] == 0);
-  CHECK(r["nonconforming_faces"] == 0);
-  CHECK(r["hanging_nodes"] == 0);
-  CHECK(r["duplicate_elements"] == 0);
-  CHECK(r["unused_vertices"] == 0);
-  CHECK(r["boundary"]["closed"] == true);
-  CHECK(r["boundary"]["manifold"] == true);
+  check_valid_mesh(r);
   REQUIRE(r["valid"] == true);
 }
 

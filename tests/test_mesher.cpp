@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <array>
 #include <catch2/catch.hpp>
+
+#include "mesh_validity.hpp"
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -250,16 +252,7 @@ void facts(const std::string& name, const json& r, const std::string& extra = ""
 // The volume-mesh validity criteria of the issue, one CHECK each so every failure is reported.
 void check_valid(const json& r) {
   INFO(summary(r));
-  CHECK(r["counts"]["tets"].get<int>() + r["counts"]["hexes"].get<int>() > 0);
-  CHECK(r["inverted"] == 0);
-  CHECK(r["zero_volume"] == 0);
-  CHECK(r["nonconforming_faces"] == 0);
-  CHECK(r["hanging_nodes"] == 0);
-  CHECK(r["duplicate_elements"] == 0);
-  CHECK(r["unused_vertices"] == 0);
-  CHECK(r["boundary"]["closed"] == true);
-  CHECK(r["boundary"]["manifold"] == true);
-  CHECK(r["valid"] == true);
+  check_valid_mesh(r);
 }
 
 void check_topology(const json& r, int components, const std::vector<int>& genus) {

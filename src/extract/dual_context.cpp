@@ -17,13 +17,6 @@ double joe_liu_cubed(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
   return v6 > 0 ? q : -q;
 }
 
-double joe_liu_signed(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
-  const double v = orient6(a, b, c, d) / 6.0;
-  if (v <= 0) return v;
-  const double l2 = norm2(b - a) + norm2(c - a) + norm2(d - a) + norm2(c - b) + norm2(d - b) + norm2(d - c);
-  return 12.0 * std::cbrt(9.0 * v * v) / l2;
-}
-
 DualContext::DualContext(const LeafSet& leaves, Mesh& mesh) : L_(leaves), mesh_(mesh) {
   const FieldSampler& S = sampler();
   for (int a = 0; a < 3; ++a) nc_[a] = L_.cells(a), ns_[a] = S.ext(a);

@@ -75,9 +75,8 @@ class DualContext {
   std::vector<uint32_t> sample_ids_, cell_ids_;
 };
 
-// Joe-Liu quality of the tet (a,b,c,d), negative when inverted (for diagonal choices).
-double joe_liu_signed(Vec3 a, Vec3 b, Vec3 c, Vec3 d);
-// Its cube, signed (monotone in Joe-Liu, no cube root): for comparisons in hot loops.
+// The cube of the tet's Joe-Liu quality, signed like its volume: monotone in Joe-Liu with no cube
+// root, for diagonal choices and untangling in hot loops (quality/metrics.hpp has the full metrics).
 double joe_liu_cubed(Vec3 a, Vec3 b, Vec3 c, Vec3 d);
 
 }  // namespace ivmesh
