@@ -89,13 +89,29 @@ uint32_t DualContext::cell_minimizer(int64_t i, int64_t j, int64_t k) {
   return id;
 }
 
+// Corners decide unless they all agree and a smaller neighbour puts points (split-edge midpoints,
+// split-face centres) on the leaf's boundary: a leaf with out corners and an in point on its face
+// (or the reverse) is a boundary leaf, and the rings around that face expect its minimiser.
 LeafKind DualContext::kind(const Leaf& l) const {
+  int n;
   if (l.level == kDepth) {
-    const uint8_t m = mask_[cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth)];
-    return m == 0 ? LeafKind::empty : (m == 255 ? LeafKind::interior : LeafKind::boundary);
+    const size_t c = cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth);
+    const uint8_t m = mask_[c];
+    n = m == 0 ? 0 : (m == 255 ? 8 : 1);
+    if (regular_[c] || n == 1) return n == 0 ? LeafKind::empty : (n == 8 ? LeafKind::interior : LeafKind::boundary);
+  } else {
+    n = L_.in_corners(l);
+    if (n != 0 && n != 8) return LeafKind::boundary;
   }
-  const int n = L_.in_corners(l);
-  return n == 0 ? LeafKind::empty : (n == 8 ? LeafKind::interior : LeafKind::boundary);
+  const uint64_t key = leaf_key(l);
+  const uint32_t memo = kind_memo_.find(key);
+  if (memo != ~0u) return LeafKind(memo);
+  const LeafBoundary B = L_.boundary(l);
+  bool any_in = false, any_out = false;
+  for (int p = 0; p < B.npoints; ++p) (B.state[size_t(p)] == st_in ? any_in : any_out) = true;
+  const LeafKind k = any_in && any_out ? LeafKind::boundary : (any_in ? LeafKind::interior : LeafKind::empty);
+  kind_memo_.insert(key, uint32_t(k));
+  return k;
 }
 
 uint32_t DualContext::add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size) {

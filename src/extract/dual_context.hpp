@@ -67,6 +67,7 @@ class DualContext {
   const LeafSet& L_;
   Mesh& mesh_;
   HashMap64 lattice_ids_, leaf_ids_, five_tet_memo_;
+  mutable HashMap64 kind_memo_;
   std::vector<Vec3> anchor_;
   std::vector<uint8_t> movable_;
   std::vector<double> cell_size_;

@@ -57,8 +57,9 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide) : s_(sampler) {
     std::sort(touched.begin(), touched.end(), [](const Leaf& a, const Leaf& b) { return leaf_key(a) < leaf_key(b); });
     touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
     candidates.clear();
+    // All of them: a leaf with uniform corners can still have a crossing on a split edge or face.
     for (const Leaf& t : touched)
-      if (!is_split(t) && in_corners(t) != 8) candidates.push_back(t);
+      if (!is_split(t)) candidates.push_back(t);
   }
 }
 

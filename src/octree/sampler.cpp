@@ -49,8 +49,10 @@ bool FieldSampler::outside_sphere(Vec3 p) const {
 }
 
 uint8_t FieldSampler::state_at_index(Vec3 p) const {
+  // On the cap plane counts as beyond it: no in point lies on the cap, so the tets near it are not
+  // coned from a point in the plane of the minimisers of the cells it cuts.
   for (int a = 0; a < 3; ++a)
-    if (p[a] < -0.5 || p[a] > double(vol_.dims[a]) - 0.5) return void_state_;
+    if (p[a] <= -0.5 || p[a] >= double(vol_.dims[a]) - 0.5) return void_state_;
   if (spec_.mode == MeshMode::exterior && spec_.outer == OuterKind::sphere && outside_sphere(p)) return st_outer;
   const uint8_t s = state_of_value(trilinear_value(vol_, p));
   return s;
@@ -102,12 +104,12 @@ Hermite FieldSampler::crossing(const LPoint& in, const LPoint& out) const {
   Hermite h{};
   h.tag = tag;
   if (tag == st_void || (tag == st_outer && void_state_ == st_outer && state_at_index(b) == void_state_ &&
-                         (b[axis] < -0.5 || b[axis] > double(vol_.dims[axis]) - 0.5))) {
-    // The cap: the plane half a voxel beyond the last sample, or the edge's midpoint when the in end
-    // already lies on that plane (so the crossing never coincides with an end).
+                         (b[axis] <= -0.5 || b[axis] >= double(vol_.dims[axis]) - 0.5))) {
+    // The cap: the plane half a voxel beyond the last sample (kept a hair inside the edge when the
+    // out end lies on it, so the crossing never coincides with an end).
     const double plane = b[axis] < a[axis] ? -0.5 : double(vol_.dims[axis]) - 0.5;
     double t = (plane - a[axis]) / (b[axis] - a[axis]);
-    if (!(t > 0 && t < 1)) t = 0.5;
+    t = std::clamp(t, 1e-3, 1 - 1e-3);
     h.pos = a + t * (b - a);
     h.normal = Vec3();
     h.normal[axis] = b[axis] > a[axis] ? 1.0 : -1.0;
