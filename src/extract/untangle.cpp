@@ -21,6 +21,9 @@ double tet_q(const Mesh& m, size_t t) {
 // A tet with Joe-Liu below 1e-6 counts as bad (the checker's zero-volume bound is far below); the
 // comparison is on the cube.
 constexpr double kMinQuality = 1e-18;
+// A repaired star whose worst Joe-Liu is at least 0.02 is good enough (the quality stage improves it): then the nearest such
+// position wins.
+constexpr double kAcceptable = 0.02 * 0.02 * 0.02;
 
 }  // namespace
 
@@ -38,60 +41,86 @@ UntangleStats untangle(Mesh& m, const std::vector<Vec3>& anchor, const std::vect
   std::vector<uint32_t> fill(start.begin(), start.end() - 1);
   for (size_t t = 0; t < nt; ++t)
     for (int k = 0; k < 4; ++k) list[fill[m.tets[4 * t + k]]++] = uint32_t(t);
-  // A star is judged first by how many of its tets are bad, then by its worst tet: a vertex that
-  // cannot fix every tet around it can still fix some (a neighbour's move may fix the rest).
+  // A star is judged first by how many of its tets are bad (a vertex that cannot fix every tet
+  // around it can still fix some; a neighbour's move may fix the rest), then whether its worst tet
+  // is acceptable, then, among acceptable positions, by the distance from the vertex's own
+  // minimiser (it lies on the surface: move it as little as needed), else by its worst tet.
   struct Score {
     size_t bad;
-    double worst;
-    bool operator>(const Score& o) const { return bad != o.bad ? bad < o.bad : worst > o.worst; }
+    bool acceptable;
+    double worst, dist2;
+    bool operator>(const Score& o) const {
+      if (bad != o.bad) return bad < o.bad;
+      if (acceptable != o.acceptable) return acceptable;
+      return acceptable ? dist2 < o.dist2 : worst > o.worst;
+    }
   };
+  std::vector<Vec3> home(nv);
+  for (size_t v = 0; v < nv; ++v) home[v] = vpos(m, uint32_t(v));
   auto star_quality = [&](uint32_t v) {
-    Score s{0, 1e300};
+    Score s{0, false, 1e300, norm2(vpos(m, v) - home[v])};
     for (uint32_t i = start[v]; i < start[v + 1]; ++i) {
       const double q = tet_q(m, list[i]);
       s.bad += q <= kMinQuality;
       s.worst = std::min(s.worst, q);
     }
+    s.acceptable = s.worst >= kAcceptable;
     return s;
+  };
+  // The best position for v (its place restored afterwards): the segment toward the anchor (the
+  // smallest move that helps), a coarse search over the cell around the anchor, then a fine one
+  // around the best so far (a sliver between minimisers on a shared feature line needs a small,
+  // exact move).
+  auto search = [&](uint32_t v, Score& best_q) {
+    const Vec3 keep = vpos(m, v);
+    Vec3 best = keep;
+    best_q = star_quality(v);
+    auto consider = [&](Vec3 p) {
+      m.x[v] = p.x, m.y[v] = p.y, m.z[v] = p.z;
+      const Score q = star_quality(v);
+      if (q > best_q) best_q = q, best = p;
+    };
+    consider(anchor[v]);
+    for (int i = 1; i < 10; ++i) consider(keep + (0.1 * i) * (anchor[v] - keep));
+    const double h = cell_size[v];
+    for (const double step : {0.2 * h, 0.04 * h}) {
+      const Vec3 c = step > 0.1 * h ? anchor[v] : best;
+      for (int a = -2; a <= 2; ++a)
+        for (int b = -2; b <= 2; ++b)
+          for (int d = -2; d <= 2; ++d) {
+            const Vec3 p = c + Vec3(step * a, step * b, step * d);
+            if ((a || b || d) && std::abs(p.x - anchor[v].x) <= 0.45 * h && std::abs(p.y - anchor[v].y) <= 0.45 * h &&
+                std::abs(p.z - anchor[v].z) <= 0.45 * h)
+              consider(p);
+          }
+    }
+    m.x[v] = keep.x, m.y[v] = keep.y, m.z[v] = keep.z;
+    return best;
   };
   std::vector<uint8_t> moved(nv, 0);
   for (int round = 0; round < 32 && !bad.empty(); ++round) {
     std::vector<uint32_t> verts;
-    for (size_t t : bad)
+    // Each bad tet in turn: of its movable vertices, move the one whose best position is best
+    // (fixes its star with the smallest move from its minimiser), so the vertex that is really
+    // out of place moves, not the first one found.
+    for (size_t t : bad) {
+      if (tet_q(m, t) > kMinQuality) continue;
+      uint32_t pick = ~0u;
+      Vec3 pick_at;
+      Score pick_q{};
       for (int k = 0; k < 4; ++k) {
         const uint32_t v = m.tets[4 * t + k];
-        if (cell_size[v] > 0) verts.push_back(v);
+        if (cell_size[v] <= 0) continue;
+        Score q;
+        const Vec3 at = search(v, q);
+        if (pick == ~0u || q > pick_q) pick = v, pick_at = at, pick_q = q;
       }
-    std::sort(verts.begin(), verts.end());
-    verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
-    if (verts.empty()) break;
-    for (uint32_t v : verts) {
-      const Vec3 keep = vpos(m, v);
-      Vec3 best = keep;
-      Score best_q = star_quality(v);
-      auto consider = [&](Vec3 p) {
-        m.x[v] = p.x, m.y[v] = p.y, m.z[v] = p.z;
-        const Score q = star_quality(v);
-        if (q > best_q) best_q = q, best = p;
-      };
-      consider(anchor[v]);
-      // A coarse search over the cell around the anchor, then a fine one around the best so far
-      // (a sliver between minimisers on a shared feature line needs a small, exact move).
-      const double h = cell_size[v];
-      for (const double step : {0.2 * h, 0.04 * h}) {
-        const Vec3 c = step > 0.1 * h ? anchor[v] : best;
-        for (int a = -2; a <= 2; ++a)
-          for (int b = -2; b <= 2; ++b)
-            for (int d = -2; d <= 2; ++d) {
-              const Vec3 p = c + Vec3(step * a, step * b, step * d);
-              if ((a || b || d) && std::abs(p.x - anchor[v].x) <= 0.45 * h && std::abs(p.y - anchor[v].y) <= 0.45 * h &&
-                  std::abs(p.z - anchor[v].z) <= 0.45 * h)
-                consider(p);
-            }
-      }
-      m.x[v] = best.x, m.y[v] = best.y, m.z[v] = best.z;
-      if (!(best == keep)) moved[v] = 1;
+      if (pick == ~0u) continue;
+      if (!(pick_at == vpos(m, pick))) moved[pick] = 1;
+      m.x[pick] = pick_at.x, m.y[pick] = pick_at.y, m.z[pick] = pick_at.z;
+      verts.push_back(pick);
     }
+    if (verts.empty()) break;
     std::vector<size_t> next;
     for (uint32_t v : verts)
       for (uint32_t i = start[v]; i < start[v + 1]; ++i) next.push_back(list[i]);
