@@ -68,19 +68,18 @@ void eigen_sym3(const double s[6], double w[3], double v[3][3]) {
   for (int i = 0; i < 3; ++i) w[i] = a[i][i];
 }
 
-Vec3 Qef::solve(double truncation) const {
-  const Vec3 c = mass_point();
-  if (count == 0) return c;
+namespace {
+
+// x = c + M⁺ (Aᵀb − M c) over the eigenvalues of M kept by the truncation (M = AᵀA, possibly with
+// the rows and columns of fixed coordinates zeroed, so those coordinates stay at c's).
+Vec3 solve_about(const double m[6], const double atb[3], Vec3 c, double truncation) {
   double w[3], v[3][3];
-  eigen_sym3(ata, w, v);
-  // Singular values of A are sqrt of AᵀA's eigenvalues.
-  double smax = 0;
+  eigen_sym3(m, w, v);
+  double smax = 0;  // singular values of A are sqrt of AᵀA's eigenvalues
   for (double e : w) smax = std::max(smax, std::sqrt(std::max(e, 0.0)));
   if (smax <= 0) return c;
-  // r = Aᵀb − AᵀA c, x = c + V diag(1/w) Vᵀ r over the kept eigenvalues.
-  const double r[3] = {atb[0] - (ata[0] * c.x + ata[1] * c.y + ata[2] * c.z),
-                       atb[1] - (ata[1] * c.x + ata[3] * c.y + ata[4] * c.z),
-                       atb[2] - (ata[2] * c.x + ata[4] * c.y + ata[5] * c.z)};
+  const double r[3] = {atb[0] - (m[0] * c.x + m[1] * c.y + m[2] * c.z), atb[1] - (m[1] * c.x + m[3] * c.y + m[4] * c.z),
+                       atb[2] - (m[2] * c.x + m[4] * c.y + m[5] * c.z)};
   Vec3 x = c;
   for (int k = 0; k < 3; ++k) {
     const double sv = std::sqrt(std::max(w[k], 0.0));
@@ -91,6 +90,65 @@ Vec3 Qef::solve(double truncation) const {
     x.z += v[2][k] * proj;
   }
   return x;
+}
+
+}  // namespace
+
+double Qef::error(Vec3 x) const {
+  const double mx[3] = {ata[0] * x.x + ata[1] * x.y + ata[2] * x.z, ata[1] * x.x + ata[3] * x.y + ata[4] * x.z,
+                        ata[2] * x.x + ata[4] * x.y + ata[5] * x.z};
+  return x.x * mx[0] + x.y * mx[1] + x.z * mx[2] - 2 * (x.x * atb[0] + x.y * atb[1] + x.z * atb[2]) + btb;
+}
+
+Vec3 Qef::solve(double truncation) const {
+  const Vec3 c = mass_point();
+  if (count == 0) return c;
+  return solve_about(ata, atb, c, truncation);
+}
+
+Vec3 Qef::solve_in_box(Vec3 lo, Vec3 hi, double truncation) const {
+  const Vec3 c = mass_point();
+  if (count == 0) return c;
+  auto inside = [&](Vec3 x) {
+    for (int a = 0; a < 3; ++a)
+      if (!(x[a] >= lo[a] && x[a] <= hi[a])) return false;
+    return true;
+  };
+  const Vec3 free = solve_about(ata, atb, c, truncation);
+  if (inside(free)) return free;
+  // The constrained minimum lies on the box's boundary: try every face, edge and corner (each
+  // coordinate free, at lo or at hi), the same truncated solve on the free coordinates, and keep
+  // the feasible candidate of least error (first in this order on ties).
+  Vec3 best = c;
+  double best_e = 1e300;
+  for (int code = 1; code < 27; ++code) {  // base-3 digit per axis: 0 free, 1 lo, 2 hi
+    int d[3] = {code % 3, (code / 3) % 3, code / 9};
+    Vec3 x0 = c;
+    double m[6] = {ata[0], ata[1], ata[2], ata[3], ata[4], ata[5]};
+    double b[3] = {atb[0], atb[1], atb[2]};
+    for (int a = 0; a < 3; ++a) {
+      if (d[a] == 0) continue;
+      x0[a] = d[a] == 1 ? lo[a] : hi[a];
+    }
+    // Fold the fixed coordinates into the right-hand side, then zero their rows and columns.
+    static const int idx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+    for (int a = 0; a < 3; ++a)
+      if (d[a] != 0)
+        for (int f = 0; f < 3; ++f)
+          if (d[f] == 0) b[f] -= m[idx[f][a]] * x0[a];
+    for (int a = 0; a < 3; ++a)
+      if (d[a] != 0) {
+        for (int f = 0; f < 3; ++f) m[idx[a][f]] = 0;
+        b[a] = 0;
+      }
+    Vec3 x = solve_about(m, b, x0, truncation);
+    for (int a = 0; a < 3; ++a)
+      if (d[a] != 0) x[a] = x0[a];
+    if (!inside(x)) continue;
+    const double e = error(x);
+    if (e < best_e) best_e = e, best = x;
+  }
+  return best;
 }
 
 }  // namespace ivmesh

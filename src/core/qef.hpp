@@ -19,6 +19,11 @@ struct Qef {
   Vec3 mass_point() const;
   // Minimiser (relative coordinates, like the points added).
   Vec3 solve(double truncation = 0.1) const;
+  // The minimiser constrained to the box [lo, hi] (DESIGN §4: "replaced by the cell-constrained
+  // one"): the free minimiser when inside, else the best over the box's faces, edges and corners.
+  Vec3 solve_in_box(Vec3 lo, Vec3 hi, double truncation = 0.1) const;
+  // Σ (nᵢ·(x − pᵢ))² at x.
+  double error(Vec3 x) const;
 };
 
 // Symmetric 3×3 eigen-decomposition by cyclic Jacobi: a = V diag(w) Vᵀ, columns of V eigenvectors.

@@ -146,14 +146,31 @@ uint32_t DualContext::minimizer(const Leaf& l) {
 
 // The QEF minimiser over the Hermite data of the leaf's boundary edges: its minimal edges from
 // `generic`, or, for a regular voxel cell (nullptr), its own 12 edges.
+// Fraction of a cell's size that its minimiser keeps from the cell's faces.
+constexpr double kCellMargin = 0.05;
+
 uint32_t DualContext::solve_minimizer(const Leaf& l, const LeafBoundary* generic) {
   const FieldSampler& S = sampler();
   const Vec3 corner = lattice_to_index(l.corner());
   const double size = double(l.size()) / kVoxel;
   const auto& sp = S.volume().spacing;
   Qef q;
+  // A leaf beyond the last sample plane along an axis (in the pad, under the cap) sees the field
+  // clamped to that plane, constant along the axis: its isosurface normals lose that component,
+  // so the rim where the surface meets the cap lies on the clamped field's isosurface.
+  bool beyond[3];
+  for (int a = 0; a < 3; ++a)
+    beyond[a] = corner[a] + size <= 0 || corner[a] >= double(S.volume().dims[a] - 1);
+  const bool any_beyond = beyond[0] || beyond[1] || beyond[2];
   auto add = [&](const LPoint& in, const LPoint& out) {
-    const Hermite h = S.crossing(in, out);
+    Hermite h = S.crossing(in, out);
+    if (any_beyond && (h.tag == st_out1 || h.tag == st_out2)) {
+      for (int a = 0; a < 3; ++a)
+        if (beyond[a]) h.normal[a] = 0;
+      const double len = norm(h.normal);
+      if (!(len > 1e-6)) return;
+      h.normal = (1.0 / len) * h.normal;
+    }
     const Vec3 rel = h.pos - corner;
     q.add({rel.x * sp[0], rel.y * sp[1], rel.z * sp[2]}, h.normal);
   };
@@ -181,11 +198,13 @@ uint32_t DualContext::solve_minimizer(const Leaf& l, const LeafBoundary* generic
       else add(corner_point(c1), corner_point(c0));
     }
   }
-  Vec3 x = q.solve(0.1);
+  const double ext[3] = {size * sp[0], size * sp[1], size * sp[2]};
+  // Constrained to the cell shrunk by a margin: minimisers of neighbouring cells pressed onto their
+  // shared face or edge would make slivers that no move inside the cells repairs.
+  const double m = kCellMargin;
+  Vec3 x = q.solve_in_box({m * ext[0], m * ext[1], m * ext[2]}, {(1 - m) * ext[0], (1 - m) * ext[1], (1 - m) * ext[2]}, 0.1);
   x = {x.x / sp[0], x.y / sp[1], x.z / sp[2]};
-  bool inside = true;
-  for (int a = 0; a < 3; ++a) inside &= x[a] >= 0 && x[a] <= size;
-  if (!inside) {  // outside its cell: the mass point (which lies in the cell)
+  if (!(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z))) {
     const Vec3 mp = q.mass_point();
     x = {mp.x / sp[0], mp.y / sp[1], mp.z / sp[2]};
   }

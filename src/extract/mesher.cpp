@@ -63,6 +63,8 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     r.counters["inverted_raw"] = double(us.inverted_before);
     r.counters["inverted_after_untangle"] = double(us.inverted_after);
     r.counters["untangled_vertices"] = double(us.vertices_moved);
+    r.counters["folds_raw"] = double(us.folds_before);
+    r.counters["folds_after_untangle"] = double(us.folds_after);
     lap("untangle");
   } else {
     SurfaceRequest req;

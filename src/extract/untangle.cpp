@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
+#include "core/hash_map.hpp"
 #include "extract/dual_context.hpp"
 
 namespace ivmesh {
@@ -12,18 +11,84 @@ namespace {
 
 Vec3 vpos(const Mesh& m, uint32_t v) { return {m.x[v], m.y[v], m.z[v]}; }
 
-// Quality used to judge a tet here: Joe-Liu cubed, ≤ 0 for inverted or flat.
-double tet_q(const Mesh& m, size_t t) {
-  const uint32_t* q = &m.tets[4 * t];
-  return joe_liu_cubed(vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]));
-}
-
 // A tet with Joe-Liu below 1e-6 counts as bad (the checker's zero-volume bound is far below); the
 // comparison is on the cube.
 constexpr double kMinQuality = 1e-18;
-// A repaired star whose worst Joe-Liu is at least 0.02 is good enough (the quality stage improves it): then the nearest such
-// position wins.
+// A repaired star whose worst Joe-Liu is at least 0.02 is good enough (the quality stage improves
+// it): then the position nearest the vertex's minimiser wins.
 constexpr double kAcceptable = 0.02 * 0.02 * 0.02;
+// Two boundary triangles on one edge whose normals are within 0.6° of opposite are a fold (the
+// checker's bound, 1e-8 on the cosine in physical coordinates, is far tighter; this one holds
+// under the anisotropic spacing that maps index space to physical space).
+constexpr double kFoldCos = 5e-5;
+
+// The things that can be bad: the tets, then the pairs of boundary triangles on each boundary edge.
+// Each has four vertices; a vertex's star is the items it belongs to.
+struct Items {
+  const Mesh& m;
+  size_t nt = 0;
+  std::vector<uint32_t> pair_tris;  // 2 per pair (triangle indices)
+  std::vector<uint32_t> verts;      // 4 per item
+  std::vector<uint32_t> start, list;
+
+  explicit Items(const Mesh& mesh) : m(mesh), nt(mesh.num_tets()) {
+    verts.assign(m.tets.begin(), m.tets.end());
+    // Boundary edges shared by exactly two stored triangles.
+    const size_t ntri = m.num_tris();
+    HashMap64 first(2 * ntri + 16);
+    std::vector<uint8_t> seen_twice;
+    for (size_t t = 0; t < ntri; ++t)
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t a = m.tris[3 * t + e], b = m.tris[3 * t + (e + 1) % 3];
+        const uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+        const auto [slot, inserted] = first.insert(key, uint32_t(pair_tris.size() / 2));
+        if (inserted) {
+          pair_tris.insert(pair_tris.end(), {uint32_t(t), ~0u});
+          seen_twice.push_back(0);
+        } else if (seen_twice[slot]++ == 0) {
+          pair_tris[2 * slot + 1] = uint32_t(t);
+        }
+      }
+    size_t w = 0;
+    for (size_t p = 0; p < seen_twice.size(); ++p)
+      if (seen_twice[p] == 1) pair_tris[2 * w] = pair_tris[2 * p], pair_tris[2 * w + 1] = pair_tris[2 * p + 1], ++w;
+    pair_tris.resize(2 * w);
+    for (size_t p = 0; p < w; ++p) {
+      const uint32_t* ta = &m.tris[3 * pair_tris[2 * p]];
+      const uint32_t* tb = &m.tris[3 * pair_tris[2 * p + 1]];
+      uint32_t opp = tb[0];
+      for (int k = 0; k < 3; ++k)
+        if (tb[k] != ta[0] && tb[k] != ta[1] && tb[k] != ta[2]) opp = tb[k];
+      verts.insert(verts.end(), {ta[0], ta[1], ta[2], opp});
+    }
+    const size_t nv = m.num_vertices(), ni = size();
+    start.assign(nv + 1, 0);
+    for (uint32_t v : verts) ++start[v + 1];
+    for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    list.resize(verts.size());
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t i = 0; i < ni; ++i)
+      for (int k = 0; k < 4; ++k) list[fill[verts[4 * i + k]]++] = uint32_t(i);
+  }
+  size_t size() const { return verts.size() / 4; }
+  bool is_tet(size_t i) const { return i < nt; }
+  // Joe-Liu cubed of a tet (≤ 0 inverted or flat); for a pair, +1 or −1 (folded).
+  double quality(size_t i) const {
+    if (is_tet(i)) {
+      const uint32_t* q = &verts[4 * i];
+      return joe_liu_cubed(vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]));
+    }
+    const size_t p = i - nt;
+    auto normal = [&](uint32_t t) {
+      const uint32_t* c = &m.tris[3 * t];
+      return cross(vpos(m, c[1]) - vpos(m, c[0]), vpos(m, c[2]) - vpos(m, c[0]));
+    };
+    const Vec3 na = normal(pair_tris[2 * p]), nb = normal(pair_tris[2 * p + 1]);
+    const double l = norm(na) * norm(nb);
+    return l > 0 && dot(na, nb) < -(1.0 - kFoldCos) * l ? -1.0 : 1.0;
+  }
+  bool bad(size_t i) const { return quality(i) <= kMinQuality; }
+};
 
 }  // namespace
 
@@ -32,16 +97,15 @@ UntangleStats untangle(Mesh& m, const std::vector<Vec3>& anchor, const std::vect
   const size_t nt = m.num_tets(), nv = m.num_vertices();
   std::vector<size_t> bad;
   for (size_t t = 0; t < nt; ++t)
-    if (tet_q(m, t) <= kMinQuality) bad.push_back(t);
+    if (joe_liu_cubed(vpos(m, m.tets[4 * t]), vpos(m, m.tets[4 * t + 1]), vpos(m, m.tets[4 * t + 2]),
+                      vpos(m, m.tets[4 * t + 3])) <= kMinQuality)
+      bad.push_back(t);
   st.inverted_before = bad.size();
+  const Items items(m);
+  for (size_t i = nt; i < items.size(); ++i)
+    if (items.bad(i)) bad.push_back(i), ++st.folds_before;
   if (bad.empty()) return st;
-  std::vector<uint32_t> start(nv + 1, 0), list(4 * nt);
-  for (uint32_t v : m.tets) ++start[v + 1];
-  for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-  std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-  for (size_t t = 0; t < nt; ++t)
-    for (int k = 0; k < 4; ++k) list[fill[m.tets[4 * t + k]]++] = uint32_t(t);
-  // A star is judged first by how many of its tets are bad (a vertex that cannot fix every tet
+  // A star is judged first by how many of its items are bad (a vertex that cannot fix every tet
   // around it can still fix some; a neighbour's move may fix the rest), then whether its worst tet
   // is acceptable, then, among acceptable positions, by the distance from the vertex's own
   // minimiser (it lies on the surface: move it as little as needed), else by its worst tet.
@@ -59,8 +123,8 @@ UntangleStats untangle(Mesh& m, const std::vector<Vec3>& anchor, const std::vect
   for (size_t v = 0; v < nv; ++v) home[v] = vpos(m, uint32_t(v));
   auto star_quality = [&](uint32_t v) {
     Score s{0, false, 1e300, norm2(vpos(m, v) - home[v])};
-    for (uint32_t i = start[v]; i < start[v + 1]; ++i) {
-      const double q = tet_q(m, list[i]);
+    for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) {
+      const double q = items.quality(items.list[i]);
       s.bad += q <= kMinQuality;
       s.worst = std::min(s.worst, q);
     }
@@ -80,8 +144,11 @@ UntangleStats untangle(Mesh& m, const std::vector<Vec3>& anchor, const std::vect
       const Score q = star_quality(v);
       if (q > best_q) best_q = q, best = p;
     };
-    consider(anchor[v]);
-    for (int i = 1; i < 10; ++i) consider(keep + (0.1 * i) * (anchor[v] - keep));
+    for (int i = 1; i <= 10; ++i) consider(keep + (0.1 * i) * (anchor[v] - keep));
+    if (best_q.bad == 0 && best_q.acceptable) {  // the segment already repairs it: no search
+      m.x[v] = keep.x, m.y[v] = keep.y, m.z[v] = keep.z;
+      return best;
+    }
     const double h = cell_size[v];
     for (const double step : {0.2 * h, 0.04 * h}) {
       const Vec3 c = step > 0.1 * h ? anchor[v] : best;
@@ -100,16 +167,16 @@ UntangleStats untangle(Mesh& m, const std::vector<Vec3>& anchor, const std::vect
   std::vector<uint8_t> moved(nv, 0);
   for (int round = 0; round < 32 && !bad.empty(); ++round) {
     std::vector<uint32_t> verts;
-    // Each bad tet in turn: of its movable vertices, move the one whose best position is best
+    // Each bad item in turn: of its movable vertices, move the one whose best position is best
     // (fixes its star with the smallest move from its minimiser), so the vertex that is really
     // out of place moves, not the first one found.
     for (size_t t : bad) {
-      if (tet_q(m, t) > kMinQuality) continue;
+      if (!items.bad(t)) continue;
       uint32_t pick = ~0u;
       Vec3 pick_at;
       Score pick_q{};
       for (int k = 0; k < 4; ++k) {
-        const uint32_t v = m.tets[4 * t + k];
+        const uint32_t v = items.verts[4 * t + k];
         if (cell_size[v] <= 0) continue;
         Score q;
         const Vec3 at = search(v, q);
@@ -123,27 +190,27 @@ UntangleStats untangle(Mesh& m, const std::vector<Vec3>& anchor, const std::vect
     if (verts.empty()) break;
     std::vector<size_t> next;
     for (uint32_t v : verts)
-      for (uint32_t i = start[v]; i < start[v + 1]; ++i) next.push_back(list[i]);
+      for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) next.push_back(items.list[i]);
     std::sort(next.begin(), next.end());
     next.erase(std::unique(next.begin(), next.end()), next.end());
     bad.clear();
     for (size_t t : next)
-      if (tet_q(m, t) <= kMinQuality) bad.push_back(t);
+      if (items.bad(t)) bad.push_back(t);
   }
   // Joint repair of what one-vertex moves cannot fix (minimisers of several cells collapsed onto
   // their shared edge): pull a group of vertices toward their anchors together, p = a + λ(p − a),
-  // with the largest λ that leaves no bad tet around the group. At λ = 0 every vertex sits at its
-  // cell centre, where the dual tets are positive; a failing group grows by the vertices of the
-  // tets it spoils.
+  // with the largest λ that leaves no bad item around the group. Near λ = 0 the vertices sit at
+  // their cell centres, where the dual tets are positive except at some 2:1 transitions; a failing
+  // group grows by the vertices of the items it spoils.
   for (size_t t : bad) {
-    if (tet_q(m, t) > kMinQuality) continue;
+    if (!items.bad(t)) continue;
     std::vector<uint32_t> group;
     for (int k = 0; k < 4; ++k)
-      if (cell_size[m.tets[4 * t + k]] > 0) group.push_back(m.tets[4 * t + k]);
+      if (cell_size[items.verts[4 * t + k]] > 0) group.push_back(items.verts[4 * t + k]);
     for (int grow = 0; grow < 4 && !group.empty(); ++grow) {
       std::vector<size_t> around;
       for (uint32_t v : group)
-        for (uint32_t i = start[v]; i < start[v + 1]; ++i) around.push_back(list[i]);
+        for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) around.push_back(items.list[i]);
       std::sort(around.begin(), around.end());
       around.erase(std::unique(around.begin(), around.end()), around.end());
       std::vector<Vec3> keep;
@@ -155,11 +222,10 @@ UntangleStats untangle(Mesh& m, const std::vector<Vec3>& anchor, const std::vect
         }
       };
       bool fixed = false;
-      for (const double lambda : {0.9, 0.75, 0.5, 0.25, 0.0}) {
+      for (const double lambda : {0.9, 0.75, 0.5, 0.25, 0.1, 0.0}) {
         set_lambda(lambda);
         bool ok = true;
-        for (size_t u : around) ok = ok && tet_q(m, u) > kMinQuality;
-        if (std::getenv("DBGU")) { size_t nb = 0; double w = 1; for (size_t u : around) { double q = tet_q(m, u); if (q <= kMinQuality) ++nb; w = std::min(w, q);} std::fprintf(stderr, "t%zu group %zu lambda %g bad %zu worst %g\n", t, group.size(), lambda, nb, w); }
+        for (size_t u : around) ok = ok && !items.bad(u);
         if (ok) {
           fixed = true;
           for (uint32_t v : group) moved[v] = 1;
@@ -170,9 +236,9 @@ UntangleStats untangle(Mesh& m, const std::vector<Vec3>& anchor, const std::vect
       set_lambda(0.0);  // find what the group spoils even at its anchors, add those vertices
       std::vector<uint32_t> more = group;
       for (size_t u : around)
-        if (tet_q(m, u) <= kMinQuality)
+        if (items.bad(u))
           for (int k = 0; k < 4; ++k)
-            if (cell_size[m.tets[4 * u + k]] > 0) more.push_back(m.tets[4 * u + k]);
+            if (cell_size[items.verts[4 * u + k]] > 0) more.push_back(items.verts[4 * u + k]);
       set_lambda(1.0);
       std::sort(more.begin(), more.end());
       more.erase(std::unique(more.begin(), more.end()), more.end());
@@ -180,11 +246,9 @@ UntangleStats untangle(Mesh& m, const std::vector<Vec3>& anchor, const std::vect
       group = std::move(more);
     }
   }
-  // Whatever is still bad anywhere (a move above may have spoiled a tet it was not looking at).
-  bad.clear();
-  for (size_t t = 0; t < nt; ++t)
-    if (tet_q(m, t) <= 0) bad.push_back(t);
-  st.inverted_after = bad.size();
+  // Whatever is still bad anywhere (a move above may have spoiled an item it was not looking at).
+  for (size_t i = 0; i < items.size(); ++i)
+    if (items.is_tet(i) ? items.quality(i) <= 0 : items.bad(i)) ++(items.is_tet(i) ? st.inverted_after : st.folds_after);
   for (uint8_t b : moved) st.vertices_moved += b;
   return st;
 }

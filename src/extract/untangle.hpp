@@ -1,7 +1,9 @@
 // Validity repair for raw minimisers: a QEF minimiser can sit where one of its tets inverts or
-// flattens. Each such vertex is moved, within its own cell, to the best of a few candidate
-// positions (its current place, the cell centre, and a 5×5×5 grid over the cell's inner part):
-// the one whose surrounding tets have the best worst Joe-Liu. Rounds repeat until no tet is bad.
+// flattens, or where two boundary triangles fold onto each other. For each such tet or fold, one
+// of its vertices is moved within its own cell (the segment toward the cell centre, then grids over
+// the cell): the vertex and position that repair its star with the smallest move from the
+// minimiser. Rounds repeat until nothing is bad; what is left is pulled toward the cell centres as
+// a group.
 #pragma once
 #include <vector>
 
@@ -12,6 +14,7 @@ namespace ivmesh {
 
 struct UntangleStats {
   size_t inverted_before = 0, inverted_after = 0, vertices_moved = 0;
+  size_t folds_before = 0, folds_after = 0;  // boundary folds (pairs of triangles on one edge)
 };
 
 // anchor: cell centre of each vertex; cell_size: its cell's edge (0 for vertices that stay put).

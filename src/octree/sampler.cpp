@@ -93,6 +93,36 @@ uint8_t FieldSampler::state(const LPoint& p) const {
   return state_at_index(lattice_to_index(p));
 }
 
+bool FieldSampler::sample_edge(const LPoint& in, const LPoint& out) const {
+  if (((in.x | in.y | in.z | out.x | out.y | out.z) & (kVoxel - 1)) != 0) return false;
+  for (int a = 0; a < 3; ++a) {
+    const int32_t lo = std::min(in[a], out[a]) >> kDepth, hi = std::max(in[a], out[a]) >> kDepth;
+    if (lo < 1 || hi > vol_.dims[a]) return false;  // extended index 1..dims: real samples
+  }
+  return true;
+}
+
+// The normal at a crossing on a voxel edge: the sample gradients of its two ends blended by the
+// crossing's position, each weighted by how well it predicts the exact derivative along the edge
+// (f1 − f0 over the edge, which the interpolant has there), and that exact derivative as the
+// along-edge component. On smooth fields both ends predict it equally and this is the linear blend
+// of DESIGN §4; next to a sharp edge or corner the central difference of the end on the feature's
+// ridge straddles the feature and is rounded, and the other end's is kept, so the QEF recovers the
+// sharp feature instead of the interpolant's rounded one.
+Vec3 FieldSampler::edge_gradient(Vec3 a, Vec3 b, int axis, double t, double fa, double fb) const {
+  auto sample = [&](Vec3 p) {
+    return sample_gradient(vol_, int64_t(std::lround(p.x)), int64_t(std::lround(p.y)), int64_t(std::lround(p.z)));
+  };
+  const Vec3 ga = sample(a), gb = sample(b);
+  const double d = (fb - fa) / ((b[axis] - a[axis]) * vol_.spacing[axis]);  // ∂F/∂x_axis on the edge
+  const double tiny = 1e-2 * d * d + 1e-300;
+  const double ea = ga[axis] - d, eb = gb[axis] - d;
+  const double wa = (1 - t) / (ea * ea + tiny), wb = t / (eb * eb + tiny);
+  Vec3 g = (1.0 / (wa + wb)) * (wa * ga + wb * gb);
+  g[axis] = d;
+  return g;
+}
+
 double FieldSampler::value(const LPoint& p) const { return trilinear_value(vol_, lattice_to_index(p)); }
 
 Hermite FieldSampler::crossing(const LPoint& in, const LPoint& out) const {
@@ -139,7 +169,8 @@ Hermite FieldSampler::crossing(const LPoint& in, const LPoint& out) const {
   double t = (fb != fa) ? (alpha - fa) / (fb - fa) : 0.5;
   if (!(t >= 0 && t <= 1)) t = 0.5;  // an overridden (tie-broken) end: no root between the values
   h.pos = a + t * (b - a);
-  Vec3 g = trilinear_gradient(vol_, h.pos);  // physical units (1/spacing)
+  Vec3 g = sample_edge(in, out) ? edge_gradient(a, b, axis, t, fa, fb)
+                                : trilinear_gradient(vol_, h.pos);  // physical units (1/spacing)
   double len = norm(g);
   if (!(len > 1e-30)) {  // flat: the edge direction from in to out
     g = Vec3();

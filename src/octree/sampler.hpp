@@ -53,6 +53,8 @@ class FieldSampler {
  private:
   uint8_t state_at_index(Vec3 p) const;
   bool outside_sphere(Vec3 p) const;
+  bool sample_edge(const LPoint& in, const LPoint& out) const;  // both ends real samples
+  Vec3 edge_gradient(Vec3 a, Vec3 b, int axis, double t, double fa, double fb) const;
   const Volume& vol_;
   RegionSpec spec_;
   Vec3 centre_;          // sphere centre, index space
