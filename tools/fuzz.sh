@@ -7,7 +7,8 @@
 # Builds with clang into build-fuzz/ (the library with -fsanitize=fuzzer-no-link,address,undefined),
 # writes the seed corpora with ivmesh_fuzz_seeds (fuzz/seeds.cpp) into build-fuzz/seeds/TARGET, and
 # runs the target over build-fuzz/corpus/TARGET (kept between runs, grown by the fuzzer) plus the
-# seeds, with -max_total_time=SECONDS -rss_limit_mb=2048 -max_len=262144 -timeout=20. A crash, a
+# seeds, with -max_total_time=SECONDS -rss_limit_mb=2048 -max_len=262144 -timeout=20 (seconds per input;
+# IVMESH_FUZZ_TIMEOUT overrides it for runs at low priority on a busy machine). A crash, a
 # sanitizer report, a leak, an out-of-memory or a slow input is a failure: the input is saved as
 # build-fuzz/artifacts/TARGET/crash-* (or leak-*, oom-*, timeout-*) and the script exits 1.
 # Turn each finding into a case in tests/test_fuzz_regressions.cpp (bytes inline) and fix it.
@@ -40,7 +41,7 @@ run_one() {
   ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:allocator_may_return_null=1 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     "$B/fuzz_$name" "$B/corpus/$name" "$B/seeds/$name" \
-      -max_total_time="$secs" -rss_limit_mb=2048 -max_len=262144 -timeout=20 \
+      -max_total_time="$secs" -rss_limit_mb=2048 -max_len=262144 -timeout="${IVMESH_FUZZ_TIMEOUT:-20}" \
       -artifact_prefix="$B/artifacts/$name/" -print_final_stats=1 >"$log" 2>&1 || rc=$?
   grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb)|^#[0-9]+ *DONE" "$log" | tr '\n' ' ' || true
   echo "(${name}: $((SECONDS - start))s wall, exit $rc)"

@@ -71,24 +71,27 @@ void LeafSet::tie_break(const Leaf& f, std::vector<Leaf>& touched) {
                          std::to_string(int(p.y)) + ", " + std::to_string(int(p.z)) +
                          "): the field has saddles at the isovalue; try a slightly different isovalue");
   }
-  // Move one corner across its isovalue: among the moves that make this cell manifold, the corner
-  // nearest its isovalue (smallest |F − α|, ties by corner order); failing that, the nearest one.
+  // Move one corner across its isovalue: among the corners not moved yet whose move makes this cell
+  // manifold, the one nearest its isovalue (smallest |F − α|, ties by corner order); failing that,
+  // the in corner nearest its isovalue goes out. A point goes out→in at most once and the fallback
+  // only shrinks the in-set, so the rounds terminate (a free choice both ways can cycle).
   int best = -1, best_fixing = -1;
   double best_d = 1e300, best_fixing_d = 1e300;
   uint8_t best_state = 0, best_fixing_state = 0;
-  for (int pass = 0; pass < 2 && best < 0; ++pass)  // points not moved yet first
-    for (int c = 0; c < 8; ++c) {
-      const LPoint p{f.x + (c & 1), f.y + ((c >> 1) & 1), f.z + ((c >> 2) & 1)};
-      double d;
-      uint8_t st;
-      if (!s_.flip_candidate(p, pass == 1, d, st)) continue;
-      if (d < best_d) best = c, best_d = d, best_state = st;
+  for (int c = 0; c < 8; ++c) {
+    const LPoint p{f.x + (c & 1), f.y + ((c >> 1) & 1), f.z + ((c >> 2) & 1)};
+    double d;
+    uint8_t st;
+    if (s_.flip_candidate(p, false, d, st)) {
       s_.set_probe(p, st);
       const bool fixes = !needs_split(f);
       s_.clear_probe();
       if (fixes && d < best_fixing_d) best_fixing = c, best_fixing_d = d, best_fixing_state = st;
     }
+    if (s_.state(p) == st_in && s_.flip_candidate(p, true, d, st) && d < best_d) best = c, best_d = d, best_state = st;
+  }
   if (best_fixing >= 0) best = best_fixing, best_state = best_fixing_state;
+  if (best < 0) throw internal_error("topology tie-break: a non-manifold finest cell without an in corner");
   const LPoint p{f.x + (best & 1), f.y + ((best >> 1) & 1), f.z + ((best >> 2) & 1)};
   // The move must keep every face and cell "interior" exactly when its corners are in, so the point
   // has to be a corner of every leaf that touches it: coarser leaves having it inside an edge, a
@@ -296,7 +299,10 @@ bool LeafSet::needs_split(const Leaf& l) const {
   for (int p = 0; p < B.npoints; ++p) (B.state[size_t(p)] == st_in ? any_in : any_out) = true;
   for (int e = 0; e < B.nedges; ++e) {
     const uint8_t a = B.state[B.edge[size_t(e)][0]], b = B.state[B.edge[size_t(e)][1]];
-    if ((a == st_out1 && b == st_out2) || (a == st_out2 && b == st_out1)) return true;  // both surfaces cross it
+    // Both surfaces cross the edge: split, except at the finest level, where the interval's shell is
+    // thinner than 1/32 voxel and is left open there (no cell can hold it; the in/out test alone
+    // then decides, as for a single surface).
+    if (((a == st_out1 && b == st_out2) || (a == st_out2 && b == st_out1)) && l.level > 0) return true;
     if ((a == st_in) != (b == st_in)) {
       const uint8_t t = a == st_in ? b : a;
       tag1 |= t == st_out1;
@@ -304,7 +310,7 @@ bool LeafSet::needs_split(const Leaf& l) const {
     }
   }
   if (!any_in || !any_out) return false;
-  if (tag1 && tag2) return true;  // one cell, two surfaces (paper Fig. 5)
+  if (tag1 && tag2 && l.level > 0) return true;  // one cell, two surfaces (paper Fig. 5)
   // Manifold test: every minimal face has at most two crossing edges, and the crossing edges form
   // one cycle through the faces (the collapse test of Ju et al., on the leaf's actual boundary).
   int parent[48];

@@ -68,7 +68,7 @@ class LeafSet {
   size_t vindex(int64_t i, int64_t j, int64_t k) const { return size_t(i + nc_[0] * (j + nc_[1] * k)); }
   void split(const Leaf& l, std::vector<Leaf>& touched);
   void tie_break(const Leaf& finest, std::vector<Leaf>& touched);
-  static constexpr size_t kMaxTieBreaks = 20000;
+  static constexpr size_t kMaxTieBreaks = 1000000;  // a bound, not a budget: the rounds terminate
   size_t tie_breaks_ = 0;
   bool needs_split(const Leaf& l) const;
   template <class F>
