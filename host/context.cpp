@@ -188,10 +188,16 @@ Context::Context(const ContextOptions& options) : forced_(options.forced) {
     qci.queueFamilyIndex = queue_family;
     qci.queueCount = 1;
     qci.pQueuePriorities = &priority;
+    // float64: the octree kernels (hermite, QEF, error) compute in double where the device has it.
+    VkPhysicalDeviceFeatures supported{}, enabled{};
+    vk.vkGetPhysicalDeviceFeatures(physical, &supported);
+    has_float64 = supported.shaderFloat64 == VK_TRUE;
+    enabled.shaderFloat64 = supported.shaderFloat64;
     VkDeviceCreateInfo dci{};
     dci.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;
+    dci.pEnabledFeatures = &enabled;
     check(vk.vkCreateDevice(physical, &dci, nullptr, &device), "creating the logical device");
 #define IVMESH_VK_LOAD(fn)                                                               \
   vk.fn = reinterpret_cast<PFN_##fn>(vk.vkGetDeviceProcAddr(device, #fn));              \

@@ -84,6 +84,7 @@ class Context {
   PhysicalDeviceInfo info;
   std::vector<PhysicalDeviceInfo> all_devices;
   uint32_t workgroup_size = 256;
+  bool has_float64 = false;  // shaderFloat64 (enabled when supported)
 
  private:
   void load_loader(const std::string& name);

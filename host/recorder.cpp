@@ -11,7 +11,7 @@ namespace ivmesh::host {
 
 namespace {
 constexpr uint32_t k_sets_per_pool = 64;
-constexpr uint32_t k_max_bindings = 8;
+constexpr uint32_t k_max_bindings = 24;  // reduce_level binds 18
 constexpr uint64_t k_fence_timeout_ns = uint64_t(120) * 1000000000ull;
 }  // namespace
 

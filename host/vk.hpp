@@ -21,6 +21,7 @@ namespace ivmesh::host {
   X(vkGetPhysicalDeviceProperties)             \
   X(vkGetPhysicalDeviceQueueFamilyProperties)  \
   X(vkGetPhysicalDeviceMemoryProperties)       \
+  X(vkGetPhysicalDeviceFeatures)               \
   X(vkCreateDevice)                            \
   X(vkGetDeviceProcAddr)
 

@@ -1,4 +1,5 @@
 #include "octree/backend.hpp"
+#include "octree/backend_internal.hpp"
 
 #include <cstdlib>
 #include <cstring>
@@ -125,8 +126,18 @@ auto dispatch_backend(BackendChoice& choice, Device&& device, Cpu&& cpu) -> decl
   return cpu();
 }
 
+
+}  // namespace
+
+namespace detail {
+
 void add_timings(BackendChoice& choice, const host::Recorder& rec) {
   for (const auto& [k, v] : rec.timings()) choice.device_ms[k] += v;
+}
+
+void run_backend(BackendChoice& choice, const std::function<void(host::Context&)>& device,
+                 const std::function<void()>& cpu) {
+  dispatch_backend(choice, [&](host::Context& ctx) { device(ctx); }, [&] { cpu(); });
 }
 
 // Records a multi-level exclusive scan of `in` (n elements) into `out`; returns the buffer whose
@@ -158,6 +169,13 @@ uint32_t read_u32(const host::Buffer& b) {
   return v;
 }
 
+}  // namespace detail
+
+namespace {
+using detail::add_timings;
+using detail::read_u32;
+using detail::record_scan;
+
 struct ClassifyPush {
   uint32_t nx, ny, ncells, interval;
   float alpha1, alpha2;
@@ -166,7 +184,9 @@ struct CompactPush {
   uint32_t n, base, interval, phase;
 };
 
-ClassifyResult classify_device(host::Context& ctx, const Volume& v, const ref::ClassifyParams& params,
+}  // namespace
+
+ClassifyResult detail::classify_device(host::Context& ctx, const Volume& v, const ref::ClassifyParams& params,
                                BackendChoice& choice) {
   ClassifyResult r;
   const int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
@@ -251,7 +271,7 @@ ClassifyResult classify_device(host::Context& ctx, const Volume& v, const ref::C
   return r;
 }
 
-ClassifyResult classify_cpu(const Volume& v, const ref::ClassifyParams& params) {
+ClassifyResult detail::classify_cpu(const Volume& v, const ref::ClassifyParams& params) {
   ClassifyResult r;
   const int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
   const size_t cells = ref::cell_count(nx, ny, nz);
@@ -267,8 +287,6 @@ ClassifyResult classify_cpu(const Volume& v, const ref::ClassifyParams& params) 
   return r;
 }
 
-}  // namespace
-
 ClassifyResult run_classify(const Volume& volume, const ref::ClassifyParams& params, BackendChoice& choice) {
   const size_t cells = ref::cell_count(volume.dims[0], volume.dims[1], volume.dims[2]);
   if (cells > std::numeric_limits<uint32_t>::max())
@@ -276,8 +294,8 @@ ClassifyResult run_classify(const Volume& volume, const ref::ClassifyParams& par
                          " cells exceed the 2^32-1 that uint32 cell indices can address");
   if (volume.data.size() < volume.size()) throw internal_error("classify: volume data shorter than its dims");
   return dispatch_backend(
-      choice, [&](host::Context& ctx) { return classify_device(ctx, volume, params, choice); },
-      [&] { return classify_cpu(volume, params); });
+      choice, [&](host::Context& ctx) { return detail::classify_device(ctx, volume, params, choice); },
+      [&] { return detail::classify_cpu(volume, params); });
 }
 
 uint32_t run_scan(std::span<const uint32_t> in, std::vector<uint32_t>& out, BackendChoice& choice) {

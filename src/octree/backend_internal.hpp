@@ -1,0 +1,32 @@
+// What the backend's device drivers (backend.cpp, octree_device.cpp) share. Private to
+// src/octree/*.cpp; names host types only as forward declarations, so it stays Vulkan-free.
+#pragma once
+#include <cstdint>
+#include <deque>
+#include <functional>
+
+#include "octree/backend.hpp"
+
+namespace ivmesh::host {
+class Buffer;
+class Context;
+class Recorder;
+}  // namespace ivmesh::host
+
+namespace ivmesh::detail {
+
+// Runs `device` on the chosen Vulkan device or `cpu`, as choice.requested says; with auto a device
+// Error falls back to `cpu` (the reason in choice.note). Fills choice.used / device_name.
+void run_backend(BackendChoice& choice, const std::function<void(host::Context&)>& device,
+                 const std::function<void()>& cpu);
+void add_timings(BackendChoice& choice, const host::Recorder& rec);
+// Records an exclusive scan of n elements of `in` into `out`; element 0 of the returned buffer
+// holds the total after submission. Scratch buffers live in `scratch` until then.
+const host::Buffer& record_scan(host::Context& ctx, host::Recorder& rec, const host::Buffer& in, host::Buffer& out,
+                                uint32_t n, std::deque<host::Buffer>& scratch, bool poison);
+uint32_t read_u32(const host::Buffer& b);
+ClassifyResult classify_device(host::Context& ctx, const Volume& v, const ref::ClassifyParams& params,
+                               BackendChoice& choice);
+ClassifyResult classify_cpu(const Volume& v, const ref::ClassifyParams& params);
+
+}  // namespace ivmesh::detail

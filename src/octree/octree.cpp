@@ -1,0 +1,105 @@
+// run_octree: the backend choice and the CPU path (the twins in src/octree/ref/, split over
+// thread_count() slabs; results do not depend on the split). The device path: octree_device.cpp.
+#include <chrono>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "octree/backend_internal.hpp"
+#include "octree/octree.hpp"
+#include "octree/octree_internal.hpp"
+#include "octree/ref/compact.hpp"
+#include "octree/ref/error_eq5.hpp"
+#include "octree/ref/morton.hpp"
+#include "octree/ref/qef_leaf.hpp"
+#include "octree/ref/qef_solve.hpp"
+#include "octree/ref/reduce_level.hpp"
+#include "octree/ref/scan.hpp"
+
+namespace ivmesh {
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void octree_cpu(const Volume& v, const OctreeRequest& req, OctreeResult& r) {
+  const int slabs = thread_count();
+  const auto& fp = req.field;
+  auto t0 = std::chrono::steady_clock::now();
+  r.classify = detail::classify_cpu(v, {fp.alpha1, fp.alpha2, fp.interval});
+  r.host_ms["classify"] = ms_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  const int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
+  OctreeLevel& L0 = r.levels.emplace_back();
+  L0.key = ref::morton_keys(r.classify.code1, r.classify.code2, fp.interval, nx - 1, ny - 1, nz - 1, slabs);
+  const size_t n = L0.key.size();
+  L0.code1.resize(n), L0.code2.resize(n), L0.fmin.resize(n), L0.fmax.resize(n);
+  auto& H = r.hermite;
+  H.ecount.resize(n), H.eoff.resize(n);
+  ref::hermite_cells(v.data, nx, ny, fp, L0.key, L0.code1, L0.code2, L0.fmin, L0.fmax, H.ecount, slabs);
+  const uint32_t slots = ref::scan(H.ecount, H.eoff, slabs);
+  for (auto* a : {&H.px, &H.py, &H.pz, &H.qx, &H.qy, &H.qz}) a->resize(slots);
+  ref::hermite(v.data, nx, ny, nz, fp, L0.key, L0.code1, L0.code2, H.eoff, H.px, H.py, H.pz, H.qx, H.qy, H.qz, slabs);
+  L0.qef.resize(n * ref::kQefStride);
+  ref::qef_leaf(H.eoff, H.ecount, H.px, H.py, H.pz, H.qx, H.qy, H.qz, fp, L0.qef, slabs);
+  L0.err.assign(n, 0.0);
+  L0.x.resize(n), L0.y.resize(n), L0.z.resize(n);
+  ref::qef_solve(L0.qef, 1.0, fp, L0.x, L0.y, L0.z, slabs);
+  r.host_ms["level0"] = ms_since(t0);
+  if (!req.all_levels) return;
+
+  t0 = std::chrono::steady_clock::now();
+  const int top = ref::octree_levels(nx - 1, ny - 1, nz - 1);
+  for (int l = 0; l < top && !r.levels.back().key.empty(); ++l) {
+    const OctreeLevel& c = r.levels[size_t(l)];
+    const size_t nc = c.key.size();
+    std::vector<uint32_t> heads(nc), offsets(nc);
+    ref::reduce_heads(c.key, heads, slabs);
+    const uint32_t np = ref::scan(heads, offsets, slabs);
+    std::vector<uint32_t> starts(np);
+    ref::compact(heads, offsets, 0, starts, slabs);
+    OctreeLevel P;
+    P.level = l + 1;
+    for (auto* a : {&P.key, &P.code1, &P.code2, &P.mid1, &P.mid2, &P.safe}) a->resize(np);
+    P.fmin.resize(np), P.fmax.resize(np), P.qef.resize(size_t(np) * ref::kQefStride);
+    std::vector<double> errc(np);
+    ref::reduce_level({c.key, c.code1, c.code2, c.fmin, c.fmax, c.qef, c.err}, starts, double(int64_t(1) << l), fp,
+                      {P.key, P.code1, P.code2, P.mid1, P.mid2, P.safe, P.fmin, P.fmax, P.qef, errc}, slabs);
+    P.err.resize(np);
+    ref::error_eq5(v.data, nx, ny, nz, l + 1, P.key, errc, P.err, slabs);
+    P.x.resize(np), P.y.resize(np), P.z.resize(np);
+    ref::qef_solve(P.qef, double(int64_t(1) << (l + 1)), fp, P.x, P.y, P.z, slabs);
+    r.levels.push_back(std::move(P));
+  }
+  r.host_ms["levels"] = ms_since(t0);
+}
+
+}  // namespace
+
+OctreeResult run_octree(const Volume& volume, const OctreeRequest& request, BackendChoice& choice) {
+  for (int a = 0; a < 3; ++a)
+    if (volume.dims[a] < 2) throw usage_error("octree: the volume needs at least 2 samples along each axis");
+  for (int a = 0; a < 3; ++a)
+    if (volume.dims[a] - 1 > int64_t(ref::kMortonMaxCells))
+      throw resource_error("octree: " + std::to_string(volume.dims[a]) +
+                           " samples along an axis exceed the 1025 that 10-bit Morton keys address");
+  if (volume.data.size() < volume.size()) throw internal_error("octree: volume data shorter than its dims");
+  OctreeResult r;
+  r.cells = {volume.dims[0] - 1, volume.dims[1] - 1, volume.dims[2] - 1};
+  detail::run_backend(
+      choice,
+      [&](host::Context& ctx) {
+        r = OctreeResult{};
+        r.cells = {volume.dims[0] - 1, volume.dims[1] - 1, volume.dims[2] - 1};
+        detail::octree_device(ctx, volume, request, choice, r);
+      },
+      [&] {
+        r = OctreeResult{};
+        r.cells = {volume.dims[0] - 1, volume.dims[1] - 1, volume.dims[2] - 1};
+        octree_cpu(volume, request, r);
+      });
+  return r;
+}
+
+}  // namespace ivmesh
