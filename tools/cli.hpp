@@ -57,5 +57,6 @@ int cmd_mesh(const std::vector<std::string>& argv);
 int cmd_check(const std::vector<std::string>& argv);
 int cmd_bench(const std::vector<std::string>& argv);
 int cmd_convert(const std::vector<std::string>& argv);
+int cmd_compare(const std::vector<std::string>& argv);
 
 }  // namespace ivmesh::cli

@@ -1,16 +1,21 @@
-// ivmesh bench [INPUT | --phantom N] [--iso A] [mesh options] [--repeat R] [--json]: times each
-// stage of the mesher and reports rates (voxels/s for the per-cell stages, tets/s for extraction),
-// as a table and as JSON (DESIGN §5). Timing targets live here, never in tests.
+// ivmesh bench [INPUT | --phantom N] [--iso A] [mesh options] [--backend B] [--device N] [--repeat R]
+// [--json]: times each stage of the mesher and reports rates (voxels/s for the per-cell stages,
+// tets/s for extraction), as a table and as JSON (DESIGN §5); then times the octree build + error
+// + QEF (run_octree, every level: octree_ms) on the chosen backend, with the device's own kernel
+// times (timestamp queries) and, when that backend is Vulkan, the CPU path in the same run as the
+// reference (speedup_vs_reference = CPU time / Vulkan time). Timing targets live here, never in tests.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "backend_options.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "extract/mesher.hpp"
+#include "octree/octree.hpp"
 #include "io/volume_reader.hpp"
 #include "synth/phantom.hpp"
 #include "volume_options.hpp"
@@ -29,6 +34,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
       {"json", false, "print one JSON object"},
   };
   spec.insert(spec.end(), own.begin(), own.end());
+  const auto backend_specs = backend_option_specs("auto");
+  spec.insert(spec.end(), backend_specs.begin(), backend_specs.end());
   Args args("bench", argv, spec, 0, 1, "bench [INPUT | --phantom N] [--iso A] [--repeat R] [--json]");
   if (args.help_requested()) {
     std::printf("%s", args.help_text().c_str());
@@ -57,22 +64,55 @@ int cmd_bench(const std::vector<std::string>& argv) {
   const std::string el = args.get_choice("element", p.region.mode == MeshMode::surface ? "tri" : "tet", {"tet", "hex", "tri", "quad"});
   p.element = el == "tet" ? ElementType::tet : el == "hex" ? ElementType::hex : el == "tri" ? ElementType::tri : ElementType::quad;
   const int repeat = int(args.get_int("repeat", 3, 1, 100));
+  p.backend = backend_from(args, Backend::automatic);
+  p.device = device_from(args);
 
   std::map<std::string, double> best;
   size_t tets = 0, elements = 0;
+  std::string mesh_backend;
   for (int r = 0; r < repeat; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     MeshResult res = mesh_volume(volume, p);
+    mesh_backend = res.backend;
     const double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     tets = res.mesh.num_tets();
     elements = res.mesh.num_tets() + res.mesh.num_hexes() + res.mesh.num_tris() + res.mesh.num_quads();
     res.timings_ms["total"] = total;
     for (auto& [k, v] : res.timings_ms) best[k] = best.count(k) ? std::min(best[k], v) : v;
   }
+  // The octree build + error + QEF over every level (what a GPU runs), best of `repeat`.
+  OctreeRequest oreq;
+  oreq.field.alpha1 = float(p.region.iso1);
+  oreq.field.alpha2 = float(p.region.iso2);
+  oreq.field.interval = p.region.mode == MeshMode::interval;
+  for (int a = 0; a < 3; ++a) oreq.field.spacing[a] = volume.spacing[a];
+  struct OctreeTime {
+    double ms = 1e300;
+    std::map<std::string, double> host_ms, device_ms;
+    BackendChoice choice;
+  };
+  auto time_octree = [&](Backend b) {
+    OctreeTime t;
+    t.choice.requested = b;
+    t.choice.device = p.device;
+    for (int r = 0; r < repeat; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const OctreeResult o = run_octree(volume, oreq, t.choice);
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (ms < t.ms) t.ms = ms, t.host_ms = o.host_ms, t.device_ms = t.choice.device_ms;
+    }
+    return t;
+  };
+  const OctreeTime chosen = time_octree(p.backend);
+  const bool on_device = chosen.choice.used == Backend::vulkan;
+  const OctreeTime reference = on_device ? time_octree(Backend::cpu) : OctreeTime{};
   const double voxels = double(volume.size());
   nlohmann::json j;
-  j["device"] = "cpu";
-  j["backend"] = "cpu";
+  j["device"] = chosen.choice.device_name;
+  j["backend"] = backend_name(chosen.choice.used);
+  j["backend_requested"] = backend_name(p.backend);
+  j["mesh_backend"] = mesh_backend;
+  if (!chosen.choice.note.empty()) j["backend_note"] = chosen.choice.note;
   j["threads"] = thread_count();
   j["input"] = {{"name", input}, {"dims", volume.dims}};
   j["tets"] = tets;
@@ -83,22 +123,39 @@ int cmd_bench(const std::vector<std::string>& argv) {
     const double per_s = v > 0 ? (per_element ? double(elements) : voxels) / (v / 1000.0) : 0.0;
     j["stages"][k] = {{"ms", v}, {"per_s", per_s}, {"unit", per_element ? "elements/s" : "voxels/s"}};
   }
-  j["octree_ms"] = best["classify"] + best["subdivide"];
+  j["octree_ms"] = chosen.ms;
+  j["octree_voxels_per_s"] = chosen.ms > 0 ? voxels / (chosen.ms / 1000.0) : 0.0;
+  for (auto& [k, v] : chosen.host_ms) j["octree_stages_ms"][k] = v;
+  for (auto& [k, v] : chosen.device_ms) j["device_ms"][k] = v;
+  if (on_device) {
+    j["reference"] = {{"backend", "cpu"}, {"octree_ms", reference.ms}};
+    for (auto& [k, v] : reference.host_ms) j["reference"]["octree_stages_ms"][k] = v;
+    j["speedup_vs_reference"] = chosen.ms > 0 ? reference.ms / chosen.ms : 0.0;
+  }
   j["total_ms"] = best["total"];
   j["voxels_per_s"] = best["total"] > 0 ? voxels / (best["total"] / 1000.0) : 0.0;
   if (args.has("json")) {
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  std::printf("ivmesh bench: %s (%lld x %lld x %lld), %s %s, %d thread(s), best of %d\n", input.c_str(),
+  std::printf("ivmesh bench: %s (%lld x %lld x %lld), %s %s, %d thread(s), best of %d, mesh minimisers on %s\n", input.c_str(),
               (long long)volume.dims[0], (long long)volume.dims[1], (long long)volume.dims[2], mode.c_str(),
-              el.c_str(), thread_count(), repeat);
+              el.c_str(), thread_count(), repeat, mesh_backend.c_str());
   std::printf("  %-10s %10s %14s\n", "stage", "ms", "rate");
   for (auto& [k, v] : j["stages"].items())
     std::printf("  %-10s %10.1f %14.3g %s\n", k.c_str(), v["ms"].get<double>(), v["per_s"].get<double>(),
                 v["unit"].get<std::string>().c_str());
   std::printf("  %-10s %10.1f %14.3g voxels/s; %zu elements (%zu tets)\n", "total", best["total"],
               j["voxels_per_s"].get<double>(), elements, tets);
+  std::printf("  octree build + error + QEF, all levels, on %s (%s): %.1f ms, %.3g voxels/s\n",
+              j["backend"].get<std::string>().c_str(), j["device"].get<std::string>().c_str(), chosen.ms,
+              j["octree_voxels_per_s"].get<double>());
+  for (auto& [k, v] : chosen.host_ms) std::printf("    host   %-12s %10.1f ms\n", k.c_str(), v);
+  for (auto& [k, v] : chosen.device_ms) std::printf("    device %-12s %10.1f ms\n", k.c_str(), v);
+  if (on_device)
+    std::printf("  reference (cpu path, same run): %.1f ms; speedup_vs_reference %.3g\n", reference.ms,
+                j["speedup_vs_reference"].get<double>());
+  if (!chosen.choice.note.empty()) std::printf("  note: %s\n", chosen.choice.note.c_str());
   return 0;
 }
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "backend_options.hpp"
 #include "check/checker.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
@@ -64,6 +65,8 @@ int cmd_mesh(const std::vector<std::string>& argv) {
       {"quiet", false, "print nothing on success"},
   };
   spec.insert(spec.end(), own.begin(), own.end());
+  const auto backend_specs = backend_option_specs("auto");
+  spec.insert(spec.end(), backend_specs.begin(), backend_specs.end());
   Args args("mesh", argv, spec, 1, 1, "mesh INPUT --iso A [--mode M] [--iso2 B] [--element E] --out FILE [options]");
   if (args.help_requested()) {
     std::printf("%s", args.help_text().c_str());
@@ -92,6 +95,8 @@ int cmd_mesh(const std::vector<std::string>& argv) {
       throw usage_error("mesh: --radius is only for --mode exterior --outer sphere");
   }
   p.topology_subdivision = !args.has("no-topology");
+  p.backend = backend_from(args, Backend::automatic);
+  p.device = device_from(args);
   if (!args.has("out")) throw usage_error("mesh: --out FILE is required");
   const std::string out = args.get("out");
   if (!is_mesh_write_extension(out))
@@ -141,6 +146,9 @@ int cmd_mesh(const std::vector<std::string>& argv) {
                       {"hexes", r.mesh.num_hexes()}, {"triangles", r.mesh.num_tris()},
                       {"quads", r.mesh.num_quads()}};
   for (auto& [k, v] : r.counters) report["extraction"][k] = v;
+  report["backend"] = {{"requested", backend_name(p.backend)}, {"used", r.backend}, {"device", r.device}};
+  if (!r.backend_note.empty()) report["backend"]["note"] = r.backend_note;
+  for (auto& [k, v] : r.device_ms) report["backend"]["device_ms"][k] = v;
   if (!check.is_null()) {
     // No quality improvement stage yet: the mesh written is the extracted one.
     report["quality_before"] = check["quality"];
@@ -152,6 +160,9 @@ int cmd_mesh(const std::vector<std::string>& argv) {
     f.stream() << report.dump(2) << "\n";
     f.commit();
   }
+  // auto falling back says why only when it was asked for by name (it is the default).
+  if (!r.backend_note.empty() && args.has("backend") && !args.has("quiet"))
+    std::fprintf(stderr, "ivmesh: %s\n", r.backend_note.c_str());
   if (!args.has("quiet")) {
     const auto& c = report["counts"];
     std::printf("ivmesh mesh: %s -> %s\n", input.c_str(), out.c_str());

@@ -24,6 +24,7 @@ const Subcommand kSubcommands[] = {
     {"check", ivmesh::cli::cmd_check, "validate a mesh file and report its quality"},
     {"bench", ivmesh::cli::cmd_bench, "time each stage and report rates"},
     {"convert", ivmesh::cli::cmd_convert, "convert a mesh between formats (.vtu .msh .mesh -> any)"},
+    {"compare", ivmesh::cli::cmd_compare, "run the CPU and Vulkan backends on one input and compare every array"},
 };
 
 void print_usage(std::FILE* to) {

@@ -17,7 +17,8 @@ double joe_liu_cubed(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
   return v6 > 0 ? q : -q;
 }
 
-DualContext::DualContext(const LeafSet& leaves, Mesh& mesh) : L_(leaves), mesh_(mesh) {
+DualContext::DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers* pre)
+    : L_(leaves), mesh_(mesh), pre_(pre) {
   const FieldSampler& S = sampler();
   for (int a = 0; a < 3; ++a) nc_[a] = L_.cells(a), ns_[a] = S.ext(a);
   const size_t ncell = size_t(nc_[0] * nc_[1] * nc_[2]);
@@ -79,11 +80,20 @@ uint32_t DualContext::cell_minimizer(int64_t i, int64_t j, int64_t k) {
   uint32_t& id = cell_ids_[cell_index(i, j, k)];
   if (id == ~0u) {
     const Leaf l{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth};
-    if (regular_[cell_index(i, j, k)]) {
-      id = solve_minimizer(l, nullptr);
+    // The backend's minimiser where the cell has the corners it saw and no midpoints on its edges
+    // (then its QEF data are the same 12 edges): the same on every backend and on both paths.
+    const size_t c = cell_index(i, j, k);
+    const int64_t p = pre_ ? pre_->find(c) : -1;
+    const bool same = p >= 0 && pre_->mask[size_t(p)] == mask_[c];
+    auto precomputed = [&] {
+      const Vec3 x(pre_->x[size_t(p)], pre_->y[size_t(p)], pre_->z[size_t(p)]);
+      return add_vertex(x, true, lattice_to_index(l.corner()) + Vec3(0.5, 0.5, 0.5), 1.0);
+    };
+    if (regular_[c]) {
+      id = same ? precomputed() : solve_minimizer(l, nullptr);
     } else {
       const LeafBoundary B = L_.boundary(l);
-      id = solve_minimizer(l, &B);
+      id = same && B.npoints == 8 ? precomputed() : solve_minimizer(l, &B);
     }
   }
   return id;

@@ -9,6 +9,7 @@
 
 #include "core/hash_map.hpp"
 #include "core/mesh.hpp"
+#include "extract/regular_minimizers.hpp"
 #include "octree/leaf_set.hpp"
 
 namespace ivmesh {
@@ -21,7 +22,9 @@ struct Tri3 {
 
 class DualContext {
  public:
-  DualContext(const LeafSet& leaves, Mesh& mesh);
+  // `pre`: minimisers of regular voxel cells from the octree backend (regular_minimizers.hpp), used
+  // where present so the mesh is the same on every backend; null: solve every cell here.
+  DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers* pre = nullptr);
 
   const LeafSet& leaves() const { return L_; }
   const FieldSampler& sampler() const { return L_.sampler(); }
@@ -66,6 +69,7 @@ class DualContext {
  private:
   const LeafSet& L_;
   Mesh& mesh_;
+  const CellMinimizers* pre_;
   HashMap64 lattice_ids_, leaf_ids_, five_tet_memo_;
   mutable HashMap64 kind_memo_;
   std::vector<Vec3> anchor_;

@@ -5,6 +5,7 @@
 #include "core/error.hpp"
 #include "extract/dual_context.hpp"
 #include "extract/hexahedralize.hpp"
+#include "extract/regular_minimizers.hpp"
 #include "extract/tetrahedralize.hpp"
 #include "extract/untangle.hpp"
 #include "octree/leaf_set.hpp"
@@ -41,12 +42,21 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
   };
   const FieldSampler sampler(volume, params.region);
   lap("classify");
+  BackendChoice backend;
+  backend.requested = params.backend;
+  backend.device = params.device;
+  const CellMinimizers minimizers = regular_minimizers(volume, params.region, backend);
+  r.backend = backend_name(backend.used);
+  r.device = backend.device_name;
+  r.backend_note = backend.note;
+  r.device_ms = backend.device_ms;
+  lap("octree");
   const bool hex = params.element == ElementType::hex;
   const LeafSet leaves(sampler, params.topology_subdivision && !hex);
   r.counters["split_cells"] = double(leaves.split_count());
   r.counters["tie_breaks"] = double(leaves.tie_breaks());
   lap("subdivide");
-  DualContext ctx(leaves, r.mesh);
+  DualContext ctx(leaves, r.mesh, &minimizers);
   if (hex) {
     const HexStats hs = hexahedralize(ctx);
     r.counters["hexes"] = double(hs.hexes);

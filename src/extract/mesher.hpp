@@ -8,6 +8,7 @@
 #include "core/mesh.hpp"
 #include "core/volume.hpp"
 #include "extract/region.hpp"
+#include "octree/backend.hpp"
 
 namespace ivmesh {
 
@@ -17,12 +18,18 @@ struct MeshParams {
   RegionSpec region;
   ElementType element = ElementType::tet;
   bool topology_subdivision = true;  // paper §5 (and the two-surface rule of §4.1)
+  // Where the voxel cells' QEF minimisers are computed (regular_minimizers.hpp); the mesh is the
+  // same on every backend.
+  Backend backend = Backend::cpu;
+  int device = -1;  // explicit Vulkan device index; −1: IVMESH_DEVICE, else by type
 };
 
 struct MeshResult {
   Mesh mesh;  // index space
   std::map<std::string, double> timings_ms;
   std::map<std::string, double> counters;  // split cells, case-table counts, untangle figures
+  std::string backend = "cpu", device = "cpu", backend_note;  // used, its device, auto's fallback reason
+  std::map<std::string, double> device_ms;                    // device time per kernel (Vulkan)
 };
 
 // Throws usage Error for an impossible parameter combination.
