@@ -3,6 +3,7 @@
 // computations (QEF shift in reduce_level, Eq. 5 on a linear field, the minimiser of a corner).
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -14,6 +15,7 @@
 #include "octree/ref/qef_solve.hpp"
 #include "octree/ref/reduce_level.hpp"
 #include "synth/analytic.hpp"
+#include "synth/noise.hpp"
 #include "synth/phantom.hpp"
 
 using namespace ivmesh;
@@ -146,4 +148,31 @@ TEST_CASE("qef_solve: three planes give their corner; one plane keeps the mass p
   double none[ref::kQefStride] = {};
   ref::qef_solve_one(none, 2.0, sp, x);
   CHECK(x[0] == 2e-4);
+}
+
+TEST_CASE("octree CPU timing: phantom 257, 1 and 2 threads", "[.bench][octree]") {
+  const Volume v = make_phantom(257);
+  for (const char* t : {"1", "2", "1", "2"}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const OctreeResult r = build_cpu(v, 0.f, t);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    WARN(t << " thread(s): " << ms << " ms (classify " << r.host_ms.at("classify") << ", level0 "
+           << r.host_ms.at("level0") << ", levels " << r.host_ms.at("levels") << "); level-0 cells "
+           << r.levels[0].key.size());
+  }
+}
+
+TEST_CASE("morton keys straight from the samples equal the keys from classify's codes", "[octree]") {
+  const uint64_t seed = 20240611;
+  const Volume v = make_smoothed_noise(seed, {37, 29, 41}, 1.2);
+  for (const ref::ClassifyParams p : {ref::ClassifyParams{0.f, 0.f, false}, ref::ClassifyParams{-0.1f, 0.1f, true}}) {
+    BackendChoice cpu;
+    cpu.requested = Backend::cpu;
+    const ClassifyResult c = run_classify(v, p, cpu);
+    for (int slabs : {1, 2, 5}) {
+      const auto want = ref::morton_keys(c.code1, c.code2, p.interval, 36, 28, 40, slabs);
+      CHECK(ref::morton_keys_from_samples(v.data, 37, 29, 41, p, slabs) == want);
+      CHECK(want.size() == c.active.size());
+    }
+  }
 }

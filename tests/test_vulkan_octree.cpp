@@ -83,6 +83,7 @@ void require_equal(const OctreeResult& g, const OctreeResult& c) {
 // Runs both backends; returns the number of level-0 cells.
 size_t compare(const Volume& v, float a1, float a2 = 0, bool interval = false) {
   OctreeRequest req;
+  req.keep_classify = true;
   req.field.alpha1 = a1, req.field.alpha2 = a2, req.field.interval = interval;
   for (int a = 0; a < 3; ++a) req.field.spacing[a] = v.spacing[a];
   BackendChoice cpu;

@@ -111,6 +111,7 @@ int cmd_compare(const std::vector<std::string>& argv) {
 
   // The octree over every level, on both backends. Interval mode compares both surfaces.
   OctreeRequest req;
+  req.keep_classify = true;
   req.field.alpha1 = float(p.region.iso1);
   req.field.alpha2 = float(p.region.iso2);
   req.field.interval = p.region.mode == MeshMode::interval;

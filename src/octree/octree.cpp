@@ -27,12 +27,17 @@ void octree_cpu(const Volume& v, const OctreeRequest& req, OctreeResult& r) {
   const int slabs = thread_count();
   const auto& fp = req.field;
   auto t0 = std::chrono::steady_clock::now();
-  r.classify = detail::classify_cpu(v, {fp.alpha1, fp.alpha2, fp.interval});
-  r.host_ms["classify"] = ms_since(t0);
-  t0 = std::chrono::steady_clock::now();
   const int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
   OctreeLevel& L0 = r.levels.emplace_back();
-  L0.key = ref::morton_keys(r.classify.code1, r.classify.code2, fp.interval, nx - 1, ny - 1, nz - 1, slabs);
+  const ref::ClassifyParams cp{fp.alpha1, fp.alpha2, fp.interval};
+  if (req.keep_classify) {
+    r.classify = detail::classify_cpu(v, cp);
+    L0.key = ref::morton_keys(r.classify.code1, r.classify.code2, fp.interval, nx - 1, ny - 1, nz - 1, slabs);
+  } else {
+    L0.key = ref::morton_keys_from_samples(v.data, nx, ny, nz, cp, slabs);
+  }
+  r.host_ms["classify"] = ms_since(t0);
+  t0 = std::chrono::steady_clock::now();
   const size_t n = L0.key.size();
   L0.code1.resize(n), L0.code2.resize(n), L0.fmin.resize(n), L0.fmax.resize(n);
   auto& H = r.hermite;

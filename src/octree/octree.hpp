@@ -42,12 +42,13 @@ struct OctreeHermite {
 
 struct OctreeRequest {
   ref::FieldParams field;
-  bool all_levels = true;  // false: level 0 only (what the mesher needs)
+  bool all_levels = true;      // false: level 0 only (what the mesher needs)
+  bool keep_classify = false;  // fill OctreeResult::classify on the CPU path too (the device path always does)
 };
 
 struct OctreeResult {
   std::array<int64_t, 3> cells{0, 0, 0};
-  ClassifyResult classify;  // dense per voxel cell (row-major), as run_classify
+  ClassifyResult classify;  // dense per voxel cell (row-major), as run_classify; see keep_classify
   OctreeHermite hermite;
   std::vector<OctreeLevel> levels;
   std::map<std::string, double> host_ms;  // host clock per stage: classify, level0, levels

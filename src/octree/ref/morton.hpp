@@ -51,4 +51,11 @@ int octree_levels(int64_t cx, int64_t cy, int64_t cz);
 std::vector<uint32_t> morton_keys(std::span<const uint8_t> code1, std::span<const uint8_t> code2, bool interval,
                                   int64_t cx, int64_t cy, int64_t cz, int slabs);
 
+// The same keys straight from the samples (F ≥ α1, and F ≤ α2 in interval mode, per corner, as
+// classify), row by row without dense code arrays: what the CPU path runs when nobody asks for
+// the dense classify output (allocating and zero-filling 150 MB at 257³ costs more than the work).
+struct ClassifyParams;
+std::vector<uint32_t> morton_keys_from_samples(std::span<const float> samples, int64_t nx, int64_t ny, int64_t nz,
+                                               const ClassifyParams& params, int slabs);
+
 }  // namespace ivmesh::ref
