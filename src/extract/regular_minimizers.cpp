@@ -18,9 +18,16 @@ CellMinimizers regular_minimizers(const Volume& volume, const RegionSpec& region
   CellMinimizers m;
   const bool covered = (region.mode == MeshMode::interior || region.mode == MeshMode::surface ||
                         region.mode == MeshMode::interval) && !region.below;
-  if (!covered || volume.dims[0] < 2 || volume.dims[1] < 2 || volume.dims[2] < 2) return m;
-  for (int a = 0; a < 3; ++a)
-    if (volume.dims[a] - 1 > int64_t(ref::kMortonMaxCells)) return m;  // beyond 10-bit keys: DualContext solves
+  bool fits = volume.dims[0] >= 2 && volume.dims[1] >= 2 && volume.dims[2] >= 2;
+  for (int a = 0; a < 3; ++a) fits = fits && volume.dims[a] - 1 <= int64_t(ref::kMortonMaxCells);  // 10-bit keys
+  if (!covered || !fits) {  // nothing runs on any backend: DualContext solves every cell
+    choice.used = Backend::cpu;
+    choice.device_name = "cpu";
+    if (choice.requested != Backend::cpu)
+      choice.note = std::string(!covered ? "this mode (--below, exterior)" : "this volume's size") +
+                    " is not covered by the octree kernels; every minimiser is solved on the CPU";
+    return m;
+  }
   OctreeRequest req;
   req.all_levels = false;
   req.field.alpha1 = float(region.iso1);
