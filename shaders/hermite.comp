@@ -111,13 +111,20 @@ void main() {
     double pos[3] = double[3](double(e0 & 1u), double((e0 >> 1u) & 1u), double((e0 >> 2u) & 1u));
     pos[axis] = u;
     const uint lo[3] = uint[3](ci[0] + (e0 & 1u), ci[1] + ((e0 >> 1u) & 1u), ci[2] + ((e0 >> 2u) & 1u));
-    precise double g[3];
+    // Edge-consistent blend of the two ends' gradients (twin: ref::hermite).
+    precise double gl[3], gh[3], g[3];
     for (uint a = 0u; a < 3u; ++a) {
-      const double gl = grad1(sl, st[a], lo[a], dims[a], sp[a]);
+      gl[a] = grad1(sl, st[a], lo[a], dims[a], sp[a]);
       const uint xh = lo[a] + (a == axis ? 1u : 0u);
-      const double gh = grad1(sh, st[a], xh, dims[a], sp[a]);
-      g[a] = gl * (1.0lf - u) + gh * u;
+      gh[a] = grad1(sh, st[a], xh, dims[a], sp[a]);
     }
+    precise double d = (fhi - flo) / sp[axis];
+    precise double tiny = 1e-2lf * d * d + 1e-300lf;
+    precise double el = gl[axis] - d, eh = gh[axis] - d;
+    precise double wl = (1.0lf - u) / (el * el + tiny), wh = u / (eh * eh + tiny);
+    precise double ws = wl + wh;
+    for (uint a = 0u; a < 3u; ++a) g[a] = (wl * gl[a] + wh * gh[a]) / ws;
+    g[axis] = d;
     precise double len = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
     precise double nrm[3];
     if (!(len > 1e-30lf)) {

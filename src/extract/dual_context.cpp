@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "core/qef.hpp"
+#include "octree/ref/qef_solve.hpp"
 
 namespace ivmesh {
 
@@ -156,9 +157,6 @@ uint32_t DualContext::minimizer(const Leaf& l) {
 
 // The QEF minimiser over the Hermite data of the leaf's boundary edges: its minimal edges from
 // `generic`, or, for a regular voxel cell (nullptr), its own 12 edges.
-// Fraction of a cell's size that its minimiser keeps from the cell's faces.
-constexpr double kCellMargin = 0.05;
-
 uint32_t DualContext::solve_minimizer(const Leaf& l, const LeafBoundary* generic) {
   const FieldSampler& S = sampler();
   const Vec3 corner = lattice_to_index(l.corner());
@@ -211,7 +209,7 @@ uint32_t DualContext::solve_minimizer(const Leaf& l, const LeafBoundary* generic
   const double ext[3] = {size * sp[0], size * sp[1], size * sp[2]};
   // Constrained to the cell shrunk by a margin: minimisers of neighbouring cells pressed onto their
   // shared face or edge would make slivers that no move inside the cells repairs.
-  const double m = kCellMargin;
+  const double m = ref::kCellMargin;  // the same margin as the voxel-cell kernels' qef_solve
   Vec3 x = q.solve_in_box({m * ext[0], m * ext[1], m * ext[2]}, {(1 - m) * ext[0], (1 - m) * ext[1], (1 - m) * ext[2]}, 0.1);
   x = {x.x / sp[0], x.y / sp[1], x.z / sp[2]};
   if (!(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z))) {

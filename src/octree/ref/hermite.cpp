@@ -91,15 +91,23 @@ void hermite(std::span<const float> fs, int64_t nx, int64_t ny, int64_t nz, cons
         const double u = uin + t * (uout - uin);
         double pos[3] = {double(e0 & 1u), double((e0 >> 1) & 1u), double((e0 >> 2) & 1u)};
         pos[axis] = u;
-        // Sample gradients at the edge's two ends, interpolated along it.
+        // The sample gradients at the edge's two ends, each weighted by its share of the crossing
+        // and by how well it predicts the exact derivative along the edge, which replaces the
+        // along-edge component (FieldSampler::edge_gradient: keeps sharp edges sharp).
         uint32_t lo[3] = {ci[0] + (e0 & 1u), ci[1] + ((e0 >> 1) & 1u), ci[2] + ((e0 >> 2) & 1u)};
-        double g[3];
+        double gl[3], gh[3], g[3];
         for (int a = 0; a < 3; ++a) {
-          const double gl = grad1(f, sl, st[a], int64_t(lo[a]), dims[a], p.spacing[a]);
+          gl[a] = grad1(f, sl, st[a], int64_t(lo[a]), dims[a], p.spacing[a]);
           const int64_t xh = int64_t(lo[a]) + (a == axis ? 1 : 0);
-          const double gh = grad1(f, sh, st[a], xh, dims[a], p.spacing[a]);
-          g[a] = gl * (1.0 - u) + gh * u;
+          gh[a] = grad1(f, sh, st[a], xh, dims[a], p.spacing[a]);
         }
+        const double d = (fhi - flo) / p.spacing[axis];
+        const double tiny = 1e-2 * d * d + 1e-300;
+        const double el = gl[axis] - d, eh = gh[axis] - d;
+        const double wl = (1.0 - u) / (el * el + tiny), wh = u / (eh * eh + tiny);
+        const double ws = wl + wh;
+        for (int a = 0; a < 3; ++a) g[a] = (wl * gl[a] + wh * gh[a]) / ws;
+        g[axis] = d;
         const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
         double nrm[3];
         if (!(len > 1e-30)) {

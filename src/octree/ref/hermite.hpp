@@ -9,9 +9,14 @@
 //   t = (α − F_in)/(F_out − F_in), or 0.5 when F_out = F_in or t ∉ [0, 1] (α = α2 when the out end
 //       is above α2, else α1); the crossing is exact, F being linear along a voxel edge.
 //   pos = corner-relative index coordinates of the crossing (in [0, 1]³).
-//   normal = the sample gradients (central differences, one-sided at the volume's edge, divided by
-//       the spacing: physical units) interpolated linearly along the edge, normalised; where its
-//       length is not > 1e-30, the edge direction from in to out.
+//   normal = the sample gradients gl, gh at the edge's low and high ends (central differences,
+//       one-sided at the volume's edge, divided by the spacing: physical units), blended with
+//       weights (1−u)/(el² + τ) and u/(eh² + τ), where u is the crossing's position from the low
+//       end, d = (F_high − F_low)/spacing the exact derivative along the edge, el, eh the ends'
+//       errors in predicting it and τ = 0.01·d² + 1e-300; then the along-edge component is set to d;
+//       normalised; where its length is not > 1e-30, the edge direction from in to out. (Smooth
+//       fields: the linear blend. Beside a sharp edge the end whose central difference straddles
+//       the ridge is dropped, so the QEF keeps the edge sharp.)
 // Arithmetic in double from the float samples: lavapipe and this file (no FMA contraction) agree
 // bit for bit on +, −, ×, ÷ and sqrt (IEEE-exact on both).
 #pragma once
