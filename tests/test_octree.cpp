@@ -3,6 +3,8 @@
 // computations (QEF shift in reduce_level, Eq. 5 on a linear field, the minimiser of a corner).
 #include <catch2/catch.hpp>
 
+#include "core/qef.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -148,6 +150,40 @@ TEST_CASE("qef_solve: three planes give their corner; one plane keeps the mass p
   double none[ref::kQefStride] = {};
   ref::qef_solve_one(none, 2.0, sp, x);
   CHECK(x[0] == 2e-4);
+}
+
+
+TEST_CASE("qef_solve and Qef::solve_in_box: a corner outside the cell gives the constrained minimiser", "[octree]") {
+  // Planes x = 1.3 (outside the unit cell), y = 0.6, z = 0.2: the constrained minimum over the cell
+  // shrunk by the margin has x on the box's high face and y, z on their planes.
+  double q[ref::kQefStride] = {};
+  Qef core;
+  auto add = [&](double px, double py, double pz, double nx, double ny, double nz) {
+    const double d = nx * px + ny * py + nz * pz;
+    const double t[ref::kQefStride] = {nx * nx, nx * ny, nx * nz, ny * ny, ny * nz, nz * nz, nx * d,
+                                       ny * d,  nz * d,  d * d,   px,      py,      pz,      1.0};
+    for (int k = 0; k < ref::kQefStride; ++k) q[k] += t[k];
+    core.add(Vec3(px, py, pz), Vec3(nx, ny, nz));
+  };
+  add(1.3, 0.1, 0.9, 1, 0, 0), add(1.3, 0.8, 0.5, 1, 0, 0);
+  add(0.2, 0.6, 0.4, 0, 1, 0), add(0.7, 0.6, 0.1, 0, 1, 0);
+  add(0.5, 0.5, 0.2, 0, 0, 1), add(0.9, 0.3, 0.2, 0, 0, 1);
+  const double sp[3] = {1, 1, 1};
+  double x[3];
+  ref::qef_solve_one(q, 1.0, sp, x);
+  const double hi = 1.0 - ref::kCellMargin;
+  CHECK(x[0] == Approx(hi).margin(1e-12));
+  CHECK(x[1] == Approx(0.6).margin(1e-12));
+  CHECK(x[2] == Approx(0.2).margin(1e-12));
+  const Vec3 c = core.solve_in_box(Vec3(0, 0, 0), Vec3(hi, hi, hi));
+  CHECK(c.x == Approx(hi).margin(1e-12));
+  CHECK(c.y == Approx(0.6).margin(1e-12));
+  CHECK(c.z == Approx(0.2).margin(1e-12));
+  // No point of the box does better (a grid over it).
+  const double e = core.error(c);
+  for (int i = 0; i <= 10; ++i)
+    for (int j = 0; j <= 10; ++j)
+      for (int k = 0; k <= 10; ++k) CHECK(core.error(Vec3(hi * i / 10, hi * j / 10, hi * k / 10)) >= e - 1e-12);
 }
 
 TEST_CASE("octree CPU timing: phantom 257, 1 and 2 threads", "[.bench][octree]") {
