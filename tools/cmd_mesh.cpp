@@ -58,6 +58,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
       {"outer", true, "exterior mode's outer boundary: sphere|box (default sphere)"},
       {"radius", true, "outer sphere radius, physical units (default: just inside the volume)"},
       {"no-topology", false, "skip the topology subdivision of ambiguous cells (paper §5)"},
+      {"max-splits", true, "most cells the subdivision may split (default 16 per voxel)"},
       {"out", true, "output mesh: .vtu .msh .mesh .inp .off .stl .ply .obj"},
       {"report", true, "write a JSON report (parameters, counts, timings, quality, check)"},
       {"base64", false, "VTU: inline base64 instead of appended raw data"},
@@ -95,6 +96,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
       throw usage_error("mesh: --radius is only for --mode exterior --outer sphere");
   }
   p.topology_subdivision = !args.has("no-topology");
+  if (args.has("max-splits")) p.max_splits = size_t(args.get_double("max-splits", 0, 1, 1e15));
   p.backend = backend_from(args, Backend::automatic);
   p.device = device_from(args);
   if (!args.has("out")) throw usage_error("mesh: --out FILE is required");

@@ -52,7 +52,7 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
   r.device_ms = backend.device_ms;
   lap("octree");
   const bool hex = params.element == ElementType::hex;
-  const LeafSet leaves(sampler, params.topology_subdivision && !hex);
+  const LeafSet leaves(sampler, params.topology_subdivision && !hex, params.max_splits);
   r.counters["split_cells"] = double(leaves.split_count());
   r.counters["tie_breaks"] = double(leaves.tie_breaks());
   lap("subdivide");

@@ -13,7 +13,7 @@ inline int local_slot(int u, int v, int w) { return u + 3 * (v + 3 * w); }
 
 }  // namespace
 
-LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide) : s_(sampler) {
+LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits) : s_(sampler) {
   for (int a = 0; a < 3; ++a) {
     nc_[a] = s_.ext(a) - 1;
     if ((nc_[a] + 1) * int64_t(kVoxel) * 2 > kMaxLatticeCoord * 2)
@@ -21,6 +21,7 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide) : s_(sampler) {
   }
   voxel_split_.assign(size_t(nc_[0] * nc_[1] * nc_[2]), 0);
   if (!subdivide) return;
+  max_splits_ = max_splits ? max_splits : kSplitsPerVoxel * size_t(nc_[0] * nc_[1] * nc_[2]);
 
   // Candidates: voxel cells with an in and an out corner, or corners on both sides of the interval.
   std::vector<Leaf> candidates;
@@ -345,6 +346,10 @@ bool LeafSet::needs_split(const Leaf& l) const {
 void LeafSet::split(const Leaf& l, std::vector<Leaf>& touched) {
   if (is_split(l)) return;
   if (l.level == 0) throw internal_error("split below the finest lattice level");
+  if (split_list_.size() >= max_splits_)
+    throw input_error("topology subdivision needs more than " + std::to_string(max_splits_) +
+                      " sub-voxel cells: the surfaces are thinner than the field's detail (an interval"
+                      " too narrow, or noise); widen the interval, smooth the volume, or raise --max-splits");
   if (l.level == kDepth) voxel_split_[vindex(l.x / kVoxel, l.y / kVoxel, l.z / kVoxel)] = 1;
   else split_sub_.insert(leaf_key(l), 1);
   split_list_.push_back(l);

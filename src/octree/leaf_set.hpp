@@ -32,7 +32,10 @@ class LeafSet {
  public:
   // Builds the voxel leaves of the extended grid and, when `subdivide`, splits ambiguous cells and
   // cells holding both surfaces until every leaf is manifold (throws resource Error past kDepth).
-  LeafSet(const FieldSampler& sampler, bool subdivide);
+  // At most max_splits split cells (0: kSplitsPerVoxel per voxel cell), else an input Error: a
+  // field whose subdivision explodes (thin interval shells over noise) gets a clear refusal.
+  LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits = 0);
+  static constexpr size_t kSplitsPerVoxel = 16;
 
   const FieldSampler& sampler() const { return s_; }
   int64_t cells(int a) const { return nc_[a]; }
@@ -70,6 +73,7 @@ class LeafSet {
   void tie_break(const Leaf& finest, std::vector<Leaf>& touched);
   static constexpr size_t kMaxTieBreaks = 1000000;  // a bound, not a budget: the rounds terminate
   size_t tie_breaks_ = 0;
+  size_t max_splits_ = 0;
   bool needs_split(const Leaf& l) const;
   template <class F>
   void visit(const Leaf& l, F& f) const;
