@@ -141,6 +141,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
                       {"hexes", r.mesh.num_hexes()}, {"triangles", r.mesh.num_tris()},
                       {"quads", r.mesh.num_quads()}};
   for (auto& [k, v] : r.counters) report["extraction"][k] = v;
+  report["counters"] = report["extraction"];  // the same figures under the name scripts look for
   if (!check.is_null()) {
     // No quality improvement stage yet: the mesh written is the extracted one.
     report["quality_before"] = check["quality"];

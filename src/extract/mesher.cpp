@@ -7,6 +7,7 @@
 #include "extract/hexahedralize.hpp"
 #include "extract/tetrahedralize.hpp"
 #include "extract/untangle.hpp"
+#include "extract/well_composed.hpp"
 #include "octree/leaf_set.hpp"
 #include "octree/sampler.hpp"
 
@@ -42,6 +43,14 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
   const FieldSampler sampler(volume, params.region);
   lap("classify");
   const bool hex = params.element == ElementType::hex;
+  if (hex && params.topology_subdivision) {
+    // Hexes skip the topology subdivision; their boundary is manifold when the in-set is
+    // well-composed, so the in-set is repaired instead (extract/well_composed.hpp).
+    const WellComposedStats wc = make_well_composed(sampler);
+    r.counters["well_composed_flips"] = double(wc.flipped);
+    r.counters["well_composed_rounds"] = double(wc.rounds);
+    lap("well_composed");
+  }
   const LeafSet leaves(sampler, params.topology_subdivision && !hex);
   r.counters["split_cells"] = double(leaves.split_count());
   r.counters["tie_breaks"] = double(leaves.tie_breaks());
