@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "extract/dual_context.hpp"
+#include "extract/hex_untangle.hpp"
 #include "extract/hexahedralize.hpp"
 #include "extract/tetrahedralize.hpp"
 #include "extract/untangle.hpp"
@@ -60,6 +61,17 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     const HexStats hs = hexahedralize(ctx);
     r.counters["hexes"] = double(hs.hexes);
     lap("extract");
+    const HexSurface surf = hex_vertex_surfaces(r.mesh, volume, params.region.iso1, params.region.iso2);
+    const HexUntangleStats us = untangle_hexes(r.mesh, ctx.anchors(), ctx.cell_sizes(), &surf);
+    r.counters["inverted_raw"] = double(us.inverted_before);
+    r.counters["inverted_after_untangle"] = double(us.inverted_after);
+    r.counters["hex_bad_raw"] = double(us.bad_before);
+    r.counters["hex_bad_after_untangle"] = double(us.bad_after);
+    r.counters["hex_min_scaled_jacobian_raw"] = us.min_quality_before;
+    r.counters["hex_min_scaled_jacobian"] = us.min_quality_after;
+    r.counters["untangled_vertices"] = double(us.vertices_moved);
+    r.counters["hex_group_pulls"] = double(us.group_pulls);
+    lap("untangle");
   } else if (params.element == ElementType::tet) {
     const TetStats ts = tetrahedralize(ctx);
     r.counters["sign_change_edges"] = double(ts.sign_change_edges);
