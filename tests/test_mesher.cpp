@@ -6,10 +6,10 @@
 // volumes of shared/data (skipped when missing).
 //
 // Requirements the mesher did not meet when these tests were written sit in their own
-// TEST_CASEs tagged [!mayfail] (they run and report, CI stays green): all hexes positively
-// oriented, box/phantom sharp edges within 0.1 / 0.25 voxel, periodic sheets' iso distance and
-// volume, the cut face of an object on the volume's face (not beyond it: ivmesh caps it half a voxel
-// beyond, on the image's extent). Drop the tag when they pass.
+// TEST_CASEs tagged [!mayfail] (they run and report, CI stays green): box/phantom sharp edges
+// within 0.1 / 0.25 voxel, periodic sheets' iso distance and volume, the cut face of an object on
+// the volume's face (not beyond it: ivmesh caps it half a voxel beyond, on the image's extent).
+// Drop the tag when they pass.
 //
 // Set IVMESH_TEST_FACTS=1 to print one line of measured figures per mesh to stderr.
 #include <algorithm>
@@ -760,8 +760,8 @@ TEST_CASE("mesher: identical output on repeated runs and for 1, 2 and 3 threads"
 // Hexahedra and surfaces.
 
 TEST_CASE("mesher: hexahedra on sphere and torus: conforming, closed boundary with the right genus", "[mesher]") {
-  // Uniform dual-contouring hexes need not all be valid (DESIGN §4 leaves quality to later
-  // stages): the inverted/zero-volume counts are reported, not asserted.
+  // Orientation is asserted by the next test case (raw minimisers invert some hexes; the hex
+  // untangle, extract/hex_untangle.hpp, moves them within their cells).
   for (const AnalyticCase& c : {make_sphere(33, 10.2), make_torus(33, 9.3, 3.7)}) {
     const Meshed& m = mesh_case_cached(c, ElementType::hex);
     const json& r = m.report;
@@ -782,7 +782,7 @@ TEST_CASE("mesher: hexahedra on sphere and torus: conforming, closed boundary wi
   }
 }
 
-TEST_CASE("mesher: hexahedra on sphere and torus are all positively oriented", "[mesher][!mayfail]") {
+TEST_CASE("mesher: hexahedra on sphere and torus are all positively oriented", "[mesher]") {
   for (const AnalyticCase& c : {make_sphere(33, 10.2), make_torus(33, 9.3, 3.7)}) {
     const Meshed& m = mesh_case_cached(c, ElementType::hex);
     INFO(c.name << ": " << summary(m.report));
