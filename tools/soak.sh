@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/soak.sh [--count N] [--seed S] [--timeout T] [--keep]
+# tools/soak.sh [--count N] [--seed S] [--timeout T] [--keep] [--element E]
 # Meshes N random volumes (case i uses seed S+i; default N=100, S from the clock, printed) and checks
 # every result. Each case: build-soak/ivmesh_soak_volume writes a random smoothed-noise NRRD
 # (tools/soak/make_volume.cpp: 9..65 per axis, anisotropic spacing, mirrored frames, isovalues in
@@ -8,26 +8,29 @@
 #   timeout T ivmesh check X.vtu --json
 # Outcomes: a valid mesh (mesh exit 0, check exit 0), or a clear refusal (mesh exit 2 and exactly one
 # stderr line "ivmesh: ..."). Failures: a crash (exit 3 or >= 128), a hang (timeout), a refusal
-# without its one line, a tet mesh that either checker finds invalid, the two checkers disagreeing,
-# or `check` unable to read the mesh ivmesh wrote. Known limitation, counted, not failed: hex meshes
-# that are invalid ("hex invalid": uniform dual-contouring hexes can invert, no repair yet). Surface
-# meshes (tri/quad) may be open at the volume's edge: check's exit 0 or 1 is accepted for them.
+# without its one line, a tet or hex mesh that either checker finds invalid, the two checkers
+# disagreeing, or `check` unable to read the mesh ivmesh wrote (hex meshes are repaired to a
+# well-composed in-set and untangled, src/extract/well_composed.hpp and hex_untangle.hpp, so an
+# invalid hex mesh is a failure like an invalid tet mesh). Surface meshes (tri/quad) may be open at
+# the volume's edge: check's exit 0 or 1 is accepted for them. --element E runs only the cases whose
+# generated element is E (the others are skipped and counted; seeds keep their cases).
 # A failing case prints its seed and a one-line command reproducing it; its files are kept in
 # build-soak/failures/SEED/ (or IVMESH_SOAK_BUILD's). Exit 0 when no case failed.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-count=100 seed=$(( $(date +%s) % 1000000007 )) tlimit=60 keep=0 known_ok=0
+count=100 seed=$(( $(date +%s) % 1000000007 )) tlimit=60 keep=0 known_ok=0 only_element=
 while [ $# -gt 0 ]; do
   case "$1" in
     --count) count=$2; shift 2 ;;
     --seed) seed=$2; shift 2 ;;
     --timeout) tlimit=$2; shift 2 ;;
     --keep) keep=1; shift ;;
+    --element) only_element=$2; shift 2 ;;
     # Mesher defects still open on the mesher issue (an invalid tet mesh, topology subdivision that
     # does not converge, a case past the time limit) are listed with their seeds but do not fail
     # the run; crashes, broken refusals and unreadable output still do.
     --known-defects-ok) known_ok=1; shift ;;
-    *) echo "usage: tools/soak.sh [--count N] [--seed S] [--timeout T] [--keep] [--known-defects-ok]" >&2; exit 2 ;;
+    *) echo "usage: tools/soak.sh [--count N] [--seed S] [--timeout T] [--keep] [--known-defects-ok] [--element E]" >&2; exit 2 ;;
   esac
 done
 B=${IVMESH_SOAK_BUILD:-build-soak}  # tools/test.sh points this at build/ (already built there)
@@ -52,7 +55,7 @@ bad = [f"{k}={d[k]}" for k in keys if d.get(k)] + [f"{k}={b[k]}" for k in bk if 
 print(d.get("problems"), " ".join(bad), "examples:", json.dumps(d.get("examples", {}))[:200])
 PY
 }
-n_valid=0 n_refused=0 n_hexbad=0 n_surf_open=0 n_fail=0 n_unexpected_ok=0 n_known=0
+n_valid=0 n_refused=0 n_skipped=0 n_surf_open=0 n_fail=0 n_unexpected_ok=0 n_known=0
 known=()
 declare -A by_kind
 fails=()
@@ -64,6 +67,7 @@ for ((i = 0; i < count; i++)); do
   params=$("$GEN" "$s" "$vol") || { echo "soak: generator failed for seed $s" >&2; n_fail=$((n_fail + 1)); continue; }
   DIMS= SPACING= SMOOTH= MODE= ISO= ISO2= BELOW= ELEMENT= OUTER= EXPECT=
   eval "$params"
+  if [ -n "$only_element" ] && [ "$ELEMENT" != "$only_element" ]; then n_skipped=$((n_skipped + 1)); continue; fi
   args=(--mode "$MODE" --iso "$ISO" --element "$ELEMENT")
   [ -n "$ISO2" ] && args+=(--iso2 "$ISO2")
   [ "$BELOW" = 1 ] && args+=(--below)
@@ -83,12 +87,8 @@ for ((i = 0; i < count; i++)); do
         if [ $crc -ge 2 ]; then why="check exit $crc on the mesh ivmesh wrote"
         elif [ "$ELEMENT" = tri ] || [ "$ELEMENT" = quad ]; then
           [ $crc -eq 1 ] && n_surf_open=$((n_surf_open + 1)) || n_valid=$((n_valid + 1))
-        elif [ $crc -ne $mrc ]; then
-          if [ "$ELEMENT" = hex ]; then n_hexbad=$((n_hexbad + 1)); why=hexbad
-          else why="checkers disagree: mesh exit $mrc (built-in check), ivmesh check exit $crc"; fi
-        elif [ $crc -eq 1 ]; then
-          if [ "$ELEMENT" = hex ]; then n_hexbad=$((n_hexbad + 1)); why=hexbad
-          else why="invalid $ELEMENT mesh"; fi
+        elif [ $crc -ne $mrc ]; then why="checkers disagree: mesh exit $mrc (built-in check), ivmesh check exit $crc"
+        elif [ $crc -eq 1 ]; then why="invalid $ELEMENT mesh"
         else n_valid=$((n_valid + 1)); [ "$EXPECT" = refuse ] && n_unexpected_ok=$((n_unexpected_ok + 1))
         fi
       fi ;;
@@ -106,7 +106,8 @@ for ((i = 0; i < count; i++)); do
       else why="crash: mesh exit 3"; fi ;;
     *) why="crash: mesh exit $mrc" ;;
   esac
-  if [ $known_ok = 1 ] && [ -n "$why" ] && [ "$why" != hexbad ]; then
+  # (An invalid hex mesh, or checkers disagreeing on one, is never waived.)
+  if [ $known_ok = 1 ] && [ -n "$why" ] && ! { [ "$ELEMENT" = hex ] && [[ "$why" = checkers\ disagree* ]]; }; then
     case "$why" in
       "invalid tet mesh"|checkers\ disagree*|hang:*|"topology subdivision did not converge")
         n_known=$((n_known + 1)); known+=("$s")
@@ -116,10 +117,7 @@ for ((i = 0; i < count; i++)); do
         why= ;;
     esac
   fi
-  if [ "$why" = hexbad ]; then
-    echo "soak: hex invalid (known limitation): seed $s $params"
-    echo "      problems: $(problems "$work/check.json")"
-  elif [ -n "$why" ]; then
+  if [ -n "$why" ]; then
     n_fail=$((n_fail + 1)); fails+=("$s")
     echo "soak: FAIL seed $s: $why"
     echo "      params: $params"
@@ -130,9 +128,10 @@ for ((i = 0; i < count; i++)); do
     mkdir -p "$keepdir" && cp "$work"/* "$keepdir"/ 2>/dev/null
   fi
   rm -f "$work/check.json" "$work/check.err"
-  [ $(( (i + 1) % 100 )) -eq 0 ] && echo "soak: $((i + 1))/$count done ($((SECONDS - start))s): valid $n_valid, refused $n_refused, hex invalid $n_hexbad, open surfaces $n_surf_open, FAILED $n_fail"
+  [ $(( (i + 1) % 100 )) -eq 0 ] && echo "soak: $((i + 1))/$count done ($((SECONDS - start))s): valid $n_valid, refused $n_refused, open surfaces $n_surf_open, FAILED $n_fail"
 done
-echo "soak: $count cases in $((SECONDS - start))s: valid $n_valid, refused $n_refused (clear one-line refusals), hex invalid $n_hexbad (known, not failed), surfaces open at the edge $n_surf_open, known mesher defects $n_known, FAILED $n_fail"
+echo "soak: $count cases in $((SECONDS - start))s: valid $n_valid, refused $n_refused (clear one-line refusals), surfaces open at the edge $n_surf_open, known mesher defects $n_known, FAILED $n_fail"
+[ $n_skipped -gt 0 ] && echo "soak: $n_skipped cases skipped (element not $only_element)"
 [ $n_known -gt 0 ] && echo "soak: known mesher defect seeds (reproduce with --count 1 --seed S): ${known[*]}"
 [ $n_unexpected_ok -gt 0 ] && echo "soak: $n_unexpected_ok cases the generator expected to be refused were meshed validly"
 for k in "${!by_kind[@]}"; do echo "soak: refusal x${by_kind[$k]}: $k"; done | sort
