@@ -6,10 +6,10 @@
 // volumes of shared/data (skipped when missing).
 //
 // Requirements the mesher does not meet yet sit in their own TEST_CASEs tagged [!mayfail] (they
-// run and report, CI stays green): all hexes positively oriented, the phantom's sharp edges within
-// 0.25 voxel. Drop the tag when they pass. An object cut by the volume's edge is closed on the
-// image's extent, half a voxel beyond the last sample plane (the voxels' outer faces), with the
-// field clamped there; the tests hold it to that.
+// run and report, CI stays green): the phantom's sharp edges within 0.25 voxel. Drop the tag when
+// they pass. An object cut by the volume's edge is closed on the image's extent, half a voxel
+// beyond the last sample plane (the voxels' outer faces), with the field clamped there; the tests
+// hold it to that.
 //
 // Set IVMESH_TEST_FACTS=1 to print one line of measured figures per mesh to stderr.
 #include <algorithm>
@@ -785,8 +785,8 @@ TEST_CASE("mesher: identical output on repeated runs and for 1, 2 and 3 threads"
 // Hexahedra and surfaces.
 
 TEST_CASE("mesher: hexahedra on sphere and torus: conforming, closed boundary with the right genus", "[mesher]") {
-  // Uniform dual-contouring hexes need not all be valid (DESIGN §4 leaves quality to later
-  // stages): the inverted/zero-volume counts are reported, not asserted.
+  // Orientation is asserted by the next test case (raw minimisers invert some hexes; the hex
+  // untangle, extract/hex_untangle.hpp, moves them within their cells).
   for (const AnalyticCase& c : {make_sphere(33, 10.2), make_torus(33, 9.3, 3.7)}) {
     const Meshed& m = mesh_case_cached(c, ElementType::hex);
     const json& r = m.report;
@@ -807,7 +807,7 @@ TEST_CASE("mesher: hexahedra on sphere and torus: conforming, closed boundary wi
   }
 }
 
-TEST_CASE("mesher: hexahedra on sphere and torus are all positively oriented", "[mesher][!mayfail]") {
+TEST_CASE("mesher: hexahedra on sphere and torus are all positively oriented", "[mesher]") {
   for (const AnalyticCase& c : {make_sphere(33, 10.2), make_torus(33, 9.3, 3.7)}) {
     const Meshed& m = mesh_case_cached(c, ElementType::hex);
     INFO(c.name << ": " << summary(m.report));

@@ -151,6 +151,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   report["backend"] = {{"requested", backend_name(p.backend)}, {"used", r.backend}, {"device", r.device}};
   if (!r.backend_note.empty()) report["backend"]["note"] = r.backend_note;
   for (auto& [k, v] : r.device_ms) report["backend"]["device_ms"][k] = v;
+  report["counters"] = report["extraction"];  // the same figures under the name scripts look for
   if (!check.is_null()) {
     // No quality improvement stage yet: the mesh written is the extracted one.
     report["quality_before"] = check["quality"];

@@ -4,10 +4,12 @@
 
 #include "core/error.hpp"
 #include "extract/dual_context.hpp"
+#include "extract/hex_untangle.hpp"
 #include "extract/hexahedralize.hpp"
 #include "extract/regular_minimizers.hpp"
 #include "extract/tetrahedralize.hpp"
 #include "extract/untangle.hpp"
+#include "extract/well_composed.hpp"
 #include "octree/leaf_set.hpp"
 #include "octree/sampler.hpp"
 
@@ -52,6 +54,14 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
   r.device_ms = backend.device_ms;
   lap("octree");
   const bool hex = params.element == ElementType::hex;
+  if (hex && params.topology_subdivision) {
+    // Hexes skip the topology subdivision; their boundary is manifold when the in-set is
+    // well-composed, so the in-set is repaired instead (extract/well_composed.hpp).
+    const WellComposedStats wc = make_well_composed(sampler);
+    r.counters["well_composed_flips"] = double(wc.flipped);
+    r.counters["well_composed_rounds"] = double(wc.rounds);
+    lap("well_composed");
+  }
   const LeafSet leaves(sampler, params.topology_subdivision && !hex, params.max_splits);
   r.counters["split_cells"] = double(leaves.split_count());
   r.counters["tie_breaks"] = double(leaves.tie_breaks());
@@ -61,6 +71,17 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     const HexStats hs = hexahedralize(ctx);
     r.counters["hexes"] = double(hs.hexes);
     lap("extract");
+    const HexSurface surf = hex_vertex_surfaces(r.mesh, volume, params.region.iso1, params.region.iso2);
+    const HexUntangleStats us = untangle_hexes(r.mesh, ctx.anchors(), ctx.cell_sizes(), &surf);
+    r.counters["inverted_raw"] = double(us.inverted_before);
+    r.counters["inverted_after_untangle"] = double(us.inverted_after);
+    r.counters["hex_bad_raw"] = double(us.bad_before);
+    r.counters["hex_bad_after_untangle"] = double(us.bad_after);
+    r.counters["hex_min_scaled_jacobian_raw"] = us.min_quality_before;
+    r.counters["hex_min_scaled_jacobian"] = us.min_quality_after;
+    r.counters["untangled_vertices"] = double(us.vertices_moved);
+    r.counters["hex_group_pulls"] = double(us.group_pulls);
+    lap("untangle");
   } else if (params.element == ElementType::tet) {
     const TetStats ts = tetrahedralize(ctx);
     r.counters["sign_change_edges"] = double(ts.sign_change_edges);
