@@ -5,9 +5,7 @@
 // determinism and thread independence, hexahedra, surfaces, the bundled phantom and the real
 // volumes of shared/data (skipped when missing).
 //
-// Requirements the mesher does not meet yet sit in their own TEST_CASEs tagged [!mayfail] (they
-// run and report, CI stays green): the phantom's sharp edges within 0.25 voxel. Drop the tag when
-// they pass. An object cut by the volume's edge is closed on the image's extent, half a voxel
+// An object cut by the volume's edge is closed on the image's extent, half a voxel
 // beyond the last sample plane (the voxels' outer faces), with the field clamped there; the tests
 // hold it to that.
 //
@@ -865,7 +863,7 @@ TEST_CASE("mesher: phantom 65^3 valid, 2 components genus {0,1}, volume within 1
   CHECK(c.volume_exact == Approx(t.volume));
 }
 
-TEST_CASE("mesher: phantom geometry near its sharp edges and thin fin", "[mesher][!mayfail]") {
+TEST_CASE("mesher: phantom geometry near its sharp edges and thin fin", "[mesher]") {
   // The phantom is not a smooth field (block edges, fin): the 0.25-voxel bound of the issue is for
   // smooth fields; measured here and allowed to fail.
   const AnalyticCase c = make_phantom_case(65);
