@@ -27,7 +27,7 @@ bash tools/install_deps.sh
 # The sanitized subset: everything except these (their code is not a reader, writer, checker or
 # mesher, or it is the GPU driver's, whose leaks are not ours; cli.soak_regressions meshes millions
 # of tets, minutes under ASan, and replays soak cases the soak stage covers on the normal build).
-SAN_EXCLUDE='^vulkan|^ref::|^ref kernels|^synth:|^quality:|bench|soak_regressions'
+SAN_EXCLUDE='^vulkan|^cli.vulkan|^ref::|^ref kernels|^synth:|^quality:|bench|soak_regressions'
 
 stage_normal() {
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
