@@ -41,10 +41,9 @@ stage_sanitize() {
     ctest --test-dir build-asan --output-on-failure -j "$jobs" -E "$SAN_EXCLUDE"
 }
 stage_fuzz() { IVMESH_JOBS=$jobs bash tools/fuzz.sh all "$fuzz_secs"; }
-# The soak fails on crashes, broken refusals and unreadable output; the mesher defects still open on the mesher issue
-# (invalid tet meshes, non-converging subdivision, slow narrow intervals): those are listed with
-# their seeds (see tools/soak.sh --known-defects-ok) so CI stays usable while they are fixed.
-stage_soak() { IVMESH_JOBS=$jobs IVMESH_SOAK_BUILD=build bash tools/soak.sh --count "$soak_count" --known-defects-ok; }
+# The soak: every case a valid mesh or a clear refusal; crashes, hangs, broken refusals, invalid
+# meshes and unreadable output fail it (tools/soak.sh; --known-defects-ok is no longer used here).
+stage_soak() { IVMESH_JOBS=$jobs IVMESH_SOAK_BUILD=build bash tools/soak.sh --count "$soak_count"; }
 
 total=$SECONDS
 for s in "${stages[@]}"; do
