@@ -65,6 +65,8 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits)
 }
 
 void LeafSet::tie_break(const Leaf& f, std::vector<Leaf>& touched) {
+  // Tie-breaks earlier in this round may have moved this cell's corners: it may be fine now.
+  if (!needs_split(f)) return;
   if (++tie_breaks_ > kMaxTieBreaks) {
     const Vec3 p = lattice_to_index(f.corner());
     throw resource_error("topology subdivision did not converge " + std::to_string(kDepth) +
