@@ -6,8 +6,13 @@
 
 #include "check/checker.hpp"
 #include "core/field.hpp"
+#include "extract/dual_context.hpp"
 #include "extract/mesher.hpp"
+#include "extract/region.hpp"
+#include "extract/tetrahedralize.hpp"
 #include "mesh_validity.hpp"
+#include "octree/leaf_set.hpp"
+#include "octree/sampler.hpp"
 #include "synth/noise.hpp"
 
 using namespace ivmesh;
@@ -123,4 +128,103 @@ TEST_CASE("an empty region is refused, not written as an empty mesh", "[extract]
   p.region.mode = MeshMode::exterior;
   p.region.iso1 = 50;
   REQUIRE_THROWS_WITH(mesh_volume(v, p), Catch::Contains("nothing to mesh"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Slab-parallel extraction: one sequential walk (a single slab on one thread) is the reference.
+
+namespace {
+
+struct Extracted {
+  Mesh mesh;
+  std::vector<Vec3> anchors;
+  std::vector<double> cell_sizes;
+  TetStats stats;
+};
+
+Extracted extract_with(const LeafSet& leaves, ExtractOptions opt, const SurfaceRequest* surface = nullptr) {
+  Extracted e;
+  DualContext ctx(leaves, e.mesh);
+  if (surface) extract_surface(ctx, *surface, opt);
+  else e.stats = tetrahedralize(ctx, opt);
+  e.anchors = ctx.anchors();
+  e.cell_sizes = ctx.cell_sizes();
+  return e;
+}
+
+bool same(const Extracted& a, const Extracted& b) {
+  const Mesh &p = a.mesh, &q = b.mesh;
+  bool anchors = a.anchors.size() == b.anchors.size();
+  for (size_t i = 0; anchors && i < a.anchors.size(); ++i) anchors = a.anchors[i] == b.anchors[i];
+  return p.x == q.x && p.y == q.y && p.z == q.z && p.tets == q.tets && p.tris == q.tris && p.quads == q.quads &&
+         p.tet_region == q.tet_region && p.tri_tag == q.tri_tag && p.quad_tag == q.quad_tag && anchors &&
+         a.cell_sizes == b.cell_sizes && a.stats.sign_change_edges == b.stats.sign_change_edges &&
+         a.stats.interior_edges == b.stats.interior_edges && a.stats.interior_faces == b.stats.interior_faces &&
+         a.stats.five_tet_leaves == b.stats.five_tet_leaves && a.stats.steiner_leaves == b.stats.steiner_leaves;
+}
+
+}  // namespace
+
+TEST_CASE("slab extraction: byte-identical to one sequential walk for every slab thickness and thread count",
+          "[extract]") {
+  struct Case {
+    const char* name;
+    Volume v;
+    RegionSpec region;
+  };
+  std::vector<Case> cases;
+  {
+    RegionSpec r;
+    r.iso1 = 0;
+    cases.push_back({"phantom 41", make_phantom(41), r});
+  }
+  for (uint64_t seed : {3, 4}) {
+    // Noise with many split (ambiguous, two-surface) cells crossing slab boundaries.
+    RegionSpec r;
+    r.mode = seed % 2 ? MeshMode::interior : MeshMode::interval;
+    r.iso1 = seed % 2 ? 0.01 : -0.05;
+    r.iso2 = 0.08;
+    cases.push_back({seed % 2 ? "noise interior" : "noise interval",
+                     make_smoothed_noise(seed, {14, 12, 23}, seed % 2 ? 1.5 : 2.5), r});
+  }
+  SurfaceRequest quads;
+  quads.quads = true;
+  for (const Case& c : cases) {
+    INFO(c.name);
+    const FieldSampler sampler(c.v, validate_region(c.region, c.v));
+    const LeafSet leaves(sampler, true);
+    INFO("split cells " << leaves.split_count());
+    if (c.region.mode != MeshMode::interior || c.name[0] == 'n') CHECK(leaves.split_count() > 0);
+    const Extracted ref = extract_with(leaves, {1, 1000});
+    REQUIRE(ref.mesh.num_tets() > 0);
+    CHECK(ref.mesh.tet_region.size() == ref.mesh.num_tets());
+    for (const ExtractOptions o : {ExtractOptions{1, 3}, ExtractOptions{2, 3}, ExtractOptions{2, 4}, ExtractOptions{3, 5},
+                                   ExtractOptions{2, 0}, ExtractOptions{1, 0}}) {
+      INFO("threads " << o.threads << " slab layers " << o.slab_layers);
+      CHECK(same(extract_with(leaves, o), ref));
+    }
+    const Extracted sref = extract_with(leaves, {1, 1000}, &quads);
+    REQUIRE(sref.mesh.num_quads() > 0);
+    CHECK(same(extract_with(leaves, {2, 3}, &quads), sref));
+  }
+}
+
+TEST_CASE("mesher: extraction on 1 and 2 threads gives byte-identical meshes (phantom 65, many slabs)", "[extract]") {
+  const Volume v = make_phantom(65);
+  const char* saved = std::getenv("IVMESH_THREADS");
+  const std::string keep = saved ? saved : "";
+  ::setenv("IVMESH_THREADS", "1", 1);
+  const MeshResult one = mesh(v, MeshMode::interior, 0.0);
+  ::setenv("IVMESH_THREADS", "2", 1);
+  const MeshResult two = mesh(v, MeshMode::interior, 0.0);
+  if (saved) ::setenv("IVMESH_THREADS", keep.c_str(), 1);
+  else ::unsetenv("IVMESH_THREADS");
+  REQUIRE(one.mesh.num_tets() > 0);
+  CHECK(one.mesh.x == two.mesh.x);
+  CHECK(one.mesh.y == two.mesh.y);
+  CHECK(one.mesh.z == two.mesh.z);
+  CHECK(one.mesh.tets == two.mesh.tets);
+  CHECK(one.mesh.tris == two.mesh.tris);
+  CHECK(one.mesh.tri_tag == two.mesh.tri_tag);
+  CHECK(one.counters == two.counters);
 }

@@ -1,5 +1,6 @@
 #include "core/parallel.hpp"
 
+#include <atomic>
 #include <cstdlib>
 #include <exception>
 #include <thread>
@@ -36,6 +37,32 @@ void parallel_slabs(size_t n, int slabs, const std::function<void(int, size_t, s
     });
   }
   for (auto& t : threads) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+void parallel_tasks(size_t tasks, int threads, const std::function<void(int, size_t)>& body) {
+  if (threads < 1) threads = 1;
+  if (size_t(threads) > tasks) threads = int(tasks);
+  if (threads <= 1) {
+    for (size_t t = 0; t < tasks; ++t) body(0, t);
+    return;
+  }
+  std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
+  auto run = [&](int id) {
+    try {
+      for (size_t t; !failed.load(std::memory_order_relaxed) && (t = next.fetch_add(1)) < tasks;) body(id, t);
+    } catch (...) {
+      errors[size_t(id)] = std::current_exception();
+      failed = true;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int id = 1; id < threads; ++id) pool.emplace_back(run, id);
+  run(0);
+  for (auto& t : pool) t.join();
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
 }

@@ -4,7 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
+#include "core/error.hpp"
+#include "core/memory.hpp"
+#include "core/parallel.hpp"
 #include "core/qef.hpp"
 
 namespace ivmesh {
@@ -17,27 +21,42 @@ double joe_liu_cubed(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
   return v6 > 0 ? q : -q;
 }
 
-DualContext::DualContext(const LeafSet& leaves, Mesh& mesh) : L_(leaves), mesh_(mesh) {
+namespace {
+
+// A dense id table of n entries, all "none" (huge pages advised when it is big).
+void fill_none(std::vector<uint32_t>& v, size_t n) {
+  if (v.size() >= n) return;
+  reserve_huge(v, n);
+  v.resize(n, ~0u);
+}
+
+}  // namespace
+
+DualContext::DualContext(const LeafSet& leaves, Mesh& mesh)
+    : L_(leaves), mesh_(&mesh), whole_(true), anchor_(&own_anchor_), cell_size_(&own_cell_size_) {
   const FieldSampler& S = sampler();
   for (int a = 0; a < 3; ++a) nc_[a] = L_.cells(a), ns_[a] = S.ext(a);
-  const size_t ncell = size_t(nc_[0] * nc_[1] * nc_[2]);
-  mask_.assign(ncell, 0);
-  regular_.assign(ncell, 1);
-  sample_ids_.assign(size_t(ns_[0] * ns_[1] * ns_[2]), ~0u);
-  cell_ids_.assign(ncell, ~0u);
-  // In-corner masks from the sample states, row by row.
+  nc01_ = size_t(nc_[0] * nc_[1]), ns01_ = size_t(ns_[0] * ns_[1]);
+  const size_t ncell = nc01_ * size_t(nc_[2]);
+  resize_huge(own_mask_, ncell);
+  resize_huge(own_regular_, ncell);
+  // In-corner masks from the sample states, row by row (slabs of z in parallel).
   const uint8_t* st = S.sample_states();
   const int64_t sx = ns_[0], sxy = ns_[0] * ns_[1];
-  for (int64_t k = 0; k < nc_[2]; ++k)
-    for (int64_t j = 0; j < nc_[1]; ++j) {
-      const uint8_t* r00 = st + j * sx + k * sxy;
-      const uint8_t *r10 = r00 + sx, *r01 = r00 + sxy, *r11 = r00 + sx + sxy;
-      uint8_t* out = &mask_[cell_index(0, j, k)];
-      for (int64_t i = 0; i < nc_[0]; ++i)
-        out[i] = uint8_t((r00[i] == st_in) | (r00[i + 1] == st_in) << 1 | (r10[i] == st_in) << 2 |
-                         (r10[i + 1] == st_in) << 3 | (r01[i] == st_in) << 4 | (r01[i + 1] == st_in) << 5 |
-                         (r11[i] == st_in) << 6 | (r11[i + 1] == st_in) << 7);
+  parallel_slabs(size_t(nc_[2]), thread_count(), [&](int, size_t kb, size_t ke) {
+    for (int64_t k = int64_t(kb); k < int64_t(ke); ++k) {
+      std::fill(own_regular_.begin() + ptrdiff_t(nc01_ * size_t(k)), own_regular_.begin() + ptrdiff_t(nc01_ * size_t(k + 1)), 1);
+      for (int64_t j = 0; j < nc_[1]; ++j) {
+        const uint8_t* r00 = st + j * sx + k * sxy;
+        const uint8_t *r10 = r00 + sx, *r01 = r00 + sxy, *r11 = r00 + sx + sxy;
+        uint8_t* out = &own_mask_[cell_index(0, j, k)];
+        for (int64_t i = 0; i < nc_[0]; ++i)
+          out[i] = uint8_t((r00[i] == st_in) | (r00[i + 1] == st_in) << 1 | (r10[i] == st_in) << 2 |
+                           (r10[i + 1] == st_in) << 3 | (r01[i] == st_in) << 4 | (r01[i + 1] == st_in) << 5 |
+                           (r11[i] == st_in) << 6 | (r11[i + 1] == st_in) << 7);
+      }
     }
+  });
   // Tie-break overrides at sample points change the masks of the cells around them.
   for (const LPoint& p : S.override_points()) {
     if (((p.x | p.y | p.z) & (kVoxel - 1)) != 0) continue;
@@ -46,13 +65,13 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh) : L_(leaves), mesh_(
       const int64_t ci = i - 1 + (c & 1), cj = j - 1 + ((c >> 1) & 1), ck = k - 1 + ((c >> 2) & 1);
       if (ci < 0 || cj < 0 || ck < 0 || ci >= nc_[0] || cj >= nc_[1] || ck >= nc_[2]) continue;
       const int bit = (1 - (c & 1)) | (1 - ((c >> 1) & 1)) << 1 | (1 - ((c >> 2) & 1)) << 2;
-      uint8_t& m = mask_[cell_index(ci, cj, ck)];
+      uint8_t& m = own_mask_[cell_index(ci, cj, ck)];
       m = uint8_t((m & ~(1 << bit)) | ((S.state(p) == st_in) << bit));
     }
   }
   // Cells within one cell of a split voxel take the general path.
   // IVMESH_NO_FAST_PATH=1 sends every cell through the general path (for comparing the two).
-  if (std::getenv("IVMESH_NO_FAST_PATH")) std::fill(regular_.begin(), regular_.end(), 0);
+  if (std::getenv("IVMESH_NO_FAST_PATH")) std::fill(own_regular_.begin(), own_regular_.end(), 0);
   for (const Leaf& l : L_.splits()) {
     if (l.level != kDepth) continue;
     const int64_t i = l.x >> kDepth, j = l.y >> kDepth, k = l.z >> kDepth;
@@ -61,31 +80,178 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh) : L_(leaves), mesh_(
         for (int64_t di = -1; di <= 1; ++di) {
           const int64_t a = i + di, b = j + dj, c = k + dk;
           if (a < 0 || b < 0 || c < 0 || a >= nc_[0] || b >= nc_[1] || c >= nc_[2]) continue;
-          regular_[cell_index(a, b, c)] = 0;
+          own_regular_[cell_index(a, b, c)] = 0;
         }
   }
+  mask_ = own_mask_.data();
+  regular_ = own_regular_.data();
 }
 
-uint32_t DualContext::sample_vertex(int64_t i, int64_t j, int64_t k) {
-  uint32_t& id = sample_ids_[size_t(i + ns_[0] * (j + ns_[1] * k))];
-  if (id == ~0u) {
-    const Vec3 x(double(i - 1), double(j - 1), double(k - 1));
-    id = add_vertex(x, false, x);
+DualContext::DualContext(const DualContext& whole, SlabWorker)
+    : L_(whole.L_), mesh_(nullptr), whole_(false), anchor_(&own_anchor_), cell_size_(&own_cell_size_),
+      nc01_(whole.nc01_), ns01_(whole.ns01_), mask_(whole.mask_), regular_(whole.regular_) {
+  for (int a = 0; a < 3; ++a) nc_[a] = whole.nc_[a], ns_[a] = whole.ns_[a];
+}
+
+void DualContext::set_range(int64_t k0, int64_t k1) {
+  slab_k0_ = k0, slab_k1_ = k1;
+  sk0_ = k0;
+  s_layers_ = size_t(std::min(k1, ns_[2] - 1) - k0 + 1);
+  ck0_ = std::max<int64_t>(k0 - 1, 0);
+  c_layers_ = size_t(std::min(k1, nc_[2] - 1) - ck0_ + 1);
+  fill_none(sample_ids_, s_layers_ * ns01_);
+  fill_none(cell_ids_, c_layers_ * nc01_);
+}
+
+void DualContext::begin_slab(SlabVertices& out, int64_t k0, int64_t k1) {
+  slab_ = &out;
+  mesh_ = &out.mesh;
+  anchor_ = &out.anchor;
+  cell_size_ = &out.cell_size;
+  set_range(k0, k1);
+  lattice_ids_ = HashMap64();
+  leaf_ids_ = HashMap64();
+  five_tet_memo_ = HashMap64();
+  kind_memo_ = HashMap64();
+}
+
+void DualContext::copy_edge_layers(std::vector<uint64_t>& out, int64_t sample_layer, int64_t cell_layer) const {
+  out.clear();
+  auto scan = [&](const std::vector<uint32_t>& ids, int64_t first, size_t layers, size_t per_layer, int64_t layer,
+                  uint64_t slot0) {
+    if (layer < first || layer >= first + int64_t(layers)) return;
+    const uint32_t* p = ids.data() + per_layer * size_t(layer - first);
+    for (size_t i = 0; i < per_layer; ++i)
+      if (p[i] != ~0u) out.push_back((slot0 + i) << 32 | p[i]);
+  };
+  scan(sample_ids_, sk0_, s_layers_, ns01_, sample_layer, 0);
+  scan(cell_ids_, ck0_, c_layers_, nc01_, cell_layer, ns01_);
+  scan(cell_ids_, ck0_, c_layers_, nc01_, cell_layer + 1, ns01_ + nc01_);
+}
+
+void DualContext::end_slab() {
+  SlabVertices& out = *slab_;
+  copy_edge_layers(out.edge_ids[0], slab_k0_, slab_k0_ - 1);
+  copy_edge_layers(out.edge_ids[1], slab_k1_, slab_k1_ - 1);
+  for (uint32_t s : touched_samples_) sample_ids_[s] = ~0u;
+  for (uint32_t c : touched_cells_) cell_ids_[c] = ~0u;
+  touched_samples_.clear();
+  touched_cells_.clear();
+  out.lattice_ids = std::move(lattice_ids_);
+  out.leaf_ids = std::move(leaf_ids_);
+  lattice_ids_ = HashMap64();
+  leaf_ids_ = HashMap64();
+  slab_ = nullptr;
+  mesh_ = nullptr;
+  anchor_ = &own_anchor_;
+  cell_size_ = &own_cell_size_;
+}
+
+void DualContext::merge_slabs(std::vector<SlabVertices>& slabs, int threads) {
+  const size_t S = slabs.size();
+  // Per slab: (local id, local id in the slab below) of the vertices both use, by local id.
+  std::vector<std::vector<std::pair<uint32_t, uint32_t>>> shared(S);
+  parallel_tasks(S, threads, [&](int, size_t s) {
+    SlabVertices& cur = slabs[s];
+    auto& out = shared[s];
+    if (s > 0) {
+      const SlabVertices& prev = slabs[s - 1];
+      const std::vector<uint64_t>&a = cur.edge_ids[0], &b = prev.edge_ids[1];
+      for (size_t i = 0, j = 0; i < a.size() && j < b.size();) {
+        const uint64_t sa = a[i] >> 32, sb = b[j] >> 32;
+        if (sa < sb) ++i;
+        else if (sb < sa) ++j;
+        else out.emplace_back(uint32_t(a[i++]), uint32_t(b[j++]));
+      }
+      for (size_t n = 0; n < cur.split_key.size(); ++n) {
+        const uint32_t id = (cur.split_is_leaf[n] ? prev.leaf_ids : prev.lattice_ids).find(cur.split_key[n]);
+        if (id != ~0u) out.emplace_back(cur.split_local[n], id);
+      }
+      std::sort(out.begin(), out.end());
+    }
+    cur.fresh = uint32_t(cur.mesh.num_vertices() - out.size());
+  });
+  std::vector<size_t> base(S + 1, 0);
+  for (size_t s = 0; s < S; ++s) base[s + 1] = base[s] + slabs[s].fresh;
+  const size_t nv = base[S];
+  if (nv >= size_t(~0u)) throw resource_error("mesh too large: more than 2^32 - 1 vertices");
+  Mesh& m = *mesh_;
+  if (m.num_vertices() != 0) throw internal_error("merge_slabs into a context that already has vertices");
+  resize_huge(m.x, nv);
+  resize_huge(m.y, nv);
+  resize_huge(m.z, nv);
+  resize_huge(*anchor_, nv);
+  resize_huge(*cell_size_, nv);
+  // Vertices not shared with the slab below take the next ids, in local order; then the shared
+  // ones take the ids the slab below gave them (themselves not shared further down: slabs are
+  // thicker than the reach of a cell).
+  parallel_tasks(S, threads, [&](int, size_t s) {
+    SlabVertices& cur = slabs[s];
+    const auto& sh = shared[s];
+    const size_t n = cur.mesh.num_vertices();
+    cur.global.resize(n);
+    uint32_t g = uint32_t(base[s]);
+    for (size_t v = 0, k = 0; v < n; ++v) {
+      if (k < sh.size() && sh[k].first == v) {
+        cur.global[v] = ~0u;
+        ++k;
+        continue;
+      }
+      cur.global[v] = g;
+      m.x[g] = cur.mesh.x[v], m.y[g] = cur.mesh.y[v], m.z[g] = cur.mesh.z[v];
+      (*anchor_)[g] = cur.anchor[v];
+      (*cell_size_)[g] = cur.cell_size[v];
+      ++g;
+    }
+  });
+  std::vector<uint8_t> broken(S, 0);
+  parallel_tasks(S, threads, [&](int, size_t s) {
+    if (s == 0) return;
+    for (const auto& [local, below] : shared[s]) {
+      const uint32_t g = slabs[s - 1].global[below];
+      if (g == ~0u) broken[s] = 1;
+      slabs[s].global[local] = g;
+    }
+  });
+  for (uint8_t b : broken)
+    if (b) throw internal_error("slab merge: a vertex is shared by more than two slabs (slabs too thin)");
+}
+
+uint32_t DualContext::sample_vertex_slow(int64_t i, int64_t j, int64_t k) {
+  if (whole_ && s_layers_ == 0) {  // whole grid: the tables are made on first use
+    set_range(0, nc_[2]);
+    return sample_vertex(i, j, k);
   }
+  throw internal_error("extraction reached sample layer " + std::to_string(k) + " outside its slab");
+}
+
+uint32_t DualContext::cell_minimizer_slow(int64_t i, int64_t j, int64_t k) {
+  if (whole_ && c_layers_ == 0) {
+    set_range(0, nc_[2]);
+    return cell_minimizer(i, j, k);
+  }
+  throw internal_error("extraction reached cell layer " + std::to_string(k) + " outside its slab");
+}
+
+uint32_t DualContext::new_sample(int64_t i, int64_t j, int64_t k, size_t slot) {
+  const Vec3 x(double(i - 1), double(j - 1), double(k - 1));
+  const uint32_t id = add_vertex(x, false, x);
+  sample_ids_[slot] = id;
+  if (slab_) touched_samples_.push_back(uint32_t(slot));
   return id;
 }
 
-uint32_t DualContext::cell_minimizer(int64_t i, int64_t j, int64_t k) {
-  uint32_t& id = cell_ids_[cell_index(i, j, k)];
-  if (id == ~0u) {
-    const Leaf l{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth};
-    if (regular_[cell_index(i, j, k)]) {
-      id = solve_minimizer(l, nullptr);
-    } else {
-      const LeafBoundary B = L_.boundary(l);
-      id = solve_minimizer(l, &B);
-    }
+uint32_t DualContext::new_cell_minimizer(int64_t i, int64_t j, int64_t k, size_t slot) {
+  const Leaf l{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth};
+  uint32_t id;
+  if (regular_[cell_index(i, j, k)]) {
+    id = solve_minimizer(l, nullptr);
+  } else {
+    const LeafBoundary B = L_.boundary(l);
+    id = solve_minimizer(l, &B);
   }
+  cell_ids_[slot] = id;
+  if (slab_) touched_cells_.push_back(uint32_t(slot));
   return id;
 }
 
@@ -115,10 +281,10 @@ LeafKind DualContext::kind(const Leaf& l) const {
 }
 
 uint32_t DualContext::add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size) {
-  const uint32_t id = mesh_.add_vertex(p.x, p.y, p.z);
-  anchor_.push_back(anchor);
-  movable_.push_back(movable ? 1 : 0);
-  cell_size_.push_back(cell_size);
+  (void)movable;  // movable vertices are those with a cell size
+  const uint32_t id = mesh_->add_vertex(p.x, p.y, p.z);
+  anchor_->push_back(anchor);
+  cell_size_->push_back(cell_size);
   return id;
 }
 
@@ -127,9 +293,12 @@ uint32_t DualContext::lattice_vertex(const LPoint& p) {
   const uint64_t key = point_key(p);
   const uint32_t found = lattice_ids_.find(key);
   if (found != ~0u) return found;
+  if (slab_ && (p.z < (slab_k0_ - 1) * kVoxel || p.z > (slab_k1_ + 1) * kVoxel))
+    throw internal_error("extraction reached a lattice point outside its slab");
   const Vec3 x = lattice_to_index(p);
   const uint32_t id = add_vertex(x, false, x);
   lattice_ids_.insert(key, id);
+  if (slab_) slab_->split_key.push_back(key), slab_->split_local.push_back(id), slab_->split_is_leaf.push_back(0);
   return id;
 }
 
@@ -138,9 +307,12 @@ uint32_t DualContext::minimizer(const Leaf& l) {
   const uint64_t key = leaf_key(l);
   const uint32_t found = leaf_ids_.find(key);
   if (found != ~0u) return found;
+  if (slab_ && ((l.z >> kDepth) < slab_k0_ - 1 || (l.z >> kDepth) > slab_k1_))
+    throw internal_error("extraction reached a leaf outside its slab");
   const LeafBoundary B = L_.boundary(l);
   const uint32_t id = solve_minimizer(l, &B);
   leaf_ids_.insert(key, id);
+  if (slab_) slab_->split_key.push_back(key), slab_->split_local.push_back(id), slab_->split_is_leaf.push_back(1);
   return id;
 }
 

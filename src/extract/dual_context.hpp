@@ -2,6 +2,13 @@
 // per-leaf points (QEF minimisers, Steiner centres), the minimiser computation (DESIGN §4 QEF), and
 // the face rule that makes the tetrahedralization conforming: the triangulation of every minimal
 // face is a pure function of that face, so both leaves that share it produce the same triangles.
+//
+// Numbering is by first use: a vertex gets the next id the first time an extractor asks for it.
+// Every vertex is a pure function of its identity (sample, voxel cell, sub-voxel lattice point or
+// leaf), so a z-slab of cells can be extracted on its own by a slab context (numbering from 0 in
+// its own first-use order, recording identities) and the slabs merged in slab order afterwards:
+// a vertex takes its global id in the first slab that uses it, which is the sequential numbering
+// exactly (see merge_slabs).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -19,13 +26,50 @@ struct Tri3 {
   LPoint p[3];
 };
 
+// What a slab context leaves behind for the merge: its vertices (positions in `mesh`, anchors and
+// cell sizes), the local ids of the samples and cells it shares with its neighbour slabs (the id
+// tables of the layers at its low and high end), and its sub-voxel points and leaves by key.
+struct SlabVertices {
+  Mesh mesh;  // local vertex positions only
+  std::vector<Vec3> anchor;
+  std::vector<double> cell_size;
+  // [0] low end, [1] high end: (slot << 32 | local id) of every vertex made for the sample layer
+  // and the two cell layers there, by slot (sample layer first, then the two cell layers).
+  std::vector<uint64_t> edge_ids[2];
+  HashMap64 lattice_ids, leaf_ids;    // key → local id
+  std::vector<uint64_t> split_key;    // sub-voxel points and leaves in creation order ...
+  std::vector<uint32_t> split_local;  // ... their local ids ...
+  std::vector<uint8_t> split_is_leaf;  // ... and which table they are in
+  std::vector<uint32_t> global;       // local → global id (merge_slabs)
+  uint32_t fresh = 0;                 // vertices not shared with the slab below (merge_slabs)
+};
+
 class DualContext {
  public:
+  // The whole grid: builds the voxel-cell masks; its vertex tables cover every cell (allocated on
+  // first use) and its vertices go to `mesh`.
   DualContext(const LeafSet& leaves, Mesh& mesh);
+  // A slab worker that shares `whole`'s masks (whole must outlive it); start each slab with
+  // begin_slab and finish it with end_slab.
+  struct SlabWorker {};
+  DualContext(const DualContext& whole, SlabWorker);
+  DualContext(const DualContext&) = delete;
+  DualContext& operator=(const DualContext&) = delete;
+
+  // Starts the slab of cells k0 ≤ k < k1 (z): vertices are numbered from 0 into out.mesh. A slab
+  // walk reaches the samples of layers k0..k1 and the cells of layers k0−1..k1; asking for a
+  // vertex beyond is an internal Error.
+  void begin_slab(SlabVertices& out, int64_t k0, int64_t k1);
+  void end_slab();
+  // Gives every slab vertex its global id (in slab order, first use first: the numbering of one
+  // sequential walk) and writes the vertices into this whole-grid context's mesh, anchors and
+  // cell sizes, in parallel on `threads` threads. Slabs must be at least 2 layers thick (then a
+  // vertex is shared by adjacent slabs only).
+  void merge_slabs(std::vector<SlabVertices>& slabs, int threads);
 
   const LeafSet& leaves() const { return L_; }
   const FieldSampler& sampler() const { return L_.sampler(); }
-  Mesh& mesh() { return mesh_; }
+  Mesh& mesh() { return *mesh_; }
 
   LeafKind kind(const Leaf& l) const;
   // Voxel cells of the extended grid: in-corner mask (bit c = corner dx | dy<<1 | dz<<2), and
@@ -35,9 +79,21 @@ class DualContext {
   bool regular(size_t cell) const { return regular_[cell] != 0; }
   int64_t cells(int a) const { return nc_[a]; }
   // Vertex of the extended sample (i, j, k) (dense table).
-  uint32_t sample_vertex(int64_t i, int64_t j, int64_t k);
+  uint32_t sample_vertex(int64_t i, int64_t j, int64_t k) {
+    const size_t layer = size_t(k - sk0_);
+    if (layer >= s_layers_) return sample_vertex_slow(i, j, k);
+    const size_t s = size_t(i + ns_[0] * j) + ns01_ * layer;
+    const uint32_t id = sample_ids_[s];
+    return id != ~0u ? id : new_sample(i, j, k, s);
+  }
   // Minimiser of an unsplit voxel cell (dense table).
-  uint32_t cell_minimizer(int64_t i, int64_t j, int64_t k);
+  uint32_t cell_minimizer(int64_t i, int64_t j, int64_t k) {
+    const size_t layer = size_t(k - ck0_);
+    if (layer >= c_layers_) return cell_minimizer_slow(i, j, k);
+    const size_t c = size_t(i + nc_[0] * j) + nc01_ * layer;
+    const uint32_t id = cell_ids_[c];
+    return id != ~0u ? id : new_cell_minimizer(i, j, k, c);
+  }
   // The vertex of a lattice point (created on first use).
   uint32_t lattice_vertex(const LPoint& p);
   // The QEF minimiser of a boundary leaf (created on first use).
@@ -46,7 +102,7 @@ class DualContext {
   bool five_tet(const Leaf& l);
   // The apex a leaf cones its faces to: minimiser (boundary), centre (Steiner interior), or none.
   bool apex(const Leaf& l, uint32_t& vertex);
-  Vec3 position(uint32_t v) const { return {mesh_.x[v], mesh_.y[v], mesh_.z[v]}; }
+  Vec3 position(uint32_t v) const { return {mesh_->x[v], mesh_->y[v], mesh_->z[v]}; }
 
   // Triangles of the minimal face with normal axis n, lowest corner f0 and size s, oriented with
   // normal +n. The diagonal of an unsplit face follows the global parity when a 5-tet leaf touches
@@ -55,25 +111,42 @@ class DualContext {
   int face_triangles(int n, const LPoint& f0, int32_t s, Tri3 out[8]);
 
   // Vertices that may be moved toward their anchor (leaf centre) to untangle inverted elements.
-  const std::vector<Vec3>& anchors() const { return anchor_; }
-  const std::vector<uint8_t>& movable() const { return movable_; }
-  const std::vector<double>& cell_sizes() const { return cell_size_; }  // index units; 0: fixed
+  const std::vector<Vec3>& anchors() const { return *anchor_; }
+  const std::vector<double>& cell_sizes() const { return *cell_size_; }  // index units; 0: fixed
 
  private:
   uint32_t add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size = 0);
+  uint32_t new_sample(int64_t i, int64_t j, int64_t k, size_t slot);
+  uint32_t new_cell_minimizer(int64_t i, int64_t j, int64_t k, size_t slot);
+  uint32_t sample_vertex_slow(int64_t i, int64_t j, int64_t k);
+  uint32_t cell_minimizer_slow(int64_t i, int64_t j, int64_t k);
+  void set_range(int64_t k0, int64_t k1);
+  void copy_edge_layers(std::vector<uint64_t>& out, int64_t sample_layer, int64_t cell_layer) const;
+
  public:
   uint32_t solve_minimizer(const Leaf& l, const LeafBoundary* generic);
+
  private:
   const LeafSet& L_;
-  Mesh& mesh_;
+  Mesh* mesh_;
+  const bool whole_;
+  SlabVertices* slab_ = nullptr;
   HashMap64 lattice_ids_, leaf_ids_, five_tet_memo_;
   mutable HashMap64 kind_memo_;
-  std::vector<Vec3> anchor_;
-  std::vector<uint8_t> movable_;
-  std::vector<double> cell_size_;
+  std::vector<Vec3> own_anchor_;
+  std::vector<double> own_cell_size_;
+  std::vector<Vec3>* anchor_;
+  std::vector<double>* cell_size_;
   int64_t nc_[3], ns_[3];
-  std::vector<uint8_t> mask_, regular_;
+  size_t nc01_, ns01_;
+  std::vector<uint8_t> own_mask_, own_regular_;
+  const uint8_t* mask_;
+  const uint8_t* regular_;
+  // Dense id tables over sample layers sk0_ .. sk0_ + s_layers_ − 1 and cell layers ck0_ .. .
+  int64_t sk0_ = 0, ck0_ = 0, slab_k0_ = 0, slab_k1_ = 0;
+  size_t s_layers_ = 0, c_layers_ = 0;
   std::vector<uint32_t> sample_ids_, cell_ids_;
+  std::vector<uint32_t> touched_samples_, touched_cells_;  // slots to reset after a slab
 };
 
 // The cube of the tet's Joe-Liu quality, signed like its volume: monotone in Joe-Liu with no cube

@@ -1,6 +1,11 @@
 #include "extract/tetrahedralize.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <memory>
+
+#include "core/memory.hpp"
+#include "core/parallel.hpp"
 
 namespace ivmesh {
 namespace {
@@ -11,9 +16,10 @@ struct Emitter {
   TetStats stats;
   const SurfaceRequest* surface = nullptr;  // non-null: surface mode
 
+  // Elements go to the slab's mesh; regions are set when the slabs are merged.
   void tet(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
-    m.tets.insert(m.tets.end(), {a, b, c, d});
-    m.tet_region.push_back(1);
+    const uint32_t q[4] = {a, b, c, d};
+    m.tets.insert(m.tets.end(), q, q + 4);
   }
   void tri(uint32_t a, uint32_t b, uint32_t c, int tag) {
     m.tris.insert(m.tris.end(), {a, b, c});
@@ -348,12 +354,12 @@ struct Emitter {
 
 }  // namespace
 
-// Voxel cells in z, y, x order; split voxels leaf by leaf (depth-first), regular cells by the
-// uniform fast path.
+// Voxel cells of layers k0 ≤ k < k1 in z, y, x order; split voxels leaf by leaf (depth-first),
+// regular cells by the uniform fast path.
 template <class E>
-static void walk(DualContext& ctx, E& e, bool surface) {
+static void walk(DualContext& ctx, E& e, bool surface, int64_t k0, int64_t k1) {
   const LeafSet& L = ctx.leaves();
-  for (int64_t k = 0; k < ctx.cells(2); ++k)
+  for (int64_t k = k0; k < k1; ++k)
     for (int64_t j = 0; j < ctx.cells(1); ++j)
       for (int64_t i = 0; i < ctx.cells(0); ++i) {
         const size_t c = ctx.cell_index(i, j, k);
@@ -372,15 +378,112 @@ static void walk(DualContext& ctx, E& e, bool surface) {
       }
 }
 
-TetStats tetrahedralize(DualContext& ctx) {
-  Emitter e{ctx, ctx.mesh(), {}, nullptr};
-  walk(ctx, e, false);
-  return e.stats;
+namespace {
+
+// Remaps a slab's element connectivity to global vertex ids into dst (which has room).
+void remap(const std::vector<uint32_t>& src, const std::vector<uint32_t>& global, uint32_t* dst) {
+  const size_t n = src.size();
+  const uint32_t* g = global.data();
+  for (size_t i = 0; i < n; ++i) dst[i] = g[src[i]];
 }
 
-void extract_surface(DualContext& ctx, const SurfaceRequest& request) {
-  Emitter e{ctx, ctx.mesh(), {}, &request};
-  walk(ctx, e, true);
+template <class T>
+void release(std::vector<T>& v) {
+  std::vector<T>().swap(v);
+}
+
+// Extraction over fixed z-slabs of `slab_layers` cell layers (the partition does not depend on
+// the thread count): each slab is walked on its own into slab-local elements and vertices,
+// then merge_slabs numbers the vertices as one sequential walk would, and the elements are
+// remapped and concatenated in slab order. Output is byte-identical to the sequential walk.
+TetStats run_slabs(DualContext& whole, const SurfaceRequest* surface, const ExtractOptions& opt) {
+  const int64_t nz = whole.cells(2);
+  int64_t t = opt.slab_layers > 0 ? opt.slab_layers : kDefaultSlabLayers;
+  // IVMESH_SLAB_LAYERS=N overrides the default (for checking that the partition changes nothing).
+  if (opt.slab_layers <= 0)
+    if (const char* env = std::getenv("IVMESH_SLAB_LAYERS")) t = std::max(std::atoi(env), 1);
+  t = std::max<int64_t>(t, 3);
+  const size_t S = size_t((nz + t - 1) / t);
+  const int threads = std::max(1, std::min(opt.threads > 0 ? opt.threads : thread_count(), int(S)));
+  std::vector<SlabVertices> slabs(S);
+  std::vector<TetStats> stats(S);
+  std::vector<std::unique_ptr<DualContext>> workers(static_cast<size_t>(threads));
+  const size_t per_layer = size_t(whole.cells(0) * whole.cells(1));
+  parallel_tasks(S, threads, [&](int th, size_t s) {
+    auto& w = workers[size_t(th)];
+    if (!w) w = std::make_unique<DualContext>(whole, DualContext::SlabWorker{});
+    const int64_t k0 = int64_t(s) * t, k1 = std::min(nz, k0 + t);
+    // Room for what the slab will likely make (from its counts of interior and boundary cells),
+    // so its arrays are not regrown; an underestimate only costs a regrowth.
+    size_t inner = 0, bnd = 0;
+    const size_t c0 = whole.cell_index(0, 0, k0), c1 = c0 + per_layer * size_t(k1 - k0);
+    for (size_t c = c0; c < c1; ++c) {
+      const uint8_t m = whole.mask(c);
+      inner += m == 255;
+      bnd += m != 0 && m != 255;
+    }
+    SlabVertices& out = slabs[s];
+    const size_t verts = inner + 2 * bnd + 64;
+    reserve_huge(out.mesh.x, verts), reserve_huge(out.mesh.y, verts), reserve_huge(out.mesh.z, verts);
+    reserve_huge(out.anchor, verts), reserve_huge(out.cell_size, verts);
+    if (surface) {
+      reserve_huge(out.mesh.tris, 3 * (2 * bnd + 64)), reserve_huge(out.mesh.tri_tag, 2 * bnd + 64);
+    } else {
+      reserve_huge(out.mesh.tets, 4 * (5 * inner + 8 * bnd + 64));
+      reserve_huge(out.mesh.tris, 3 * (bnd + 64)), reserve_huge(out.mesh.tri_tag, bnd + 64);
+    }
+    w->begin_slab(out, k0, k1);
+    Emitter e{*w, w->mesh(), {}, surface};
+    walk(*w, e, surface != nullptr, k0, k1);
+    w->end_slab();
+    stats[s] = e.stats;
+  });
+  workers.clear();
+  whole.merge_slabs(slabs, threads);
+  Mesh& m = whole.mesh();
+  std::vector<size_t> tet0(S + 1), tri0(S + 1), quad0(S + 1);
+  tet0[0] = m.tets.size(), tri0[0] = m.tris.size(), quad0[0] = m.quads.size();
+  for (size_t s = 0; s < S; ++s) {
+    tet0[s + 1] = tet0[s] + slabs[s].mesh.tets.size();
+    tri0[s + 1] = tri0[s] + slabs[s].mesh.tris.size();
+    quad0[s + 1] = quad0[s] + slabs[s].mesh.quads.size();
+  }
+  const size_t region0 = m.tet_region.size(), tag0 = m.tri_tag.size(), qtag0 = m.quad_tag.size();
+  resize_huge(m.tets, tet0[S]);
+  resize_huge(m.tet_region, region0 + (tet0[S] - tet0[0]) / 4);
+  resize_huge(m.tris, tri0[S]);
+  resize_huge(m.tri_tag, tag0 + (tri0[S] - tri0[0]) / 3);
+  resize_huge(m.quads, quad0[S]);
+  resize_huge(m.quad_tag, qtag0 + (quad0[S] - quad0[0]) / 4);
+  parallel_tasks(S, threads, [&](int, size_t s) {
+    Mesh& sm = slabs[s].mesh;
+    const std::vector<uint32_t>& g = slabs[s].global;
+    remap(sm.tets, g, m.tets.data() + tet0[s]);
+    std::fill(m.tet_region.begin() + ptrdiff_t(region0 + (tet0[s] - tet0[0]) / 4),
+              m.tet_region.begin() + ptrdiff_t(region0 + (tet0[s + 1] - tet0[0]) / 4), 1);
+    remap(sm.tris, g, m.tris.data() + tri0[s]);
+    std::copy(sm.tri_tag.begin(), sm.tri_tag.end(), m.tri_tag.begin() + ptrdiff_t(tag0 + (tri0[s] - tri0[0]) / 3));
+    remap(sm.quads, g, m.quads.data() + quad0[s]);
+    std::copy(sm.quad_tag.begin(), sm.quad_tag.end(), m.quad_tag.begin() + ptrdiff_t(qtag0 + (quad0[s] - quad0[0]) / 4));
+    slabs[s] = SlabVertices();  // free the slab as soon as it is copied
+  });
+  TetStats total;
+  for (const TetStats& st : stats) {
+    total.sign_change_edges += st.sign_change_edges;
+    total.interior_edges += st.interior_edges;
+    total.interior_faces += st.interior_faces;
+    total.five_tet_leaves += st.five_tet_leaves;
+    total.steiner_leaves += st.steiner_leaves;
+  }
+  return total;
+}
+
+}  // namespace
+
+TetStats tetrahedralize(DualContext& ctx, const ExtractOptions& options) { return run_slabs(ctx, nullptr, options); }
+
+void extract_surface(DualContext& ctx, const SurfaceRequest& request, const ExtractOptions& options) {
+  run_slabs(ctx, &request, options);
 }
 
 }  // namespace ivmesh

@@ -24,7 +24,17 @@ struct SurfaceRequest {
   bool keep_tag[5] = {false, true, true, true, true};
 };
 
-TetStats tetrahedralize(DualContext& ctx);
-void extract_surface(DualContext& ctx, const SurfaceRequest& request);
+// Extraction runs over fixed z-slabs of cells, in parallel, and merges them in slab order: the
+// output (vertex numbering, element order, diagonals) is byte-identical for every thread count
+// and slab thickness, and equal to one sequential walk over all cells.
+constexpr int kDefaultSlabLayers = 8;
+struct ExtractOptions {
+  int threads = 0;      // 0: thread_count() (IVMESH_THREADS)
+  int slab_layers = 0;  // cell layers per slab, at least 3; 0: kDefaultSlabLayers
+};
+
+// `ctx` must be a fresh whole-grid context (no vertices yet).
+TetStats tetrahedralize(DualContext& ctx, const ExtractOptions& options = {});
+void extract_surface(DualContext& ctx, const SurfaceRequest& request, const ExtractOptions& options = {});
 
 }  // namespace ivmesh

@@ -1,0 +1,31 @@
+// Allocation helpers for the big flat arrays of a stage (DESIGN §6: allocate per stage, not per
+// element). Touching fresh memory costs a page fault per 4 KiB page, which on virtual machines is
+// far slower than writing the page; asking the kernel for transparent huge pages on a fresh
+// reservation cuts those faults 512-fold. The advice is a hint: results never depend on it.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace ivmesh {
+
+// Advises huge pages for the 2 MiB-aligned part of [p, p + bytes) (Linux; elsewhere a no-op).
+void advise_huge_pages(void* p, size_t bytes);
+
+// Reserves room for n elements and, when that allocated fresh memory of at least 4 MiB, advises
+// huge pages for it before anything touches it.
+template <class T>
+void reserve_huge(std::vector<T>& v, size_t n) {
+  if (v.capacity() >= n) return;
+  v.reserve(n);
+  if (n * sizeof(T) >= (size_t(4) << 20)) advise_huge_pages(v.data() + v.size(), (v.capacity() - v.size()) * sizeof(T));
+}
+
+// resize(n) of a vector that is about to be overwritten, with the reservation advised as above.
+template <class T>
+void resize_huge(std::vector<T>& v, size_t n) {
+  reserve_huge(v, n);
+  v.resize(n);
+}
+
+}  // namespace ivmesh
