@@ -58,7 +58,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
   p.element = el == "tet" ? ElementType::tet : el == "hex" ? ElementType::hex : el == "tri" ? ElementType::tri : ElementType::quad;
   const int repeat = int(args.get_int("repeat", 3, 1, 100));
 
-  std::map<std::string, double> best;
+  std::map<std::string, double> best, best_cpu;
   size_t tets = 0, elements = 0;
   for (int r = 0; r < repeat; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -68,6 +68,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
     elements = res.mesh.num_tets() + res.mesh.num_hexes() + res.mesh.num_tris() + res.mesh.num_quads();
     res.timings_ms["total"] = total;
     for (auto& [k, v] : res.timings_ms) best[k] = best.count(k) ? std::min(best[k], v) : v;
+    for (auto& [k, v] : res.cpu_ms) best_cpu[k] = best_cpu.count(k) ? std::min(best_cpu[k], v) : v;
   }
   const double voxels = double(volume.size());
   nlohmann::json j;
@@ -81,7 +82,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (k == "total") continue;
     const bool per_element = k == "extract" || k == "untangle";
     const double per_s = v > 0 ? (per_element ? double(elements) : voxels) / (v / 1000.0) : 0.0;
-    j["stages"][k] = {{"ms", v}, {"per_s", per_s}, {"unit", per_element ? "elements/s" : "voxels/s"}};
+    j["stages"][k] = {{"ms", v}, {"per_s", per_s}, {"unit", per_element ? "elements/s" : "voxels/s"}, {"cpu_ms", best_cpu[k]}};
+    if (k == "extract") j["stages"][k]["tets_per_s"] = v > 0 ? double(tets) / (v / 1000.0) : 0.0;
   }
   j["octree_ms"] = best["classify"] + best["subdivide"];
   j["total_ms"] = best["total"];
@@ -93,10 +95,13 @@ int cmd_bench(const std::vector<std::string>& argv) {
   std::printf("ivmesh bench: %s (%lld x %lld x %lld), %s %s, %d thread(s), best of %d\n", input.c_str(),
               (long long)volume.dims[0], (long long)volume.dims[1], (long long)volume.dims[2], mode.c_str(),
               el.c_str(), thread_count(), repeat);
-  std::printf("  %-10s %10s %14s\n", "stage", "ms", "rate");
-  for (auto& [k, v] : j["stages"].items())
-    std::printf("  %-10s %10.1f %14.3g %s\n", k.c_str(), v["ms"].get<double>(), v["per_s"].get<double>(),
-                v["unit"].get<std::string>().c_str());
+  std::printf("  %-10s %10s %10s %14s\n", "stage", "ms", "cpu ms", "rate");
+  for (auto& [k, v] : j["stages"].items()) {
+    std::printf("  %-10s %10.1f %10.1f %14.3g %s", k.c_str(), v["ms"].get<double>(), v["cpu_ms"].get<double>(),
+                v["per_s"].get<double>(), v["unit"].get<std::string>().c_str());
+    if (v.contains("tets_per_s")) std::printf(" (%.3g tets/s)", v["tets_per_s"].get<double>());
+    std::printf("\n");
+  }
   std::printf("  %-10s %10.1f %14.3g voxels/s; %zu elements (%zu tets)\n", "total", best["total"],
               j["voxels_per_s"].get<double>(), elements, tets);
   return 0;

@@ -1,6 +1,7 @@
 #include "extract/mesher.hpp"
 
 #include <chrono>
+#include <ctime>
 
 #include "core/error.hpp"
 #include "extract/dual_context.hpp"
@@ -33,11 +34,20 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
   params.region = validate_region(params.region, volume);
   MeshResult r;
   using clock = std::chrono::steady_clock;
+  auto cpu_now = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+  };
   auto t0 = clock::now();
+  double c0 = cpu_now();
   auto lap = [&](const char* name) {
     const auto t1 = clock::now();
+    const double c1 = cpu_now();
     r.timings_ms[name] = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    r.cpu_ms[name] = c1 - c0;
     t0 = t1;
+    c0 = c1;
   };
   const FieldSampler sampler(volume, params.region);
   lap("classify");

@@ -22,6 +22,7 @@ struct MeshParams {
 struct MeshResult {
   Mesh mesh;  // index space
   std::map<std::string, double> timings_ms;
+  std::map<std::string, double> cpu_ms;  // process CPU time per stage (all threads together)
   std::map<std::string, double> counters;  // split cells, case-table counts, untangle figures
 };
 
