@@ -137,8 +137,7 @@ namespace {
 
 struct Extracted {
   Mesh mesh;
-  std::vector<Vec3> anchors;
-  std::vector<double> cell_sizes;
+  std::vector<float> cell_sizes;
   TetStats stats;
 };
 
@@ -147,17 +146,14 @@ Extracted extract_with(const LeafSet& leaves, ExtractOptions opt, const SurfaceR
   DualContext ctx(leaves, e.mesh);
   if (surface) extract_surface(ctx, *surface, opt);
   else e.stats = tetrahedralize(ctx, opt);
-  e.anchors = ctx.anchors();
   e.cell_sizes = ctx.cell_sizes();
   return e;
 }
 
 bool same(const Extracted& a, const Extracted& b) {
   const Mesh &p = a.mesh, &q = b.mesh;
-  bool anchors = a.anchors.size() == b.anchors.size();
-  for (size_t i = 0; anchors && i < a.anchors.size(); ++i) anchors = a.anchors[i] == b.anchors[i];
   return p.x == q.x && p.y == q.y && p.z == q.z && p.tets == q.tets && p.tris == q.tris && p.quads == q.quads &&
-         p.tet_region == q.tet_region && p.tri_tag == q.tri_tag && p.quad_tag == q.quad_tag && anchors &&
+         p.tet_region == q.tet_region && p.tri_tag == q.tri_tag && p.quad_tag == q.quad_tag &&
          a.cell_sizes == b.cell_sizes && a.stats.sign_change_edges == b.stats.sign_change_edges &&
          a.stats.interior_edges == b.stats.interior_edges && a.stats.interior_faces == b.stats.interior_faces &&
          a.stats.five_tet_leaves == b.stats.five_tet_leaves && a.stats.steiner_leaves == b.stats.steiner_leaves;

@@ -21,6 +21,15 @@ void reserve_huge(std::vector<T>& v, size_t n) {
   if (n * sizeof(T) >= (size_t(4) << 20)) advise_huge_pages(v.data() + v.size(), (v.capacity() - v.size()) * sizeof(T));
 }
 
+// Room for `extra` more elements: on a shortfall the vector grows by at least half (advised as
+// above), so appending in a loop stays amortised linear.
+template <class T>
+void grow_huge(std::vector<T>& v, size_t extra) {
+  if (v.size() + extra <= v.capacity()) return;
+  const size_t want = v.size() + extra, more = v.capacity() + v.capacity() / 2;
+  reserve_huge(v, want > more ? want : more);
+}
+
 // resize(n) of a vector that is about to be overwritten, with the reservation advised as above.
 template <class T>
 void resize_huge(std::vector<T>& v, size_t n) {

@@ -33,7 +33,7 @@ void fill_none(std::vector<uint32_t>& v, size_t n) {
 }  // namespace
 
 DualContext::DualContext(const LeafSet& leaves, Mesh& mesh)
-    : L_(leaves), mesh_(&mesh), whole_(true), anchor_(&own_anchor_), cell_size_(&own_cell_size_) {
+    : L_(leaves), mesh_(&mesh), whole_(true), cell_size_(&own_cell_size_) {
   const FieldSampler& S = sampler();
   for (int a = 0; a < 3; ++a) nc_[a] = L_.cells(a), ns_[a] = S.ext(a);
   nc01_ = size_t(nc_[0] * nc_[1]), ns01_ = size_t(ns_[0] * ns_[1]);
@@ -88,7 +88,7 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh)
 }
 
 DualContext::DualContext(const DualContext& whole, SlabWorker)
-    : L_(whole.L_), mesh_(nullptr), whole_(false), anchor_(&own_anchor_), cell_size_(&own_cell_size_),
+    : L_(whole.L_), mesh_(nullptr), whole_(false), cell_size_(&own_cell_size_),
       nc01_(whole.nc01_), ns01_(whole.ns01_), mask_(whole.mask_), regular_(whole.regular_) {
   for (int a = 0; a < 3; ++a) nc_[a] = whole.nc_[a], ns_[a] = whole.ns_[a];
 }
@@ -106,7 +106,6 @@ void DualContext::set_range(int64_t k0, int64_t k1) {
 void DualContext::begin_slab(SlabVertices& out, int64_t k0, int64_t k1) {
   slab_ = &out;
   mesh_ = &out.mesh;
-  anchor_ = &out.anchor;
   cell_size_ = &out.cell_size;
   set_range(k0, k1);
   lattice_ids_ = HashMap64();
@@ -143,78 +142,58 @@ void DualContext::end_slab() {
   leaf_ids_ = HashMap64();
   slab_ = nullptr;
   mesh_ = nullptr;
-  anchor_ = &own_anchor_;
   cell_size_ = &own_cell_size_;
 }
 
-void DualContext::merge_slabs(std::vector<SlabVertices>& slabs, int threads) {
-  const size_t S = slabs.size();
-  // Per slab: (local id, local id in the slab below) of the vertices both use, by local id.
-  std::vector<std::vector<std::pair<uint32_t, uint32_t>>> shared(S);
-  parallel_tasks(S, threads, [&](int, size_t s) {
-    SlabVertices& cur = slabs[s];
-    auto& out = shared[s];
-    if (s > 0) {
-      const SlabVertices& prev = slabs[s - 1];
-      const std::vector<uint64_t>&a = cur.edge_ids[0], &b = prev.edge_ids[1];
-      for (size_t i = 0, j = 0; i < a.size() && j < b.size();) {
-        const uint64_t sa = a[i] >> 32, sb = b[j] >> 32;
-        if (sa < sb) ++i;
-        else if (sb < sa) ++j;
-        else out.emplace_back(uint32_t(a[i++]), uint32_t(b[j++]));
-      }
-      for (size_t n = 0; n < cur.split_key.size(); ++n) {
-        const uint32_t id = (cur.split_is_leaf[n] ? prev.leaf_ids : prev.lattice_ids).find(cur.split_key[n]);
-        if (id != ~0u) out.emplace_back(cur.split_local[n], id);
-      }
-      std::sort(out.begin(), out.end());
+void SlabVertices::clear() {
+  for (auto* v : {&mesh.tets, &mesh.hexes, &mesh.tris, &mesh.quads}) v->clear();
+  for (auto* v : {&mesh.tet_region, &mesh.hex_region, &mesh.tri_tag, &mesh.quad_tag}) v->clear();
+  mesh.x.clear(), mesh.y.clear(), mesh.z.clear();
+  cell_size.clear();
+  edge_ids[0].clear(), edge_ids[1].clear();
+  lattice_ids = HashMap64(), leaf_ids = HashMap64();
+  split_key.clear(), split_local.clear(), split_is_leaf.clear();
+  global.clear();
+}
+
+void DualContext::reserve_vertices(size_t n) {
+  for (auto* v : {&mesh_->x, &mesh_->y, &mesh_->z}) reserve_huge(*v, v->size() + n);
+  reserve_huge(*cell_size_, cell_size_->size() + n);
+}
+
+void DualContext::commit_slab(SlabVertices& cur, const SlabVertices* below) {
+  // (local id, local id in the slab below) of the vertices both use, by local id.
+  std::vector<std::pair<uint32_t, uint32_t>> shared;
+  if (below) {
+    const std::vector<uint64_t>&a = cur.edge_ids[0], &b = below->edge_ids[1];
+    for (size_t i = 0, j = 0; i < a.size() && j < b.size();) {
+      const uint64_t sa = a[i] >> 32, sb = b[j] >> 32;
+      if (sa < sb) ++i;
+      else if (sb < sa) ++j;
+      else shared.emplace_back(uint32_t(a[i++]), uint32_t(b[j++]));
     }
-    cur.fresh = uint32_t(cur.mesh.num_vertices() - out.size());
-  });
-  std::vector<size_t> base(S + 1, 0);
-  for (size_t s = 0; s < S; ++s) base[s + 1] = base[s] + slabs[s].fresh;
-  const size_t nv = base[S];
-  if (nv >= size_t(~0u)) throw resource_error("mesh too large: more than 2^32 - 1 vertices");
+    for (size_t n = 0; n < cur.split_key.size(); ++n) {
+      const uint32_t id = (cur.split_is_leaf[n] ? below->leaf_ids : below->lattice_ids).find(cur.split_key[n]);
+      if (id != ~0u) shared.emplace_back(cur.split_local[n], id);
+    }
+    std::sort(shared.begin(), shared.end());
+  }
   Mesh& m = *mesh_;
-  if (m.num_vertices() != 0) throw internal_error("merge_slabs into a context that already has vertices");
-  resize_huge(m.x, nv);
-  resize_huge(m.y, nv);
-  resize_huge(m.z, nv);
-  resize_huge(*anchor_, nv);
-  resize_huge(*cell_size_, nv);
-  // Vertices not shared with the slab below take the next ids, in local order; then the shared
-  // ones take the ids the slab below gave them (themselves not shared further down: slabs are
-  // thicker than the reach of a cell).
-  parallel_tasks(S, threads, [&](int, size_t s) {
-    SlabVertices& cur = slabs[s];
-    const auto& sh = shared[s];
-    const size_t n = cur.mesh.num_vertices();
-    cur.global.resize(n);
-    uint32_t g = uint32_t(base[s]);
-    for (size_t v = 0, k = 0; v < n; ++v) {
-      if (k < sh.size() && sh[k].first == v) {
-        cur.global[v] = ~0u;
-        ++k;
-        continue;
-      }
-      cur.global[v] = g;
-      m.x[g] = cur.mesh.x[v], m.y[g] = cur.mesh.y[v], m.z[g] = cur.mesh.z[v];
-      (*anchor_)[g] = cur.anchor[v];
-      (*cell_size_)[g] = cur.cell_size[v];
-      ++g;
+  const size_t n = cur.mesh.num_vertices(), fresh = n - shared.size();
+  size_t g = m.num_vertices();
+  if (g + fresh >= size_t(~0u)) throw resource_error("mesh too large: more than 2^32 - 1 vertices");
+  for (auto* v : {&m.x, &m.y, &m.z}) grow_huge(*v, fresh);
+  grow_huge(*cell_size_, fresh);
+  cur.global.resize(n);
+  for (size_t v = 0, k = 0; v < n; ++v) {
+    if (k < shared.size() && shared[k].first == v) {
+      cur.global[v] = below->global[shared[k++].second];
+      continue;
     }
-  });
-  std::vector<uint8_t> broken(S, 0);
-  parallel_tasks(S, threads, [&](int, size_t s) {
-    if (s == 0) return;
-    for (const auto& [local, below] : shared[s]) {
-      const uint32_t g = slabs[s - 1].global[below];
-      if (g == ~0u) broken[s] = 1;
-      slabs[s].global[local] = g;
-    }
-  });
-  for (uint8_t b : broken)
-    if (b) throw internal_error("slab merge: a vertex is shared by more than two slabs (slabs too thin)");
+    cur.global[v] = uint32_t(g++);
+    m.x.push_back(cur.mesh.x[v]), m.y.push_back(cur.mesh.y[v]), m.z.push_back(cur.mesh.z[v]);
+    cell_size_->push_back(cur.cell_size[v]);
+  }
 }
 
 uint32_t DualContext::sample_vertex_slow(int64_t i, int64_t j, int64_t k) {
@@ -281,10 +260,9 @@ LeafKind DualContext::kind(const Leaf& l) const {
 }
 
 uint32_t DualContext::add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size) {
-  (void)movable;  // movable vertices are those with a cell size
+  (void)movable, (void)anchor;  // both follow from the cell size (see cell_sizes)
   const uint32_t id = mesh_->add_vertex(p.x, p.y, p.z);
-  anchor_->push_back(anchor);
-  cell_size_->push_back(cell_size);
+  cell_size_->push_back(float(cell_size));
   return id;
 }
 

@@ -8,7 +8,7 @@
 // leaf), so a z-slab of cells can be extracted on its own by a slab context (numbering from 0 in
 // its own first-use order, recording identities) and the slabs merged in slab order afterwards:
 // a vertex takes its global id in the first slab that uses it, which is the sequential numbering
-// exactly (see merge_slabs).
+// exactly (see commit_slab).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -26,13 +26,12 @@ struct Tri3 {
   LPoint p[3];
 };
 
-// What a slab context leaves behind for the merge: its vertices (positions in `mesh`, anchors and
-// cell sizes), the local ids of the samples and cells it shares with its neighbour slabs (the id
+// What a slab context leaves behind for the merge: its vertices (positions in `mesh` and cell
+// sizes), the local ids of the samples and cells it shares with its neighbour slabs (the id
 // tables of the layers at its low and high end), and its sub-voxel points and leaves by key.
 struct SlabVertices {
   Mesh mesh;  // local vertex positions only
-  std::vector<Vec3> anchor;
-  std::vector<double> cell_size;
+  std::vector<float> cell_size;
   // [0] low end, [1] high end: (slot << 32 | local id) of every vertex made for the sample layer
   // and the two cell layers there, by slot (sample layer first, then the two cell layers).
   std::vector<uint64_t> edge_ids[2];
@@ -40,8 +39,10 @@ struct SlabVertices {
   std::vector<uint64_t> split_key;    // sub-voxel points and leaves in creation order ...
   std::vector<uint32_t> split_local;  // ... their local ids ...
   std::vector<uint8_t> split_is_leaf;  // ... and which table they are in
-  std::vector<uint32_t> global;       // local → global id (merge_slabs)
-  uint32_t fresh = 0;                 // vertices not shared with the slab below (merge_slabs)
+  std::vector<uint32_t> global;       // local → global id (commit_slab)
+
+  // Empties every array but keeps its memory, for the next slab.
+  void clear();
 };
 
 class DualContext {
@@ -61,11 +62,13 @@ class DualContext {
   // vertex beyond is an internal Error.
   void begin_slab(SlabVertices& out, int64_t k0, int64_t k1);
   void end_slab();
-  // Gives every slab vertex its global id (in slab order, first use first: the numbering of one
-  // sequential walk) and writes the vertices into this whole-grid context's mesh, anchors and
-  // cell sizes, in parallel on `threads` threads. Slabs must be at least 2 layers thick (then a
-  // vertex is shared by adjacent slabs only).
-  void merge_slabs(std::vector<SlabVertices>& slabs, int threads);
+  // Gives the vertices of a walked slab their global ids and appends the new ones to this
+  // whole-grid context's mesh and cell sizes. Call it for the slabs in order, `below`
+  // being the slab committed before (nullptr for the first): a vertex the slab shares with it
+  // takes the id given there, the others take the next ids in local (first-use) order, which is
+  // the numbering of one sequential walk. Slabs other than the first and last must be at least
+  // 3 layers thick; then only adjacent slabs share vertices.
+  void commit_slab(SlabVertices& cur, const SlabVertices* below);
 
   const LeafSet& leaves() const { return L_; }
   const FieldSampler& sampler() const { return L_.sampler(); }
@@ -110,11 +113,15 @@ class DualContext {
   // their edges are fanned from the face centre.
   int face_triangles(int n, const LPoint& f0, int32_t s, Tri3 out[8]);
 
-  // Vertices that may be moved toward their anchor (leaf centre) to untangle inverted elements.
-  const std::vector<Vec3>& anchors() const { return *anchor_; }
-  const std::vector<double>& cell_sizes() const { return *cell_size_; }  // index units; 0: fixed
+  // Per vertex: the edge of the leaf whose minimiser it is (index units, a power of two), 0 for
+  // lattice points. Minimisers lie strictly inside their leaf, so the leaf (and its centre, the
+  // anchor untangling moves them toward) follows from the position and this size.
+  const std::vector<float>& cell_sizes() const { return *cell_size_; }
+  // Room for n more vertices in this context's mesh and cell sizes.
+  void reserve_vertices(size_t n);
 
  private:
+  // `movable` and `anchor` are implied by cell_size (see cell_sizes) and not stored.
   uint32_t add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size = 0);
   uint32_t new_sample(int64_t i, int64_t j, int64_t k, size_t slot);
   uint32_t new_cell_minimizer(int64_t i, int64_t j, int64_t k, size_t slot);
@@ -133,10 +140,8 @@ class DualContext {
   SlabVertices* slab_ = nullptr;
   HashMap64 lattice_ids_, leaf_ids_, five_tet_memo_;
   mutable HashMap64 kind_memo_;
-  std::vector<Vec3> own_anchor_;
-  std::vector<double> own_cell_size_;
-  std::vector<Vec3>* anchor_;
-  std::vector<double>* cell_size_;
+  std::vector<float> own_cell_size_;
+  std::vector<float>* cell_size_;
   int64_t nc_[3], ns_[3];
   size_t nc01_, ns01_;
   std::vector<uint8_t> own_mask_, own_regular_;

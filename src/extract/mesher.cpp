@@ -69,7 +69,7 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     r.counters["five_tet_cells"] = double(ts.five_tet_leaves);
     r.counters["steiner_cells"] = double(ts.steiner_leaves);
     lap("extract");
-    const UntangleStats us = untangle(r.mesh, ctx.anchors(), ctx.cell_sizes());
+    const UntangleStats us = untangle(r.mesh, ctx.cell_sizes());
     r.counters["inverted_raw"] = double(us.inverted_before);
     r.counters["inverted_after_untangle"] = double(us.inverted_after);
     r.counters["untangled_vertices"] = double(us.vertices_moved);

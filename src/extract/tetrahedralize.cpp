@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <memory>
+#include <mutex>
 
+#include "core/error.hpp"
 #include "core/memory.hpp"
 #include "core/parallel.hpp"
 
@@ -380,22 +382,29 @@ static void walk(DualContext& ctx, E& e, bool surface, int64_t k0, int64_t k1) {
 
 namespace {
 
-// Remaps a slab's element connectivity to global vertex ids into dst (which has room).
-void remap(const std::vector<uint32_t>& src, const std::vector<uint32_t>& global, uint32_t* dst) {
-  const size_t n = src.size();
+// Appends src with each vertex id mapped through `global`.
+void append_remapped(std::vector<uint32_t>& dst, const std::vector<uint32_t>& src, const std::vector<uint32_t>& global) {
+  grow_huge(dst, src.size());
+  const size_t n0 = dst.size(), n = src.size();
+  dst.resize(n0 + n);
+  uint32_t* out = dst.data() + n0;
   const uint32_t* g = global.data();
-  for (size_t i = 0; i < n; ++i) dst[i] = g[src[i]];
+  for (size_t i = 0; i < n; ++i) out[i] = g[src[i]];
 }
 
 template <class T>
-void release(std::vector<T>& v) {
-  std::vector<T>().swap(v);
+void append(std::vector<T>& dst, const std::vector<T>& src) {
+  grow_huge(dst, src.size());
+  dst.insert(dst.end(), src.begin(), src.end());
 }
 
 // Extraction over fixed z-slabs of `slab_layers` cell layers (the partition does not depend on
-// the thread count): each slab is walked on its own into slab-local elements and vertices,
-// then merge_slabs numbers the vertices as one sequential walk would, and the elements are
-// remapped and concatenated in slab order. Output is byte-identical to the sequential walk.
+// the thread count). Threads take slabs in order and walk each on its own into slab-local
+// vertices and elements; a walked slab is committed as soon as the slab before it is: its vertices
+// are numbered as one sequential walk would number them (DualContext::commit_slab) and its
+// elements remapped and appended. Commits run one at a time, in slab order, on whichever thread
+// finds the next slab ready; slab buffers go back to a pool, so after the first few slabs no
+// fresh memory is touched except the output's. Output is byte-identical to the sequential walk.
 TetStats run_slabs(DualContext& whole, const SurfaceRequest* surface, const ExtractOptions& opt) {
   const int64_t nz = whole.cells(2);
   int64_t t = opt.slab_layers > 0 ? opt.slab_layers : kDefaultSlabLayers;
@@ -405,68 +414,95 @@ TetStats run_slabs(DualContext& whole, const SurfaceRequest* surface, const Extr
   t = std::max<int64_t>(t, 3);
   const size_t S = size_t((nz + t - 1) / t);
   const int threads = std::max(1, std::min(opt.threads > 0 ? opt.threads : thread_count(), int(S)));
-  std::vector<SlabVertices> slabs(S);
+  const size_t per_layer = size_t(whole.cells(0) * whole.cells(1));
+  // Interior and boundary cell counts per slab, for reservations.
+  std::vector<size_t> inner(S), bnd(S);
+  parallel_tasks(S, threads, [&](int, size_t s) {
+    const size_t c0 = per_layer * size_t(int64_t(s) * t), c1 = per_layer * size_t(std::min(nz, int64_t(s + 1) * t));
+    size_t a = 0, b = 0;
+    for (size_t c = c0; c < c1; ++c) {
+      const uint8_t m = whole.mask(c);
+      a += m == 255;
+      b += m != 0 && m != 255;
+    }
+    inner[s] = a, bnd[s] = b;
+  });
+  // Likely sizes (an underestimate only costs a regrowth).
+  auto verts = [](size_t a, size_t b) { return a + 3 * b + 64; };
+  auto tets = [](size_t a, size_t b) { return 5 * a + 12 * b + 64; };
+  auto tris = [](size_t, size_t b) { return 2 * b + b / 4 + 64; };
+  {
+    size_t a = 0, b = 0;
+    for (size_t s = 0; s < S; ++s) a += inner[s], b += bnd[s];
+    Mesh& m = whole.mesh();
+    whole.reserve_vertices(verts(a, b));
+    if (!surface) {
+      reserve_huge(m.tets, m.tets.size() + 4 * tets(a, b));
+      reserve_huge(m.tet_region, m.tet_region.size() + tets(a, b));
+    }
+    reserve_huge(m.tris, m.tris.size() + 3 * tris(a, b));
+    reserve_huge(m.tri_tag, m.tri_tag.size() + tris(a, b));
+  }
+
   std::vector<TetStats> stats(S);
   std::vector<std::unique_ptr<DualContext>> workers(static_cast<size_t>(threads));
-  const size_t per_layer = size_t(whole.cells(0) * whole.cells(1));
+  std::mutex mu;
+  std::vector<std::unique_ptr<SlabVertices>> pool, slab(S);
+  std::vector<uint8_t> walked(S, 0);
+  size_t next_commit = 0;
+  bool committing = false;
+  auto commit = [&](size_t s) {
+    SlabVertices& cur = *slab[s];
+    whole.commit_slab(cur, s > 0 ? slab[s - 1].get() : nullptr);
+    Mesh& m = whole.mesh();
+    const std::vector<uint32_t>& g = cur.global;
+    const size_t nt = cur.mesh.num_tets();
+    append_remapped(m.tets, cur.mesh.tets, g);
+    grow_huge(m.tet_region, nt);
+    m.tet_region.insert(m.tet_region.end(), nt, 1);
+    append_remapped(m.tris, cur.mesh.tris, g);
+    append(m.tri_tag, cur.mesh.tri_tag);
+    append_remapped(m.quads, cur.mesh.quads, g);
+    append(m.quad_tag, cur.mesh.quad_tag);
+  };
   parallel_tasks(S, threads, [&](int th, size_t s) {
     auto& w = workers[size_t(th)];
     if (!w) w = std::make_unique<DualContext>(whole, DualContext::SlabWorker{});
+    std::unique_ptr<SlabVertices> out;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      if (!pool.empty()) out = std::move(pool.back()), pool.pop_back();
+    }
+    if (!out) out = std::make_unique<SlabVertices>();
     const int64_t k0 = int64_t(s) * t, k1 = std::min(nz, k0 + t);
-    // Room for what the slab will likely make (from its counts of interior and boundary cells),
-    // so its arrays are not regrown; an underestimate only costs a regrowth.
-    size_t inner = 0, bnd = 0;
-    const size_t c0 = whole.cell_index(0, 0, k0), c1 = c0 + per_layer * size_t(k1 - k0);
-    for (size_t c = c0; c < c1; ++c) {
-      const uint8_t m = whole.mask(c);
-      inner += m == 255;
-      bnd += m != 0 && m != 255;
-    }
-    SlabVertices& out = slabs[s];
-    const size_t verts = inner + 2 * bnd + 64;
-    reserve_huge(out.mesh.x, verts), reserve_huge(out.mesh.y, verts), reserve_huge(out.mesh.z, verts);
-    reserve_huge(out.anchor, verts), reserve_huge(out.cell_size, verts);
-    if (surface) {
-      reserve_huge(out.mesh.tris, 3 * (2 * bnd + 64)), reserve_huge(out.mesh.tri_tag, 2 * bnd + 64);
-    } else {
-      reserve_huge(out.mesh.tets, 4 * (5 * inner + 8 * bnd + 64));
-      reserve_huge(out.mesh.tris, 3 * (bnd + 64)), reserve_huge(out.mesh.tri_tag, bnd + 64);
-    }
-    w->begin_slab(out, k0, k1);
+    const size_t nv = verts(inner[s], bnd[s]);
+    reserve_huge(out->mesh.x, nv), reserve_huge(out->mesh.y, nv), reserve_huge(out->mesh.z, nv);
+    reserve_huge(out->cell_size, nv);
+    if (!surface) reserve_huge(out->mesh.tets, 4 * tets(inner[s], bnd[s]));
+    reserve_huge(out->mesh.tris, 3 * tris(inner[s], bnd[s])), reserve_huge(out->mesh.tri_tag, tris(inner[s], bnd[s]));
+    w->begin_slab(*out, k0, k1);
     Emitter e{*w, w->mesh(), {}, surface};
     walk(*w, e, surface != nullptr, k0, k1);
     w->end_slab();
     stats[s] = e.stats;
+    std::unique_lock<std::mutex> lock(mu);
+    slab[s] = std::move(out);
+    walked[s] = 1;
+    while (!committing && next_commit < S && walked[next_commit]) {
+      committing = true;
+      const size_t c = next_commit;
+      lock.unlock();
+      commit(c);
+      lock.lock();
+      if (c > 0) {  // the slab below is no longer needed
+        slab[c - 1]->clear();
+        pool.push_back(std::move(slab[c - 1]));
+      }
+      committing = false;
+      ++next_commit;
+    }
   });
-  workers.clear();
-  whole.merge_slabs(slabs, threads);
-  Mesh& m = whole.mesh();
-  std::vector<size_t> tet0(S + 1), tri0(S + 1), quad0(S + 1);
-  tet0[0] = m.tets.size(), tri0[0] = m.tris.size(), quad0[0] = m.quads.size();
-  for (size_t s = 0; s < S; ++s) {
-    tet0[s + 1] = tet0[s] + slabs[s].mesh.tets.size();
-    tri0[s + 1] = tri0[s] + slabs[s].mesh.tris.size();
-    quad0[s + 1] = quad0[s] + slabs[s].mesh.quads.size();
-  }
-  const size_t region0 = m.tet_region.size(), tag0 = m.tri_tag.size(), qtag0 = m.quad_tag.size();
-  resize_huge(m.tets, tet0[S]);
-  resize_huge(m.tet_region, region0 + (tet0[S] - tet0[0]) / 4);
-  resize_huge(m.tris, tri0[S]);
-  resize_huge(m.tri_tag, tag0 + (tri0[S] - tri0[0]) / 3);
-  resize_huge(m.quads, quad0[S]);
-  resize_huge(m.quad_tag, qtag0 + (quad0[S] - quad0[0]) / 4);
-  parallel_tasks(S, threads, [&](int, size_t s) {
-    Mesh& sm = slabs[s].mesh;
-    const std::vector<uint32_t>& g = slabs[s].global;
-    remap(sm.tets, g, m.tets.data() + tet0[s]);
-    std::fill(m.tet_region.begin() + ptrdiff_t(region0 + (tet0[s] - tet0[0]) / 4),
-              m.tet_region.begin() + ptrdiff_t(region0 + (tet0[s + 1] - tet0[0]) / 4), 1);
-    remap(sm.tris, g, m.tris.data() + tri0[s]);
-    std::copy(sm.tri_tag.begin(), sm.tri_tag.end(), m.tri_tag.begin() + ptrdiff_t(tag0 + (tri0[s] - tri0[0]) / 3));
-    remap(sm.quads, g, m.quads.data() + quad0[s]);
-    std::copy(sm.quad_tag.begin(), sm.quad_tag.end(), m.quad_tag.begin() + ptrdiff_t(qtag0 + (quad0[s] - quad0[0]) / 4));
-    slabs[s] = SlabVertices();  // free the slab as soon as it is copied
-  });
+  if (next_commit != S) throw internal_error("slab extraction: not every slab was committed");
   TetStats total;
   for (const TetStats& st : stats) {
     total.sign_change_edges += st.sign_change_edges;

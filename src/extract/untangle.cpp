@@ -24,7 +24,7 @@ constexpr double kMinQuality = 1e-18;
 
 }  // namespace
 
-UntangleStats untangle(Mesh& m, const std::vector<Vec3>& anchor, const std::vector<double>& cell_size) {
+UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
   UntangleStats st;
   const size_t nt = m.num_tets(), nv = m.num_vertices();
   std::vector<size_t> bad;
@@ -32,6 +32,17 @@ UntangleStats untangle(Mesh& m, const std::vector<Vec3>& anchor, const std::vect
     if (tet_q(m, t) <= kMinQuality) bad.push_back(t);
   st.inverted_before = bad.size();
   if (bad.empty()) return st;
+  // Anchors: the centres of the cells of the movable vertices (all exact in binary: the cells'
+  // corners are multiples of their power-of-two size).
+  std::vector<double> cell_size(nv);
+  std::vector<Vec3> anchor(nv);
+  for (size_t v = 0; v < nv; ++v) {
+    const double h = cell_size_f[v];
+    cell_size[v] = h;
+    if (h > 0)
+      anchor[v] = {std::floor(m.x[v] / h) * h + 0.5 * h, std::floor(m.y[v] / h) * h + 0.5 * h,
+                   std::floor(m.z[v] / h) * h + 0.5 * h};
+  }
   std::vector<uint32_t> start(nv + 1, 0), list(4 * nt);
   for (uint32_t v : m.tets) ++start[v + 1];
   for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];

@@ -14,7 +14,9 @@ struct UntangleStats {
   size_t inverted_before = 0, inverted_after = 0, vertices_moved = 0;
 };
 
-// anchor: cell centre of each vertex; cell_size: its cell's edge (0 for vertices that stay put).
-UntangleStats untangle(Mesh& mesh, const std::vector<Vec3>& anchor, const std::vector<double>& cell_size);
+// cell_size: the edge of each vertex's cell (0 for vertices that stay put; a power of two in index
+// units). A movable vertex lies strictly inside its cell, so the cell and its centre (the vertex's
+// anchor) follow from the vertex's position before untangling and this size.
+UntangleStats untangle(Mesh& mesh, const std::vector<float>& cell_size_f);
 
 }  // namespace ivmesh
