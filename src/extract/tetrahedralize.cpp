@@ -80,9 +80,10 @@ struct Emitter {
       use1 = cosang(n2, n3) > cosang(n0, n1);
     } else {
       const Vec3 pv = P(v);
+      // Diagonal 1 wins when both its tets beat diagonal 0's worst (the second is not needed when
+      // the first does not).
       const double q0 = std::min(joe_liu_cubed(pv, p0, p1, p2), joe_liu_cubed(pv, p0, p2, p3));
-      const double q1 = std::min(joe_liu_cubed(pv, p0, p1, p3), joe_liu_cubed(pv, p1, p2, p3));
-      use1 = q1 > q0;
+      use1 = joe_liu_cubed(pv, p0, p1, p3) > q0 && joe_liu_cubed(pv, p1, p2, p3) > q0;
     }
     if (use1) {
       if (!surface) tet(v, mz[0], mz[1], mz[3]), tet(v, mz[1], mz[2], mz[3]);
@@ -257,6 +258,50 @@ struct Emitter {
       }
   }
 
+  // DualContext::face_triangles and the cones of regular_cell for the face between two regular
+  // voxel cells I (low) and J (high) across axis n, its four corners in, at least one cell a
+  // boundary cell: the same triangles, tets and order of first vertex use, without the general
+  // lookups. An interior cell beside it is a 5-tet cell (no split cell near), so the diagonal
+  // follows the global parity; otherwise the better worst Joe-Liu of the two cones.
+  void regular_face(const int64_t* I, const int64_t* J, int n, uint8_t mi, uint8_t mj) {
+    const int u = (n + 1) % 3, v = (n + 2) % 3;
+    const bool five_i = mi == 255, five_j = mj == 255;
+    uint32_t ai = ~0u, aj = ~0u;
+    if (!five_i) ai = ctx.cell_minimizer(I[0], I[1], I[2]);
+    if (!five_j) aj = ctx.cell_minimizer(J[0], J[1], J[2]);
+    // Corners counter-clockwise about +n: (0,0) (1,0) (1,1) (0,1) in (u, v), on sample plane J[n].
+    int64_t c[4][3];
+    for (int q = 0; q < 4; ++q) {
+      c[q][0] = I[0], c[q][1] = I[1], c[q][2] = I[2];
+      c[q][n] += 1;
+      c[q][u] += (q == 1 || q == 2);
+      c[q][v] += (q >= 2);
+    }
+    bool use1;
+    if (five_i || five_j) {
+      use1 = ((c[0][0] + c[0][1] + c[0][2]) & 1) != 0;
+    } else {
+      Vec3 p[4];
+      for (int q = 0; q < 4; ++q) p[q] = Vec3(double(c[q][0] - 1), double(c[q][1] - 1), double(c[q][2] - 1));
+      const Vec3 a = P(ai), b = P(aj);
+      // Worst of diagonal 0 (c0–c2), then diagonal 1 (c1–c3) until it cannot beat diagonal 0.
+      const double w0 = std::min(std::min(joe_liu_cubed(a, p[0], p[1], p[2]), joe_liu_cubed(a, p[0], p[2], p[3])),
+                                 std::min(joe_liu_cubed(b, p[0], p[2], p[1]), joe_liu_cubed(b, p[0], p[3], p[2])));
+      use1 = joe_liu_cubed(a, p[0], p[1], p[3]) > w0 && joe_liu_cubed(a, p[1], p[2], p[3]) > w0 &&
+             joe_liu_cubed(b, p[0], p[3], p[1]) > w0 && joe_liu_cubed(b, p[1], p[3], p[2]) > w0;
+    }
+    // First use in triangle order: c0 c1 c2 c3 for diagonal 0, c0 c1 c3 c2 for diagonal 1.
+    uint32_t s[4];
+    s[0] = ctx.sample_vertex(c[0][0], c[0][1], c[0][2]);
+    s[1] = ctx.sample_vertex(c[1][0], c[1][1], c[1][2]);
+    const int third = use1 ? 3 : 2, fourth = use1 ? 2 : 3;
+    s[third] = ctx.sample_vertex(c[third][0], c[third][1], c[third][2]);
+    s[fourth] = ctx.sample_vertex(c[fourth][0], c[fourth][1], c[fourth][2]);
+    const int t0[3] = {0, 1, use1 ? 3 : 2}, t1[3] = {use1 ? 1 : 0, 2, 3};
+    if (!five_i) tet(ai, s[t0[0]], s[t0[1]], s[t0[2]]), tet(ai, s[t1[0]], s[t1[1]], s[t1[2]]);
+    if (!five_j) tet(aj, s[t0[0]], s[t0[2]], s[t0[1]]), tet(aj, s[t1[0]], s[t1[2]], s[t1[1]]);
+  }
+
   // The uniform fast path for a regular voxel cell (no split cell within one cell of it): its
   // rings are voxel cells, it owns the 3 edges at its (+b, +c) corner per axis and its 3 high
   // faces, and an interior cell is 5 tets. Same results as the general path on such cells.
@@ -337,18 +382,22 @@ struct Emitter {
       const uint8_t mj = ctx.mask(cj);
       const bool bl = m != 255, bh = mj != 255 && mj != 0;
       if (!bl && !bh) continue;
-      LPoint f0{int32_t(I[0] * kVoxel), int32_t(I[1] * kVoxel), int32_t(I[2] * kVoxel)};
-      f0[n] += kVoxel;
-      Tri3 tris[8];
-      const int nt = ctx.face_triangles(n, f0, kVoxel, tris);
-      if (bl) {
-        const uint32_t mz = ctx.cell_minimizer(I[0], I[1], I[2]);
-        for (int t = 0; t < nt; ++t) cone(mz, tris[t], false);
+      if (!ctx.regular(cj)) {  // the cell beyond may be a boundary leaf for its split neighbours
+        LPoint f0{int32_t(I[0] * kVoxel), int32_t(I[1] * kVoxel), int32_t(I[2] * kVoxel)};
+        f0[n] += kVoxel;
+        Tri3 tris[8];
+        const int nt = ctx.face_triangles(n, f0, kVoxel, tris);
+        if (bl) {
+          const uint32_t mz = ctx.cell_minimizer(I[0], I[1], I[2]);
+          for (int t = 0; t < nt; ++t) cone(mz, tris[t], false);
+        }
+        if (bh) {
+          const uint32_t mz = ctx.cell_minimizer(J[0], J[1], J[2]);
+          for (int t = 0; t < nt; ++t) cone(mz, tris[t], true);
+        }
+        continue;
       }
-      if (bh) {
-        const uint32_t mz = ctx.cell_minimizer(J[0], J[1], J[2]);
-        for (int t = 0; t < nt; ++t) cone(mz, tris[t], true);
-      }
+      regular_face(I, J, n, m, mj);
     }
     if (m == 255) five_tets(Leaf{int32_t(I[0] * kVoxel), int32_t(I[1] * kVoxel), int32_t(I[2] * kVoxel), kDepth});
   }
