@@ -13,14 +13,6 @@
 
 namespace ivmesh {
 
-double joe_liu_cubed(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
-  const double v6 = orient6(a, b, c, d);
-  const double l2 = norm2(b - a) + norm2(c - a) + norm2(d - a) + norm2(c - b) + norm2(d - b) + norm2(d - c);
-  // (12 (3V)^{2/3} / Σl²)³ = 1728 · (v6/2)² / (Σl²)³, signed like V.
-  const double q = 432.0 * v6 * v6 / (l2 * l2 * l2);
-  return v6 > 0 ? q : -q;
-}
-
 namespace {
 
 // A dense id table of n entries, all "none" (huge pages advised when it is big).
@@ -196,23 +188,24 @@ void DualContext::commit_slab(SlabVertices& cur, const SlabVertices* below) {
   }
 }
 
-uint32_t DualContext::sample_vertex_slow(int64_t i, int64_t j, int64_t k) {
+uint32_t DualContext::sample_vertex_slow(size_t index) {
   if (whole_ && s_layers_ == 0) {  // whole grid: the tables are made on first use
     set_range(0, nc_[2]);
-    return sample_vertex(i, j, k);
+    return sample_vertex_at(index);
   }
-  throw internal_error("extraction reached sample layer " + std::to_string(k) + " outside its slab");
+  throw internal_error("extraction reached sample layer " + std::to_string(index / ns01_) + " outside its slab");
 }
 
-uint32_t DualContext::cell_minimizer_slow(int64_t i, int64_t j, int64_t k) {
+uint32_t DualContext::cell_minimizer_slow(size_t index) {
   if (whole_ && c_layers_ == 0) {
     set_range(0, nc_[2]);
-    return cell_minimizer(i, j, k);
+    return cell_minimizer_at(index);
   }
-  throw internal_error("extraction reached cell layer " + std::to_string(k) + " outside its slab");
+  throw internal_error("extraction reached cell layer " + std::to_string(index / nc01_) + " outside its slab");
 }
 
-uint32_t DualContext::new_sample(int64_t i, int64_t j, int64_t k, size_t slot) {
+uint32_t DualContext::new_sample(size_t index, size_t slot) {
+  const int64_t k = int64_t(index / ns01_), j = int64_t(index % ns01_) / ns_[0], i = int64_t(index % ns01_) % ns_[0];
   const Vec3 x(double(i - 1), double(j - 1), double(k - 1));
   const uint32_t id = add_vertex(x, false, x);
   sample_ids_[slot] = id;
@@ -220,10 +213,11 @@ uint32_t DualContext::new_sample(int64_t i, int64_t j, int64_t k, size_t slot) {
   return id;
 }
 
-uint32_t DualContext::new_cell_minimizer(int64_t i, int64_t j, int64_t k, size_t slot) {
+uint32_t DualContext::new_cell_minimizer(size_t index, size_t slot) {
+  const int64_t k = int64_t(index / nc01_), j = int64_t(index % nc01_) / nc_[0], i = int64_t(index % nc01_) % nc_[0];
   const Leaf l{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth};
   uint32_t id;
-  if (regular_[cell_index(i, j, k)]) {
+  if (regular_[index]) {
     id = solve_minimizer(l, nullptr);
   } else {
     const LeafBoundary B = L_.boundary(l);

@@ -82,20 +82,21 @@ class DualContext {
   bool regular(size_t cell) const { return regular_[cell] != 0; }
   int64_t cells(int a) const { return nc_[a]; }
   // Vertex of the extended sample (i, j, k) (dense table).
-  uint32_t sample_vertex(int64_t i, int64_t j, int64_t k) {
-    const size_t layer = size_t(k - sk0_);
-    if (layer >= s_layers_) return sample_vertex_slow(i, j, k);
-    const size_t s = size_t(i + ns_[0] * j) + ns01_ * layer;
-    const uint32_t id = sample_ids_[s];
-    return id != ~0u ? id : new_sample(i, j, k, s);
-  }
+  uint32_t sample_vertex(int64_t i, int64_t j, int64_t k) { return sample_vertex_at(size_t(i + ns_[0] * j) + ns01_ * size_t(k)); }
   // Minimiser of an unsplit voxel cell (dense table).
-  uint32_t cell_minimizer(int64_t i, int64_t j, int64_t k) {
-    const size_t layer = size_t(k - ck0_);
-    if (layer >= c_layers_) return cell_minimizer_slow(i, j, k);
-    const size_t c = size_t(i + nc_[0] * j) + nc01_ * layer;
+  uint32_t cell_minimizer(int64_t i, int64_t j, int64_t k) { return cell_minimizer_at(cell_index(i, j, k)); }
+  // The same by flat index: sample i + ext(0)·(j + ext(1)·k), cell cell_index(i, j, k).
+  uint32_t sample_vertex_at(size_t index) {
+    const size_t s = index - size_t(sk0_) * ns01_;
+    if (s >= s_layers_ * ns01_) return sample_vertex_slow(index);
+    const uint32_t id = sample_ids_[s];
+    return id != ~0u ? id : new_sample(index, s);
+  }
+  uint32_t cell_minimizer_at(size_t index) {
+    const size_t c = index - size_t(ck0_) * nc01_;
+    if (c >= c_layers_ * nc01_) return cell_minimizer_slow(index);
     const uint32_t id = cell_ids_[c];
-    return id != ~0u ? id : new_cell_minimizer(i, j, k, c);
+    return id != ~0u ? id : new_cell_minimizer(index, c);
   }
   // The vertex of a lattice point (created on first use).
   uint32_t lattice_vertex(const LPoint& p);
@@ -123,10 +124,10 @@ class DualContext {
  private:
   // `movable` and `anchor` are implied by cell_size (see cell_sizes) and not stored.
   uint32_t add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size = 0);
-  uint32_t new_sample(int64_t i, int64_t j, int64_t k, size_t slot);
-  uint32_t new_cell_minimizer(int64_t i, int64_t j, int64_t k, size_t slot);
-  uint32_t sample_vertex_slow(int64_t i, int64_t j, int64_t k);
-  uint32_t cell_minimizer_slow(int64_t i, int64_t j, int64_t k);
+  uint32_t new_sample(size_t index, size_t slot);
+  uint32_t new_cell_minimizer(size_t index, size_t slot);
+  uint32_t sample_vertex_slow(size_t index);
+  uint32_t cell_minimizer_slow(size_t index);
   void set_range(int64_t k0, int64_t k1);
   void copy_edge_layers(std::vector<uint64_t>& out, int64_t sample_layer, int64_t cell_layer) const;
 
@@ -156,6 +157,12 @@ class DualContext {
 
 // The cube of the tet's Joe-Liu quality, signed like its volume: monotone in Joe-Liu with no cube
 // root, for diagonal choices and untangling in hot loops (quality/metrics.hpp has the full metrics).
-double joe_liu_cubed(Vec3 a, Vec3 b, Vec3 c, Vec3 d);
+inline double joe_liu_cubed(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+  const double v6 = orient6(a, b, c, d);
+  const double l2 = norm2(b - a) + norm2(c - a) + norm2(d - a) + norm2(c - b) + norm2(d - b) + norm2(d - c);
+  // (12 (3V)^{2/3} / Σl²)³ = 1728 · (v6/2)² / (Σl²)³, signed like V.
+  const double q = 432.0 * v6 * v6 / (l2 * l2 * l2);
+  return v6 > 0 ? q : -q;
+}
 
 }  // namespace ivmesh

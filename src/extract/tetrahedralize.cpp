@@ -12,6 +12,11 @@
 namespace ivmesh {
 namespace {
 
+// Five tets of a cube (corner c = dx | dy<<1 | dz<<2) by the parity of its lowest corner,
+// positively oriented on the ideal cube (checked by the tests).
+constexpr int kEvenTets[5][4] = {{0, 3, 6, 5}, {1, 0, 5, 3}, {2, 0, 3, 6}, {4, 0, 6, 5}, {7, 3, 5, 6}};
+constexpr int kOddTets[5][4] = {{1, 2, 4, 7}, {0, 1, 2, 4}, {3, 1, 7, 2}, {5, 1, 4, 7}, {6, 2, 7, 4}};
+
 struct Emitter {
   DualContext& ctx;
   Mesh& m;
@@ -127,7 +132,10 @@ struct Emitter {
       if (ctx.kind(li) != LeafKind::boundary || ctx.kind(lj) != LeafKind::boundary) continue;
       if (shared_face_interior(p0, axis, li, lj, i)) continue;
       if (a == ~0u) a = ctx.lattice_vertex(p0), b = ctx.lattice_vertex(p1);
-      tet(a, b, ctx.minimizer(li), ctx.minimizer(lj));
+      // lj's minimiser first: the order GCC evaluated these as call arguments, now explicit.
+      const uint32_t mj = ctx.minimizer(lj);
+      const uint32_t mi = ctx.minimizer(li);
+      tet(a, b, mi, mj);
       ++stats.interior_edges;
     }
   }
@@ -220,10 +228,7 @@ struct Emitter {
     for (int c = 0; c < 8; ++c)
       v[c] = ctx.lattice_vertex({l.x + ((c & 1) ? s : 0), l.y + ((c & 2) ? s : 0), l.z + ((c & 4) ? s : 0)});
     const bool even = ((l.x / s + l.y / s + l.z / s) & 1) == 0;
-    // Positively oriented on the ideal cube (checked by the tests).
-    static const int even_tets[5][4] = {{0, 3, 6, 5}, {1, 0, 5, 3}, {2, 0, 3, 6}, {4, 0, 6, 5}, {7, 3, 5, 6}};
-    static const int odd_tets[5][4] = {{1, 2, 4, 7}, {0, 1, 2, 4}, {3, 1, 7, 2}, {5, 1, 4, 7}, {6, 2, 7, 4}};
-    const int(*t)[4] = even ? even_tets : odd_tets;
+    const int(*t)[4] = even ? kEvenTets : kOddTets;
     for (int i = 0; i < 5; ++i) tet(v[t[i][0]], v[t[i][1]], v[t[i][2]], v[t[i][3]]);
   }
 
@@ -263,43 +268,56 @@ struct Emitter {
   // boundary cell: the same triangles, tets and order of first vertex use, without the general
   // lookups. An interior cell beside it is a 5-tet cell (no split cell near), so the diagonal
   // follows the global parity; otherwise the better worst Joe-Liu of the two cones.
-  void regular_face(const int64_t* I, const int64_t* J, int n, uint8_t mi, uint8_t mj) {
-    const int u = (n + 1) % 3, v = (n + 2) % 3;
+  void regular_face(const int64_t* I, size_t ci, size_t cj, int n, uint8_t mi, uint8_t mj) {
+    const int u = n == 2 ? 0 : n + 1, v = n == 0 ? 2 : n - 1;
     const bool five_i = mi == 255, five_j = mj == 255;
     uint32_t ai = ~0u, aj = ~0u;
-    if (!five_i) ai = ctx.cell_minimizer(I[0], I[1], I[2]);
-    if (!five_j) aj = ctx.cell_minimizer(J[0], J[1], J[2]);
-    // Corners counter-clockwise about +n: (0,0) (1,0) (1,1) (0,1) in (u, v), on sample plane J[n].
-    int64_t c[4][3];
-    for (int q = 0; q < 4; ++q) {
-      c[q][0] = I[0], c[q][1] = I[1], c[q][2] = I[2];
-      c[q][n] += 1;
-      c[q][u] += (q == 1 || q == 2);
-      c[q][v] += (q >= 2);
-    }
+    if (!five_i) ai = ctx.cell_minimizer_at(ci);
+    if (!five_j) aj = ctx.cell_minimizer_at(cj);
+    // Corners counter-clockwise about +n: (0,0) (1,0) (1,1) (0,1) in (u, v), on the sample plane
+    // between the cells; flat sample indices and index-space positions.
+    const int64_t ss[3] = {1, ctx.sampler().ext(0), ctx.sampler().ext(0) * ctx.sampler().ext(1)};
+    const int64_t s0 = I[0] + ss[1] * I[1] + ss[2] * I[2] + ss[n];
+    const int64_t c[4] = {s0, s0 + ss[u], s0 + ss[u] + ss[v], s0 + ss[v]};
     bool use1;
     if (five_i || five_j) {
-      use1 = ((c[0][0] + c[0][1] + c[0][2]) & 1) != 0;
+      use1 = ((I[0] + I[1] + I[2] + 1) & 1) != 0;
     } else {
-      Vec3 p[4];
-      for (int q = 0; q < 4; ++q) p[q] = Vec3(double(c[q][0] - 1), double(c[q][1] - 1), double(c[q][2] - 1));
+      static const Vec3 E[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+      const Vec3 p0 = Vec3(double(I[0] - 1), double(I[1] - 1), double(I[2] - 1)) + E[n];
+      const Vec3 p1 = p0 + E[u], p3 = p0 + E[v], p2 = p1 + E[v];
       const Vec3 a = P(ai), b = P(aj);
       // Worst of diagonal 0 (c0–c2), then diagonal 1 (c1–c3) until it cannot beat diagonal 0.
-      const double w0 = std::min(std::min(joe_liu_cubed(a, p[0], p[1], p[2]), joe_liu_cubed(a, p[0], p[2], p[3])),
-                                 std::min(joe_liu_cubed(b, p[0], p[2], p[1]), joe_liu_cubed(b, p[0], p[3], p[2])));
-      use1 = joe_liu_cubed(a, p[0], p[1], p[3]) > w0 && joe_liu_cubed(a, p[1], p[2], p[3]) > w0 &&
-             joe_liu_cubed(b, p[0], p[3], p[1]) > w0 && joe_liu_cubed(b, p[1], p[3], p[2]) > w0;
+      const double w0 = std::min(std::min(joe_liu_cubed(a, p0, p1, p2), joe_liu_cubed(a, p0, p2, p3)),
+                                 std::min(joe_liu_cubed(b, p0, p2, p1), joe_liu_cubed(b, p0, p3, p2)));
+      use1 = joe_liu_cubed(a, p0, p1, p3) > w0 && joe_liu_cubed(a, p1, p2, p3) > w0 &&
+             joe_liu_cubed(b, p0, p3, p1) > w0 && joe_liu_cubed(b, p1, p3, p2) > w0;
     }
     // First use in triangle order: c0 c1 c2 c3 for diagonal 0, c0 c1 c3 c2 for diagonal 1.
-    uint32_t s[4];
-    s[0] = ctx.sample_vertex(c[0][0], c[0][1], c[0][2]);
-    s[1] = ctx.sample_vertex(c[1][0], c[1][1], c[1][2]);
-    const int third = use1 ? 3 : 2, fourth = use1 ? 2 : 3;
-    s[third] = ctx.sample_vertex(c[third][0], c[third][1], c[third][2]);
-    s[fourth] = ctx.sample_vertex(c[fourth][0], c[fourth][1], c[fourth][2]);
-    const int t0[3] = {0, 1, use1 ? 3 : 2}, t1[3] = {use1 ? 1 : 0, 2, 3};
-    if (!five_i) tet(ai, s[t0[0]], s[t0[1]], s[t0[2]]), tet(ai, s[t1[0]], s[t1[1]], s[t1[2]]);
-    if (!five_j) tet(aj, s[t0[0]], s[t0[2]], s[t0[1]]), tet(aj, s[t1[0]], s[t1[2]], s[t1[1]]);
+    uint32_t sv[4];
+    sv[0] = ctx.sample_vertex_at(size_t(c[0]));
+    sv[1] = ctx.sample_vertex_at(size_t(c[1]));
+    if (use1) sv[3] = ctx.sample_vertex_at(size_t(c[3])), sv[2] = ctx.sample_vertex_at(size_t(c[2]));
+    else sv[2] = ctx.sample_vertex_at(size_t(c[2])), sv[3] = ctx.sample_vertex_at(size_t(c[3]));
+    if (use1) {
+      if (!five_i) tet(ai, sv[0], sv[1], sv[3]), tet(ai, sv[1], sv[2], sv[3]);
+      if (!five_j) tet(aj, sv[0], sv[3], sv[1]), tet(aj, sv[1], sv[3], sv[2]);
+    } else {
+      if (!five_i) tet(ai, sv[0], sv[1], sv[2]), tet(ai, sv[0], sv[2], sv[3]);
+      if (!five_j) tet(aj, sv[0], sv[2], sv[1]), tet(aj, sv[0], sv[3], sv[2]);
+    }
+  }
+
+  // five_tets for a regular voxel cell, by flat sample index (same corners, order and tets).
+  void regular_five_tets(const int64_t* I) {
+    ++stats.five_tet_leaves;
+    const int64_t sx = ctx.sampler().ext(0), sxy = sx * ctx.sampler().ext(1);
+    const int64_t s0 = I[0] + sx * I[1] + sxy * I[2];
+    uint32_t v[8];
+    for (int c = 0; c < 8; ++c) v[c] = ctx.sample_vertex_at(size_t(s0 + (c & 1) + ((c >> 1) & 1) * sx + (c >> 2) * sxy));
+    const bool even = ((I[0] + I[1] + I[2]) & 1) == 0;
+    const int(*t)[4] = even ? kEvenTets : kOddTets;
+    for (int i = 0; i < 5; ++i) tet(v[t[i][0]], v[t[i][1]], v[t[i][2]], v[t[i][3]]);
   }
 
   // The uniform fast path for a regular voxel cell (no split cell within one cell of it): its
@@ -309,61 +327,48 @@ struct Emitter {
     const size_t ci = ctx.cell_index(i, j, k);
     const uint8_t m = ctx.mask(ci);
     const int64_t I[3] = {i, j, k};
+    // Flat indices: cells and samples of the extended grid, strides per axis.
+    const int64_t cs[3] = {1, ctx.cells(0), ctx.cells(0) * ctx.cells(1)};
+    const int64_t ss[3] = {1, ctx.sampler().ext(0), ctx.sampler().ext(0) * ctx.sampler().ext(1)};
+    const int64_t si = i + ss[1] * j + ss[2] * k;  // sample (i, j, k): this cell's lowest corner
     const uint8_t* st = ctx.sampler().sample_states();
-    const int64_t sx = ctx.sampler().ext(0), sxy = sx * ctx.sampler().ext(1);
-    auto sstate = [&](int64_t a, int64_t b, int64_t c) { return st[a + sx * b + sxy * c]; };
     const bool overrides = !ctx.sampler().override_points().empty();
-    auto state_at = [&](int64_t a, int64_t b, int64_t c) -> uint8_t {
-      if (!overrides) return sstate(a, b, c);
-      return ctx.sampler().state({int32_t(a * kVoxel), int32_t(b * kVoxel), int32_t(c * kVoxel)});
+    auto state_at = [&](int64_t s) -> uint8_t {
+      if (!overrides) return st[s];
+      const int64_t z = s / ss[2], y = (s - z * ss[2]) / ss[1], x = s - z * ss[2] - y * ss[1];
+      return ctx.sampler().state({int32_t(x * kVoxel), int32_t(y * kVoxel), int32_t(z * kVoxel)});
     };
     for (int a = 0; a < 3; ++a) {
-      const int b = (a + 1) % 3, c = (a + 2) % 3;
+      const int b = a == 2 ? 0 : a + 1, c = a == 0 ? 2 : a - 1;
       const int c0 = (1 << b) | (1 << c), c1 = c0 | (1 << a);
       const bool in0 = (m >> c0) & 1, in1 = (m >> c1) & 1;
       if (!in0 && !in1) continue;
       if (surface && in0 == in1) continue;
       // Ring cells around the edge: quadrants (−,−) (+,−) (+,+) (−,+) in (b, c); this cell is (−,−).
-      int64_t q[4][3];
-      static const int db[4] = {0, 1, 1, 0}, dc[4] = {0, 0, 1, 1};
-      for (int r = 0; r < 4; ++r) {
-        q[r][0] = I[0], q[r][1] = I[1], q[r][2] = I[2];
-        q[r][b] += db[r];
-        q[r][c] += dc[r];
-      }
-      int64_t p0[3] = {I[0], I[1], I[2]};
-      p0[b] += 1;
-      p0[c] += 1;
-      int64_t p1[3] = {p0[0], p0[1], p0[2]};
-      p1[a] += 1;
+      const int64_t q[4] = {int64_t(ci), int64_t(ci) + cs[b], int64_t(ci) + cs[b] + cs[c], int64_t(ci) + cs[c]};
+      const int64_t p0 = si + ss[b] + ss[c], p1 = p0 + ss[a];
       if (in0 != in1) {
         uint32_t mz[4];
-        for (int r = 0; r < 4; ++r) {
-          const int rr = in0 ? r : 3 - r;
-          mz[r] = ctx.cell_minimizer(q[rr][0], q[rr][1], q[rr][2]);
-        }
-        const uint8_t sout = in0 ? state_at(p1[0], p1[1], p1[2]) : state_at(p0[0], p0[1], p0[2]);
-        const uint32_t v = surface ? 0 : (in0 ? ctx.sample_vertex(p0[0], p0[1], p0[2]) : ctx.sample_vertex(p1[0], p1[1], p1[2]));
+        for (int r = 0; r < 4; ++r) mz[r] = ctx.cell_minimizer_at(size_t(q[in0 ? r : 3 - r]));
+        const uint8_t sout = in0 ? state_at(p1) : state_at(p0);
+        const uint32_t v = surface ? 0 : ctx.sample_vertex_at(size_t(in0 ? p0 : p1));
         polygon(mz, 4, v, sout);
       } else {
         uint32_t va = ~0u, vb = ~0u;
         for (int r = 0; r < 4; ++r) {
           const int s2 = (r + 1) % 4;
-          const size_t cr = ctx.cell_index(q[r][0], q[r][1], q[r][2]), cs = ctx.cell_index(q[s2][0], q[s2][1], q[s2][2]);
-          const uint8_t mr = ctx.mask(cr), ms = ctx.mask(cs);
+          const uint8_t mr = ctx.mask(size_t(q[r])), ms = ctx.mask(size_t(q[s2]));
           if (mr == 0 || mr == 255 || ms == 0 || ms == 255) continue;
-          // The face between quadrants r and r+1: normal b for r even, c for r odd; its corners
-          // are the edge's two ends and the two points one step along the other axis.
-          const int other = (r % 2 == 0) ? c : b;
-          const int dir = (r == 0 || r == 3) ? -1 : 1;  // 0→1: c<0; 1→2: b>0; 2→3: c>0; 3→0: b<0
-          const int sgn = (r == 0) ? -1 : (r == 1 ? 1 : (r == 2 ? 1 : -1));
-          (void)dir;
-          int64_t e0[3] = {p0[0], p0[1], p0[2]}, e1[3] = {p1[0], p1[1], p1[2]};
-          e0[other] += sgn;
-          e1[other] += sgn;
-          if (state_at(e0[0], e0[1], e0[2]) == st_in && state_at(e1[0], e1[1], e1[2]) == st_in) continue;
-          if (va == ~0u) va = ctx.sample_vertex(p0[0], p0[1], p0[2]), vb = ctx.sample_vertex(p1[0], p1[1], p1[2]);
-          tet(va, vb, ctx.cell_minimizer(q[r][0], q[r][1], q[r][2]), ctx.cell_minimizer(q[s2][0], q[s2][1], q[s2][2]));
+          // The face between quadrants r and r+1 (0→1: c<0; 1→2: b>0; 2→3: c>0; 3→0: b<0); its
+          // corners are the edge's two ends and the two points one step along the other axis.
+          const int64_t step = (r == 0) ? -ss[c] : (r == 1 ? ss[b] : (r == 2 ? ss[c] : -ss[b]));
+          if (state_at(p0 + step) == st_in && state_at(p1 + step) == st_in) continue;
+          if (va == ~0u) va = ctx.sample_vertex_at(size_t(p0)), vb = ctx.sample_vertex_at(size_t(p1));
+          // The second ring cell's minimiser is made first (the order GCC gave the arguments of
+          // the former tet(va, vb, minimiser(r), minimiser(r + 1)) call; kept so numbering stays).
+          const uint32_t ms2 = ctx.cell_minimizer_at(size_t(q[s2]));
+          const uint32_t mr2 = ctx.cell_minimizer_at(size_t(q[r]));
+          tet(va, vb, mr2, ms2);
           ++stats.interior_edges;
         }
       }
@@ -397,9 +402,9 @@ struct Emitter {
         }
         continue;
       }
-      regular_face(I, J, n, m, mj);
+      regular_face(I, ci, cj, n, m, mj);
     }
-    if (m == 255) five_tets(Leaf{int32_t(I[0] * kVoxel), int32_t(I[1] * kVoxel), int32_t(I[2] * kVoxel), kDepth});
+    if (m == 255) regular_five_tets(I);
   }
 };
 
