@@ -39,9 +39,9 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh)
     for (int64_t k = int64_t(kb); k < int64_t(ke); ++k) {
       std::fill(own_regular_.begin() + ptrdiff_t(nc01_ * size_t(k)), own_regular_.begin() + ptrdiff_t(nc01_ * size_t(k + 1)), 1);
       for (int64_t j = 0; j < nc_[1]; ++j) {
-        const uint8_t* r00 = st + j * sx + k * sxy;
-        const uint8_t *r10 = r00 + sx, *r01 = r00 + sxy, *r11 = r00 + sx + sxy;
-        uint8_t* out = &own_mask_[cell_index(0, j, k)];
+        const uint8_t* __restrict r00 = st + j * sx + k * sxy;
+        const uint8_t *__restrict r10 = r00 + sx, *__restrict r01 = r00 + sxy, *__restrict r11 = r00 + sx + sxy;
+        uint8_t* __restrict out = &own_mask_[cell_index(0, j, k)];
         for (int64_t i = 0; i < nc_[0]; ++i)
           out[i] = uint8_t((r00[i] == st_in) | (r00[i + 1] == st_in) << 1 | (r10[i] == st_in) << 2 |
                            (r10[i + 1] == st_in) << 3 | (r01[i] == st_in) << 4 | (r01[i + 1] == st_in) << 5 |

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <iterator>
 #include <memory>
 #include <mutex>
 
@@ -436,14 +437,30 @@ static void walk(DualContext& ctx, E& e, bool surface, int64_t k0, int64_t k1) {
 
 namespace {
 
+// Reads src[i] through the map g: appends a remapped array in one pass (no zero fill first).
+struct RemapIterator {
+  using iterator_category = std::random_access_iterator_tag;
+  using value_type = uint32_t;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const uint32_t*;
+  using reference = uint32_t;
+  const uint32_t* p;
+  const uint32_t* g;
+  uint32_t operator*() const { return g[*p]; }
+  RemapIterator& operator++() { return ++p, *this; }
+  RemapIterator operator++(int) { RemapIterator r = *this; ++p; return r; }
+  RemapIterator& operator--() { return --p, *this; }
+  RemapIterator& operator+=(difference_type n) { return p += n, *this; }
+  difference_type operator-(const RemapIterator& o) const { return p - o.p; }
+  bool operator==(const RemapIterator& o) const { return p == o.p; }
+  bool operator!=(const RemapIterator& o) const { return p != o.p; }
+};
+
 // Appends src with each vertex id mapped through `global`.
 void append_remapped(std::vector<uint32_t>& dst, const std::vector<uint32_t>& src, const std::vector<uint32_t>& global) {
   grow_huge(dst, src.size());
-  const size_t n0 = dst.size(), n = src.size();
-  dst.resize(n0 + n);
-  uint32_t* out = dst.data() + n0;
-  const uint32_t* g = global.data();
-  for (size_t i = 0; i < n; ++i) out[i] = g[src[i]];
+  const uint32_t *b = src.data(), *g = global.data();
+  dst.insert(dst.end(), RemapIterator{b, g}, RemapIterator{b + src.size(), g});
 }
 
 template <class T>

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "core/parallel.hpp"
 #include "extract/dual_context.hpp"
 
 namespace ivmesh {
@@ -27,9 +28,17 @@ constexpr double kMinQuality = 1e-18;
 UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
   UntangleStats st;
   const size_t nt = m.num_tets(), nv = m.num_vertices();
+  // The bad tets, in order (slabs of tets in parallel, concatenated in slab order).
   std::vector<size_t> bad;
-  for (size_t t = 0; t < nt; ++t)
-    if (tet_q(m, t) <= kMinQuality) bad.push_back(t);
+  {
+    const int slabs = std::max(1, std::min(thread_count(), int(nt / 65536)));
+    std::vector<std::vector<size_t>> part(static_cast<size_t>(slabs));
+    parallel_slabs(nt, slabs, [&](int s, size_t b, size_t e) {
+      for (size_t t = b; t < e; ++t)
+        if (tet_q(m, t) <= kMinQuality) part[size_t(s)].push_back(t);
+    });
+    for (const auto& p : part) bad.insert(bad.end(), p.begin(), p.end());
+  }
   st.inverted_before = bad.size();
   if (bad.empty()) return st;
   // Anchors: the centres of the cells of the movable vertices (all exact in binary: the cells'
