@@ -231,20 +231,25 @@ uint32_t DualContext::new_cell_minimizer(size_t index, size_t slot) {
 // Corners decide unless they all agree and a smaller neighbour puts points (split-edge midpoints,
 // split-face centres) on the leaf's boundary: a leaf with out corners and an in point on its face
 // (or the reverse) is a boundary leaf, and the rings around that face expect its minimiser.
+// Sub-voxel leaves are memoised whatever their kind (their corner states are trilinear values).
 LeafKind DualContext::kind(const Leaf& l) const {
-  int n;
+  const uint64_t key = leaf_key(l);
   if (l.level == kDepth) {
     const size_t c = cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth);
     const uint8_t m = mask_[c];
-    n = m == 0 ? 0 : (m == 255 ? 8 : 1);
+    const int n = m == 0 ? 0 : (m == 255 ? 8 : 1);
     if (regular_[c] || n == 1) return n == 0 ? LeafKind::empty : (n == 8 ? LeafKind::interior : LeafKind::boundary);
+    const uint32_t memo = kind_memo_.find(key);
+    if (memo != ~0u) return LeafKind(memo);
   } else {
-    n = L_.in_corners(l);
-    if (n != 0 && n != 8) return LeafKind::boundary;
+    const uint32_t memo = kind_memo_.find(key);
+    if (memo != ~0u) return LeafKind(memo);
+    const int n = L_.in_corners(l);
+    if (n != 0 && n != 8) {
+      kind_memo_.insert(key, uint32_t(LeafKind::boundary));
+      return LeafKind::boundary;
+    }
   }
-  const uint64_t key = leaf_key(l);
-  const uint32_t memo = kind_memo_.find(key);
-  if (memo != ~0u) return LeafKind(memo);
   const LeafBoundary B = L_.boundary(l);
   bool any_in = false, any_out = false;
   for (int p = 0; p < B.npoints; ++p) (B.state[size_t(p)] == st_in ? any_in : any_out) = true;
