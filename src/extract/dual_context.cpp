@@ -42,10 +42,13 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh)
         const uint8_t* __restrict r00 = st + j * sx + k * sxy;
         const uint8_t *__restrict r10 = r00 + sx, *__restrict r01 = r00 + sxy, *__restrict r11 = r00 + sx + sxy;
         uint8_t* __restrict out = &own_mask_[cell_index(0, j, k)];
-        for (int64_t i = 0; i < nc_[0]; ++i)
-          out[i] = uint8_t((r00[i] == st_in) | (r00[i + 1] == st_in) << 1 | (r10[i] == st_in) << 2 |
-                           (r10[i + 1] == st_in) << 3 | (r01[i] == st_in) << 4 | (r01[i + 1] == st_in) << 5 |
-                           (r11[i] == st_in) << 6 | (r11[i + 1] == st_in) << 7);
+        const uint8_t in = st_in;
+        const int64_t nx = nc_[0];
+        for (int64_t i = 0; i < nx; ++i) {  // byte arithmetic only, so it vectorises
+          const uint8_t b0 = r00[i] == in, b1 = r00[i + 1] == in, b2 = r10[i] == in, b3 = r10[i + 1] == in;
+          const uint8_t b4 = r01[i] == in, b5 = r01[i + 1] == in, b6 = r11[i] == in, b7 = r11[i + 1] == in;
+          out[i] = uint8_t(b0 | (b1 << 1) | (b2 << 2) | (b3 << 3) | (b4 << 4) | (b5 << 5) | (b6 << 6) | (b7 << 7));
+        }
       }
     }
   });
