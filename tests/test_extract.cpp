@@ -202,6 +202,13 @@ TEST_CASE("slab extraction: byte-identical to one sequential walk for every slab
     const Extracted sref = extract_with(leaves, {1, 1000}, &quads);
     REQUIRE(sref.mesh.num_quads() > 0);
     CHECK(same(extract_with(leaves, {2, 3}, &quads), sref));
+    // Every cell through the general path (its reach across slab boundaries is the widest).
+    ::setenv("IVMESH_NO_FAST_PATH", "1", 1);
+    const Extracted gref = extract_with(leaves, {1, 1000});
+    const Extracted gslab = extract_with(leaves, {2, 3});
+    ::unsetenv("IVMESH_NO_FAST_PATH");
+    CHECK(gref.mesh.num_tets() == ref.mesh.num_tets());
+    CHECK(same(gslab, gref));
   }
 }
 
