@@ -31,13 +31,12 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh)
   nc01_ = size_t(nc_[0] * nc_[1]), ns01_ = size_t(ns_[0] * ns_[1]);
   const size_t ncell = nc01_ * size_t(nc_[2]);
   resize_huge(own_mask_, ncell);
-  resize_huge(own_regular_, ncell);
+  own_irregular_.assign((ncell + 63) / 64, 0);
   // In-corner masks from the sample states, row by row (slabs of z in parallel).
   const uint8_t* st = S.sample_states();
   const int64_t sx = ns_[0], sxy = ns_[0] * ns_[1];
   parallel_slabs(size_t(nc_[2]), thread_count(), [&](int, size_t kb, size_t ke) {
     for (int64_t k = int64_t(kb); k < int64_t(ke); ++k) {
-      std::fill(own_regular_.begin() + ptrdiff_t(nc01_ * size_t(k)), own_regular_.begin() + ptrdiff_t(nc01_ * size_t(k + 1)), 1);
       for (int64_t j = 0; j < nc_[1]; ++j) {
         const uint8_t* __restrict r00 = st + j * sx + k * sxy;
         const uint8_t *__restrict r10 = r00 + sx, *__restrict r01 = r00 + sxy, *__restrict r11 = r00 + sx + sxy;
@@ -66,7 +65,7 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh)
   }
   // Cells within one cell of a split voxel take the general path.
   // IVMESH_NO_FAST_PATH=1 sends every cell through the general path (for comparing the two).
-  if (std::getenv("IVMESH_NO_FAST_PATH")) std::fill(own_regular_.begin(), own_regular_.end(), 0);
+  if (std::getenv("IVMESH_NO_FAST_PATH")) std::fill(own_irregular_.begin(), own_irregular_.end(), ~uint64_t(0));
   for (const Leaf& l : L_.splits()) {
     if (l.level != kDepth) continue;
     const int64_t i = l.x >> kDepth, j = l.y >> kDepth, k = l.z >> kDepth;
@@ -75,16 +74,17 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh)
         for (int64_t di = -1; di <= 1; ++di) {
           const int64_t a = i + di, b = j + dj, c = k + dk;
           if (a < 0 || b < 0 || c < 0 || a >= nc_[0] || b >= nc_[1] || c >= nc_[2]) continue;
-          own_regular_[cell_index(a, b, c)] = 0;
+          const size_t cell = cell_index(a, b, c);
+          own_irregular_[cell >> 6] |= uint64_t(1) << (cell & 63);
         }
   }
   mask_ = own_mask_.data();
-  regular_ = own_regular_.data();
+  irregular_ = own_irregular_.data();
 }
 
 DualContext::DualContext(const DualContext& whole, SlabWorker)
     : L_(whole.L_), mesh_(nullptr), whole_(false), cell_size_(&own_cell_size_),
-      nc01_(whole.nc01_), ns01_(whole.ns01_), mask_(whole.mask_), regular_(whole.regular_) {
+      nc01_(whole.nc01_), ns01_(whole.ns01_), mask_(whole.mask_), irregular_(whole.irregular_) {
   for (int a = 0; a < 3; ++a) nc_[a] = whole.nc_[a], ns_[a] = whole.ns_[a];
 }
 
@@ -220,7 +220,7 @@ uint32_t DualContext::new_cell_minimizer(size_t index, size_t slot) {
   const int64_t k = int64_t(index / nc01_), j = int64_t(index % nc01_) / nc_[0], i = int64_t(index % nc01_) % nc_[0];
   const Leaf l{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth};
   uint32_t id;
-  if (regular_[index]) {
+  if (regular(index)) {
     id = solve_minimizer(l, nullptr);
   } else {
     const LeafBoundary B = L_.boundary(l);
@@ -241,7 +241,7 @@ LeafKind DualContext::kind(const Leaf& l) const {
     const size_t c = cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth);
     const uint8_t m = mask_[c];
     const int n = m == 0 ? 0 : (m == 255 ? 8 : 1);
-    if (regular_[c] || n == 1) return n == 0 ? LeafKind::empty : (n == 8 ? LeafKind::interior : LeafKind::boundary);
+    if (regular(c) || n == 1) return n == 0 ? LeafKind::empty : (n == 8 ? LeafKind::interior : LeafKind::boundary);
     const uint32_t memo = kind_memo_.find(key);
     if (memo != ~0u) return LeafKind(memo);
   } else {

@@ -79,7 +79,7 @@ class DualContext {
   // whether no split cell lies in its 3×3×3 neighbourhood (then the uniform fast path applies).
   size_t cell_index(int64_t i, int64_t j, int64_t k) const { return size_t(i + nc_[0] * (j + nc_[1] * k)); }
   uint8_t mask(size_t cell) const { return mask_[cell]; }
-  bool regular(size_t cell) const { return regular_[cell] != 0; }
+  bool regular(size_t cell) const { return ((irregular_[cell >> 6] >> (cell & 63)) & 1) == 0; }
   int64_t cells(int a) const { return nc_[a]; }
   // Vertex of the extended sample (i, j, k) (dense table).
   uint32_t sample_vertex(int64_t i, int64_t j, int64_t k) { return sample_vertex_at(size_t(i + ns_[0] * j) + ns01_ * size_t(k)); }
@@ -145,9 +145,10 @@ class DualContext {
   std::vector<float>* cell_size_;
   int64_t nc_[3], ns_[3];
   size_t nc01_, ns01_;
-  std::vector<uint8_t> own_mask_, own_regular_;
+  std::vector<uint8_t> own_mask_;
+  std::vector<uint64_t> own_irregular_;  // bit per cell: set where the fast path does not apply
   const uint8_t* mask_;
-  const uint8_t* regular_;
+  const uint64_t* irregular_;
   // Dense id tables over sample layers sk0_ .. sk0_ + s_layers_ − 1 and cell layers ck0_ .. .
   int64_t sk0_ = 0, ck0_ = 0, slab_k0_ = 0, slab_k1_ = 0;
   size_t s_layers_ = 0, c_layers_ = 0;
