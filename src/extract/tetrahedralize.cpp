@@ -24,7 +24,7 @@ struct Emitter {
   TetStats stats;
   const SurfaceRequest* surface = nullptr;  // non-null: surface mode
 
-  // Elements go to the slab's mesh; regions are set when the slabs are merged.
+  // Elements go to the slab's mesh; regions are set when the slab is committed.
   void tet(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
     const uint32_t q[4] = {a, b, c, d};
     m.tets.insert(m.tets.end(), q, q + 4);
