@@ -4,42 +4,54 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
+#include "core/error.hpp"
+#include "core/memory.hpp"
+#include "core/parallel.hpp"
 #include "core/qef.hpp"
 #include "octree/ref/qef_solve.hpp"
 
 namespace ivmesh {
 
-double joe_liu_cubed(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
-  const double v6 = orient6(a, b, c, d);
-  const double l2 = norm2(b - a) + norm2(c - a) + norm2(d - a) + norm2(c - b) + norm2(d - b) + norm2(d - c);
-  // (12 (3V)^{2/3} / Σl²)³ = 1728 · (v6/2)² / (Σl²)³, signed like V.
-  const double q = 432.0 * v6 * v6 / (l2 * l2 * l2);
-  return v6 > 0 ? q : -q;
+namespace {
+
+// A dense id table of n entries, all "none" (huge pages advised when it is big).
+void fill_none(std::vector<uint32_t>& v, size_t n) {
+  if (v.size() >= n) return;
+  reserve_huge(v, n);
+  v.resize(n, ~0u);
 }
 
+}  // namespace
+
 DualContext::DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers* pre)
-    : L_(leaves), mesh_(mesh), pre_(pre) {
+    : L_(leaves), mesh_(&mesh), whole_(true), pre_(pre), cell_size_(&own_cell_size_) {
   const FieldSampler& S = sampler();
   for (int a = 0; a < 3; ++a) nc_[a] = L_.cells(a), ns_[a] = S.ext(a);
-  const size_t ncell = size_t(nc_[0] * nc_[1] * nc_[2]);
-  mask_.assign(ncell, 0);
-  regular_.assign(ncell, 1);
-  sample_ids_.assign(size_t(ns_[0] * ns_[1] * ns_[2]), ~0u);
-  cell_ids_.assign(ncell, ~0u);
-  // In-corner masks from the sample states, row by row.
+  nc01_ = size_t(nc_[0] * nc_[1]), ns01_ = size_t(ns_[0] * ns_[1]);
+  const size_t ncell = nc01_ * size_t(nc_[2]);
+  resize_huge(own_mask_, ncell);
+  own_irregular_.assign((ncell + 63) / 64, 0);
+  // In-corner masks from the sample states, row by row (slabs of z in parallel).
   const uint8_t* st = S.sample_states();
   const int64_t sx = ns_[0], sxy = ns_[0] * ns_[1];
-  for (int64_t k = 0; k < nc_[2]; ++k)
-    for (int64_t j = 0; j < nc_[1]; ++j) {
-      const uint8_t* r00 = st + j * sx + k * sxy;
-      const uint8_t *r10 = r00 + sx, *r01 = r00 + sxy, *r11 = r00 + sx + sxy;
-      uint8_t* out = &mask_[cell_index(0, j, k)];
-      for (int64_t i = 0; i < nc_[0]; ++i)
-        out[i] = uint8_t((r00[i] == st_in) | (r00[i + 1] == st_in) << 1 | (r10[i] == st_in) << 2 |
-                         (r10[i + 1] == st_in) << 3 | (r01[i] == st_in) << 4 | (r01[i + 1] == st_in) << 5 |
-                         (r11[i] == st_in) << 6 | (r11[i + 1] == st_in) << 7);
+  parallel_slabs(size_t(nc_[2]), thread_count(), [&](int, size_t kb, size_t ke) {
+    for (int64_t k = int64_t(kb); k < int64_t(ke); ++k) {
+      for (int64_t j = 0; j < nc_[1]; ++j) {
+        const uint8_t* __restrict r00 = st + j * sx + k * sxy;
+        const uint8_t *__restrict r10 = r00 + sx, *__restrict r01 = r00 + sxy, *__restrict r11 = r00 + sx + sxy;
+        uint8_t* __restrict out = &own_mask_[cell_index(0, j, k)];
+        const uint8_t in = st_in;
+        const int64_t nx = nc_[0];
+        for (int64_t i = 0; i < nx; ++i) {  // byte arithmetic only, so it vectorises
+          const uint8_t b0 = r00[i] == in, b1 = r00[i + 1] == in, b2 = r10[i] == in, b3 = r10[i + 1] == in;
+          const uint8_t b4 = r01[i] == in, b5 = r01[i + 1] == in, b6 = r11[i] == in, b7 = r11[i + 1] == in;
+          out[i] = uint8_t(b0 | (b1 << 1) | (b2 << 2) | (b3 << 3) | (b4 << 4) | (b5 << 5) | (b6 << 6) | (b7 << 7));
+        }
+      }
     }
+  });
   // Tie-break overrides at sample points change the masks of the cells around them.
   for (const LPoint& p : S.override_points()) {
     if (((p.x | p.y | p.z) & (kVoxel - 1)) != 0) continue;
@@ -48,13 +60,13 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers
       const int64_t ci = i - 1 + (c & 1), cj = j - 1 + ((c >> 1) & 1), ck = k - 1 + ((c >> 2) & 1);
       if (ci < 0 || cj < 0 || ck < 0 || ci >= nc_[0] || cj >= nc_[1] || ck >= nc_[2]) continue;
       const int bit = (1 - (c & 1)) | (1 - ((c >> 1) & 1)) << 1 | (1 - ((c >> 2) & 1)) << 2;
-      uint8_t& m = mask_[cell_index(ci, cj, ck)];
+      uint8_t& m = own_mask_[cell_index(ci, cj, ck)];
       m = uint8_t((m & ~(1 << bit)) | ((S.state(p) == st_in) << bit));
     }
   }
   // Cells within one cell of a split voxel take the general path.
   // IVMESH_NO_FAST_PATH=1 sends every cell through the general path (for comparing the two).
-  if (std::getenv("IVMESH_NO_FAST_PATH")) std::fill(regular_.begin(), regular_.end(), 0);
+  if (std::getenv("IVMESH_NO_FAST_PATH")) std::fill(own_irregular_.begin(), own_irregular_.end(), ~uint64_t(0));
   for (const Leaf& l : L_.splits()) {
     if (l.level != kDepth) continue;
     const int64_t i = l.x >> kDepth, j = l.y >> kDepth, k = l.z >> kDepth;
@@ -63,60 +75,193 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers
         for (int64_t di = -1; di <= 1; ++di) {
           const int64_t a = i + di, b = j + dj, c = k + dk;
           if (a < 0 || b < 0 || c < 0 || a >= nc_[0] || b >= nc_[1] || c >= nc_[2]) continue;
-          regular_[cell_index(a, b, c)] = 0;
+          const size_t cell = cell_index(a, b, c);
+          own_irregular_[cell >> 6] |= uint64_t(1) << (cell & 63);
         }
+  }
+  mask_ = own_mask_.data();
+  irregular_ = own_irregular_.data();
+}
+
+DualContext::DualContext(const DualContext& whole, SlabWorker)
+    : L_(whole.L_), mesh_(nullptr), whole_(false), pre_(whole.pre_), cell_size_(&own_cell_size_),
+      nc01_(whole.nc01_), ns01_(whole.ns01_), mask_(whole.mask_), irregular_(whole.irregular_) {
+  for (int a = 0; a < 3; ++a) nc_[a] = whole.nc_[a], ns_[a] = whole.ns_[a];
+}
+
+void DualContext::set_range(int64_t k0, int64_t k1) {
+  slab_k0_ = k0, slab_k1_ = k1;
+  sk0_ = k0;
+  s_layers_ = size_t(std::min(k1, ns_[2] - 1) - k0 + 1);
+  ck0_ = std::max<int64_t>(k0 - 1, 0);
+  c_layers_ = size_t(std::min(k1, nc_[2] - 1) - ck0_ + 1);
+  fill_none(sample_ids_, s_layers_ * ns01_);
+  fill_none(cell_ids_, c_layers_ * nc01_);
+}
+
+void DualContext::begin_slab(SlabVertices& out, int64_t k0, int64_t k1) {
+  slab_ = &out;
+  mesh_ = &out.mesh;
+  cell_size_ = &out.cell_size;
+  set_range(k0, k1);
+  lattice_ids_ = HashMap64();
+  leaf_ids_ = HashMap64();
+  five_tet_memo_ = HashMap64();
+  kind_memo_ = HashMap64();
+}
+
+void DualContext::copy_edge_layers(std::vector<uint64_t>& out, int64_t sample_layer, int64_t cell_layer) const {
+  out.clear();
+  auto scan = [&](const std::vector<uint32_t>& ids, int64_t first, size_t layers, size_t per_layer, int64_t layer,
+                  uint64_t slot0) {
+    if (layer < first || layer >= first + int64_t(layers)) return;
+    const uint32_t* p = ids.data() + per_layer * size_t(layer - first);
+    for (size_t i = 0; i < per_layer; ++i)
+      if (p[i] != ~0u) out.push_back((slot0 + i) << 32 | p[i]);
+  };
+  scan(sample_ids_, sk0_, s_layers_, ns01_, sample_layer, 0);
+  scan(cell_ids_, ck0_, c_layers_, nc01_, cell_layer, ns01_);
+  scan(cell_ids_, ck0_, c_layers_, nc01_, cell_layer + 1, ns01_ + nc01_);
+}
+
+void DualContext::end_slab() {
+  SlabVertices& out = *slab_;
+  copy_edge_layers(out.edge_ids[0], slab_k0_, slab_k0_ - 1);
+  copy_edge_layers(out.edge_ids[1], slab_k1_, slab_k1_ - 1);
+  for (uint32_t s : touched_samples_) sample_ids_[s] = ~0u;
+  for (uint32_t c : touched_cells_) cell_ids_[c] = ~0u;
+  touched_samples_.clear();
+  touched_cells_.clear();
+  out.lattice_ids = std::move(lattice_ids_);
+  out.leaf_ids = std::move(leaf_ids_);
+  lattice_ids_ = HashMap64();
+  leaf_ids_ = HashMap64();
+  slab_ = nullptr;
+  mesh_ = nullptr;
+  cell_size_ = &own_cell_size_;
+}
+
+void SlabVertices::clear() {
+  for (auto* v : {&mesh.tets, &mesh.hexes, &mesh.tris, &mesh.quads}) v->clear();
+  for (auto* v : {&mesh.tet_region, &mesh.hex_region, &mesh.tri_tag, &mesh.quad_tag}) v->clear();
+  mesh.x.clear(), mesh.y.clear(), mesh.z.clear();
+  cell_size.clear();
+  edge_ids[0].clear(), edge_ids[1].clear();
+  lattice_ids = HashMap64(), leaf_ids = HashMap64();
+  split_key.clear(), split_local.clear(), split_is_leaf.clear();
+  global.clear();
+}
+
+void DualContext::reserve_vertices(size_t n) {
+  for (auto* v : {&mesh_->x, &mesh_->y, &mesh_->z}) reserve_huge(*v, v->size() + n);
+  reserve_huge(*cell_size_, cell_size_->size() + n);
+}
+
+void DualContext::commit_slab(SlabVertices& cur, const SlabVertices* below) {
+  // (local id, local id in the slab below) of the vertices both use, by local id.
+  std::vector<std::pair<uint32_t, uint32_t>> shared;
+  if (below) {
+    const std::vector<uint64_t>&a = cur.edge_ids[0], &b = below->edge_ids[1];
+    for (size_t i = 0, j = 0; i < a.size() && j < b.size();) {
+      const uint64_t sa = a[i] >> 32, sb = b[j] >> 32;
+      if (sa < sb) ++i;
+      else if (sb < sa) ++j;
+      else shared.emplace_back(uint32_t(a[i++]), uint32_t(b[j++]));
+    }
+    for (size_t n = 0; n < cur.split_key.size(); ++n) {
+      const uint32_t id = (cur.split_is_leaf[n] ? below->leaf_ids : below->lattice_ids).find(cur.split_key[n]);
+      if (id != ~0u) shared.emplace_back(cur.split_local[n], id);
+    }
+    std::sort(shared.begin(), shared.end());
+  }
+  Mesh& m = *mesh_;
+  const size_t n = cur.mesh.num_vertices(), fresh = n - shared.size();
+  size_t g = m.num_vertices();
+  if (g + fresh >= size_t(~0u)) throw resource_error("mesh too large: more than 2^32 - 1 vertices");
+  for (auto* v : {&m.x, &m.y, &m.z}) grow_huge(*v, fresh);
+  grow_huge(*cell_size_, fresh);
+  cur.global.resize(n);
+  for (size_t v = 0, k = 0; v < n; ++v) {
+    if (k < shared.size() && shared[k].first == v) {
+      cur.global[v] = below->global[shared[k++].second];
+      continue;
+    }
+    cur.global[v] = uint32_t(g++);
+    m.x.push_back(cur.mesh.x[v]), m.y.push_back(cur.mesh.y[v]), m.z.push_back(cur.mesh.z[v]);
+    cell_size_->push_back(cur.cell_size[v]);
   }
 }
 
-uint32_t DualContext::sample_vertex(int64_t i, int64_t j, int64_t k) {
-  uint32_t& id = sample_ids_[size_t(i + ns_[0] * (j + ns_[1] * k))];
-  if (id == ~0u) {
-    const Vec3 x(double(i - 1), double(j - 1), double(k - 1));
-    id = add_vertex(x, false, x);
+uint32_t DualContext::sample_vertex_slow(size_t index) {
+  if (whole_ && s_layers_ == 0) {  // whole grid: the tables are made on first use
+    set_range(0, nc_[2]);
+    return sample_vertex_at(index);
   }
+  throw internal_error("extraction reached sample layer " + std::to_string(index / ns01_) + " outside its slab");
+}
+
+uint32_t DualContext::cell_minimizer_slow(size_t index) {
+  if (whole_ && c_layers_ == 0) {
+    set_range(0, nc_[2]);
+    return cell_minimizer_at(index);
+  }
+  throw internal_error("extraction reached cell layer " + std::to_string(index / nc01_) + " outside its slab");
+}
+
+uint32_t DualContext::new_sample(size_t index, size_t slot) {
+  const int64_t k = int64_t(index / ns01_), j = int64_t(index % ns01_) / ns_[0], i = int64_t(index % ns01_) % ns_[0];
+  const Vec3 x(double(i - 1), double(j - 1), double(k - 1));
+  const uint32_t id = add_vertex(x, false, x);
+  sample_ids_[slot] = id;
+  if (slab_) touched_samples_.push_back(uint32_t(slot));
   return id;
 }
 
-uint32_t DualContext::cell_minimizer(int64_t i, int64_t j, int64_t k) {
-  uint32_t& id = cell_ids_[cell_index(i, j, k)];
-  if (id == ~0u) {
-    const Leaf l{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth};
-    // The backend's minimiser where the cell has the corners it saw and no midpoints on its edges
-    // (then its QEF data are the same 12 edges): the same on every backend and on both paths.
-    const size_t c = cell_index(i, j, k);
-    const int64_t p = pre_ ? pre_->find(c) : -1;
-    const bool same = p >= 0 && pre_->mask[size_t(p)] == mask_[c];
-    auto precomputed = [&] {
-      const Vec3 x(pre_->x[size_t(p)], pre_->y[size_t(p)], pre_->z[size_t(p)]);
-      return add_vertex(x, true, lattice_to_index(l.corner()) + Vec3(0.5, 0.5, 0.5), 1.0);
-    };
-    if (regular_[c]) {
-      id = same ? precomputed() : solve_minimizer(l, nullptr);
-    } else {
-      const LeafBoundary B = L_.boundary(l);
-      id = same && B.npoints == 8 ? precomputed() : solve_minimizer(l, &B);
-    }
+uint32_t DualContext::new_cell_minimizer(size_t index, size_t slot) {
+  const int64_t k = int64_t(index / nc01_), j = int64_t(index % nc01_) / nc_[0], i = int64_t(index % nc01_) % nc_[0];
+  const Leaf l{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth};
+  uint32_t id;
+  // The backend's minimiser where the cell has the corners it saw and no midpoints on its edges
+  // (then its QEF data are the same 12 edges): the same on every backend and on both paths.
+  const int64_t p = pre_ ? pre_->find(index) : -1;
+  const bool same = p >= 0 && pre_->mask[size_t(p)] == mask(index);
+  auto precomputed = [&] {
+    const Vec3 x(pre_->x[size_t(p)], pre_->y[size_t(p)], pre_->z[size_t(p)]);
+    return add_vertex(x, true, lattice_to_index(l.corner()) + Vec3(0.5, 0.5, 0.5), 1.0);
+  };
+  if (regular(index)) {
+    id = same ? precomputed() : solve_minimizer(l, nullptr);
+  } else {
+    const LeafBoundary B = L_.boundary(l);
+    id = same && B.npoints == 8 ? precomputed() : solve_minimizer(l, &B);
   }
+  cell_ids_[slot] = id;
+  if (slab_) touched_cells_.push_back(uint32_t(slot));
   return id;
 }
 
 // Corners decide unless they all agree and a smaller neighbour puts points (split-edge midpoints,
 // split-face centres) on the leaf's boundary: a leaf with out corners and an in point on its face
 // (or the reverse) is a boundary leaf, and the rings around that face expect its minimiser.
+// Sub-voxel leaves are memoised whatever their kind (their corner states are trilinear values).
 LeafKind DualContext::kind(const Leaf& l) const {
-  int n;
+  const uint64_t key = leaf_key(l);
   if (l.level == kDepth) {
     const size_t c = cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth);
     const uint8_t m = mask_[c];
-    n = m == 0 ? 0 : (m == 255 ? 8 : 1);
-    if (regular_[c] || n == 1) return n == 0 ? LeafKind::empty : (n == 8 ? LeafKind::interior : LeafKind::boundary);
+    const int n = m == 0 ? 0 : (m == 255 ? 8 : 1);
+    if (regular(c) || n == 1) return n == 0 ? LeafKind::empty : (n == 8 ? LeafKind::interior : LeafKind::boundary);
+    const uint32_t memo = kind_memo_.find(key);
+    if (memo != ~0u) return LeafKind(memo);
   } else {
-    n = L_.in_corners(l);
-    if (n != 0 && n != 8) return LeafKind::boundary;
+    const uint32_t memo = kind_memo_.find(key);
+    if (memo != ~0u) return LeafKind(memo);
+    const int n = L_.in_corners(l);
+    if (n != 0 && n != 8) {
+      kind_memo_.insert(key, uint32_t(LeafKind::boundary));
+      return LeafKind::boundary;
+    }
   }
-  const uint64_t key = leaf_key(l);
-  const uint32_t memo = kind_memo_.find(key);
-  if (memo != ~0u) return LeafKind(memo);
   const LeafBoundary B = L_.boundary(l);
   bool any_in = false, any_out = false;
   for (int p = 0; p < B.npoints; ++p) (B.state[size_t(p)] == st_in ? any_in : any_out) = true;
@@ -126,10 +271,9 @@ LeafKind DualContext::kind(const Leaf& l) const {
 }
 
 uint32_t DualContext::add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size) {
-  const uint32_t id = mesh_.add_vertex(p.x, p.y, p.z);
-  anchor_.push_back(anchor);
-  movable_.push_back(movable ? 1 : 0);
-  cell_size_.push_back(cell_size);
+  (void)movable, (void)anchor;  // both follow from the cell size (see cell_sizes)
+  const uint32_t id = mesh_->add_vertex(p.x, p.y, p.z);
+  cell_size_->push_back(float(cell_size));
   return id;
 }
 
@@ -138,9 +282,12 @@ uint32_t DualContext::lattice_vertex(const LPoint& p) {
   const uint64_t key = point_key(p);
   const uint32_t found = lattice_ids_.find(key);
   if (found != ~0u) return found;
+  if (slab_ && (p.z < (slab_k0_ - 1) * kVoxel || p.z > (slab_k1_ + 1) * kVoxel))
+    throw internal_error("extraction reached a lattice point outside its slab");
   const Vec3 x = lattice_to_index(p);
   const uint32_t id = add_vertex(x, false, x);
   lattice_ids_.insert(key, id);
+  if (slab_) slab_->split_key.push_back(key), slab_->split_local.push_back(id), slab_->split_is_leaf.push_back(0);
   return id;
 }
 
@@ -149,9 +296,12 @@ uint32_t DualContext::minimizer(const Leaf& l) {
   const uint64_t key = leaf_key(l);
   const uint32_t found = leaf_ids_.find(key);
   if (found != ~0u) return found;
+  if (slab_ && ((l.z >> kDepth) < slab_k0_ - 1 || (l.z >> kDepth) > slab_k1_))
+    throw internal_error("extraction reached a leaf outside its slab");
   const LeafBoundary B = L_.boundary(l);
   const uint32_t id = solve_minimizer(l, &B);
   leaf_ids_.insert(key, id);
+  if (slab_) slab_->split_key.push_back(key), slab_->split_local.push_back(id), slab_->split_is_leaf.push_back(1);
   return id;
 }
 

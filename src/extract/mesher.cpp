@@ -1,6 +1,7 @@
 #include "extract/mesher.hpp"
 
 #include <chrono>
+#include <ctime>
 
 #include "core/error.hpp"
 #include "extract/dual_context.hpp"
@@ -36,11 +37,20 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
   params.region = validate_region(params.region, volume);
   MeshResult r;
   using clock = std::chrono::steady_clock;
+  auto cpu_now = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+  };
   auto t0 = clock::now();
+  double c0 = cpu_now();
   auto lap = [&](const char* name) {
     const auto t1 = clock::now();
+    const double c1 = cpu_now();
     r.timings_ms[name] = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    r.cpu_ms[name] = c1 - c0;
     t0 = t1;
+    c0 = c1;
   };
   const FieldSampler sampler(volume, params.region);
   lap("classify");
@@ -72,7 +82,8 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     r.counters["hexes"] = double(hs.hexes);
     lap("extract");
     const HexSurface surf = hex_vertex_surfaces(r.mesh, volume, params.region.iso1, params.region.iso2);
-    const HexUntangleStats us = untangle_hexes(r.mesh, ctx.anchors(), ctx.cell_sizes(), &surf);
+    const std::vector<double> sizes(ctx.cell_sizes().begin(), ctx.cell_sizes().end());
+    const HexUntangleStats us = untangle_hexes(r.mesh, cell_anchors(r.mesh, ctx.cell_sizes()), sizes, &surf);
     r.counters["inverted_raw"] = double(us.inverted_before);
     r.counters["inverted_after_untangle"] = double(us.inverted_after);
     r.counters["hex_bad_raw"] = double(us.bad_before);
@@ -90,7 +101,7 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     r.counters["five_tet_cells"] = double(ts.five_tet_leaves);
     r.counters["steiner_cells"] = double(ts.steiner_leaves);
     lap("extract");
-    const UntangleStats us = untangle(r.mesh, ctx.anchors(), ctx.cell_sizes());
+    const UntangleStats us = untangle(r.mesh, ctx.cell_sizes());
     r.counters["inverted_raw"] = double(us.inverted_before);
     r.counters["inverted_after_untangle"] = double(us.inverted_after);
     r.counters["untangled_vertices"] = double(us.vertices_moved);

@@ -28,6 +28,7 @@ struct MeshParams {
 struct MeshResult {
   Mesh mesh;  // index space
   std::map<std::string, double> timings_ms;
+  std::map<std::string, double> cpu_ms;  // process CPU time per stage (all threads together)
   std::map<std::string, double> counters;  // split cells, case-table counts, untangle figures
   std::string backend = "cpu", device = "cpu", backend_note;  // used, its device, auto's fallback reason
   std::map<std::string, double> device_ms;                    // device time per kernel (Vulkan)

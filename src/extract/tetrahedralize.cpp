@@ -1,9 +1,22 @@
 #include "extract/tetrahedralize.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <iterator>
+#include <memory>
+#include <mutex>
+
+#include "core/error.hpp"
+#include "core/memory.hpp"
+#include "core/parallel.hpp"
 
 namespace ivmesh {
 namespace {
+
+// Five tets of a cube (corner c = dx | dy<<1 | dz<<2) by the parity of its lowest corner,
+// positively oriented on the ideal cube (checked by the tests).
+constexpr int kEvenTets[5][4] = {{0, 3, 6, 5}, {1, 0, 5, 3}, {2, 0, 3, 6}, {4, 0, 6, 5}, {7, 3, 5, 6}};
+constexpr int kOddTets[5][4] = {{1, 2, 4, 7}, {0, 1, 2, 4}, {3, 1, 7, 2}, {5, 1, 4, 7}, {6, 2, 7, 4}};
 
 struct Emitter {
   DualContext& ctx;
@@ -11,9 +24,10 @@ struct Emitter {
   TetStats stats;
   const SurfaceRequest* surface = nullptr;  // non-null: surface mode
 
+  // Elements go to the slab's mesh; regions are set when the slab is committed.
   void tet(uint32_t a, uint32_t b, uint32_t c, uint32_t d) {
-    m.tets.insert(m.tets.end(), {a, b, c, d});
-    m.tet_region.push_back(1);
+    const uint32_t q[4] = {a, b, c, d};
+    m.tets.insert(m.tets.end(), q, q + 4);
   }
   void tri(uint32_t a, uint32_t b, uint32_t c, int tag) {
     m.tris.insert(m.tris.end(), {a, b, c});
@@ -72,9 +86,10 @@ struct Emitter {
       use1 = cosang(n2, n3) > cosang(n0, n1);
     } else {
       const Vec3 pv = P(v);
+      // Diagonal 1 wins when both its tets beat diagonal 0's worst (the second is not needed when
+      // the first does not).
       const double q0 = std::min(joe_liu_cubed(pv, p0, p1, p2), joe_liu_cubed(pv, p0, p2, p3));
-      const double q1 = std::min(joe_liu_cubed(pv, p0, p1, p3), joe_liu_cubed(pv, p1, p2, p3));
-      use1 = q1 > q0;
+      use1 = joe_liu_cubed(pv, p0, p1, p3) > q0 && joe_liu_cubed(pv, p1, p2, p3) > q0;
     }
     if (use1) {
       if (!surface) tet(v, mz[0], mz[1], mz[3]), tet(v, mz[1], mz[2], mz[3]);
@@ -118,7 +133,10 @@ struct Emitter {
       if (ctx.kind(li) != LeafKind::boundary || ctx.kind(lj) != LeafKind::boundary) continue;
       if (shared_face_interior(p0, axis, li, lj, i)) continue;
       if (a == ~0u) a = ctx.lattice_vertex(p0), b = ctx.lattice_vertex(p1);
-      tet(a, b, ctx.minimizer(li), ctx.minimizer(lj));
+      // lj's minimiser first: the order GCC evaluated these as call arguments, now explicit.
+      const uint32_t mj = ctx.minimizer(lj);
+      const uint32_t mi = ctx.minimizer(li);
+      tet(a, b, mi, mj);
       ++stats.interior_edges;
     }
   }
@@ -211,10 +229,7 @@ struct Emitter {
     for (int c = 0; c < 8; ++c)
       v[c] = ctx.lattice_vertex({l.x + ((c & 1) ? s : 0), l.y + ((c & 2) ? s : 0), l.z + ((c & 4) ? s : 0)});
     const bool even = ((l.x / s + l.y / s + l.z / s) & 1) == 0;
-    // Positively oriented on the ideal cube (checked by the tests).
-    static const int even_tets[5][4] = {{0, 3, 6, 5}, {1, 0, 5, 3}, {2, 0, 3, 6}, {4, 0, 6, 5}, {7, 3, 5, 6}};
-    static const int odd_tets[5][4] = {{1, 2, 4, 7}, {0, 1, 2, 4}, {3, 1, 7, 2}, {5, 1, 4, 7}, {6, 2, 7, 4}};
-    const int(*t)[4] = even ? even_tets : odd_tets;
+    const int(*t)[4] = even ? kEvenTets : kOddTets;
     for (int i = 0; i < 5; ++i) tet(v[t[i][0]], v[t[i][1]], v[t[i][2]], v[t[i][3]]);
   }
 
@@ -249,6 +264,63 @@ struct Emitter {
       }
   }
 
+  // DualContext::face_triangles and the cones of regular_cell for the face between two regular
+  // voxel cells I (low) and J (high) across axis n, its four corners in, at least one cell a
+  // boundary cell: the same triangles, tets and order of first vertex use, without the general
+  // lookups. An interior cell beside it is a 5-tet cell (no split cell near), so the diagonal
+  // follows the global parity; otherwise the better worst Joe-Liu of the two cones.
+  void regular_face(const int64_t* I, size_t ci, size_t cj, int n, uint8_t mi, uint8_t mj) {
+    const int u = n == 2 ? 0 : n + 1, v = n == 0 ? 2 : n - 1;
+    const bool five_i = mi == 255, five_j = mj == 255;
+    uint32_t ai = ~0u, aj = ~0u;
+    if (!five_i) ai = ctx.cell_minimizer_at(ci);
+    if (!five_j) aj = ctx.cell_minimizer_at(cj);
+    // Corners counter-clockwise about +n: (0,0) (1,0) (1,1) (0,1) in (u, v), on the sample plane
+    // between the cells; flat sample indices and index-space positions.
+    const int64_t ss[3] = {1, ctx.sampler().ext(0), ctx.sampler().ext(0) * ctx.sampler().ext(1)};
+    const int64_t s0 = I[0] + ss[1] * I[1] + ss[2] * I[2] + ss[n];
+    const int64_t c[4] = {s0, s0 + ss[u], s0 + ss[u] + ss[v], s0 + ss[v]};
+    bool use1;
+    if (five_i || five_j) {
+      use1 = ((I[0] + I[1] + I[2] + 1) & 1) != 0;
+    } else {
+      static const Vec3 E[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+      const Vec3 p0 = Vec3(double(I[0] - 1), double(I[1] - 1), double(I[2] - 1)) + E[n];
+      const Vec3 p1 = p0 + E[u], p3 = p0 + E[v], p2 = p1 + E[v];
+      const Vec3 a = P(ai), b = P(aj);
+      // Worst of diagonal 0 (c0–c2), then diagonal 1 (c1–c3) until it cannot beat diagonal 0.
+      const double w0 = std::min(std::min(joe_liu_cubed(a, p0, p1, p2), joe_liu_cubed(a, p0, p2, p3)),
+                                 std::min(joe_liu_cubed(b, p0, p2, p1), joe_liu_cubed(b, p0, p3, p2)));
+      use1 = joe_liu_cubed(a, p0, p1, p3) > w0 && joe_liu_cubed(a, p1, p2, p3) > w0 &&
+             joe_liu_cubed(b, p0, p3, p1) > w0 && joe_liu_cubed(b, p1, p3, p2) > w0;
+    }
+    // First use in triangle order: c0 c1 c2 c3 for diagonal 0, c0 c1 c3 c2 for diagonal 1.
+    uint32_t sv[4];
+    sv[0] = ctx.sample_vertex_at(size_t(c[0]));
+    sv[1] = ctx.sample_vertex_at(size_t(c[1]));
+    if (use1) sv[3] = ctx.sample_vertex_at(size_t(c[3])), sv[2] = ctx.sample_vertex_at(size_t(c[2]));
+    else sv[2] = ctx.sample_vertex_at(size_t(c[2])), sv[3] = ctx.sample_vertex_at(size_t(c[3]));
+    if (use1) {
+      if (!five_i) tet(ai, sv[0], sv[1], sv[3]), tet(ai, sv[1], sv[2], sv[3]);
+      if (!five_j) tet(aj, sv[0], sv[3], sv[1]), tet(aj, sv[1], sv[3], sv[2]);
+    } else {
+      if (!five_i) tet(ai, sv[0], sv[1], sv[2]), tet(ai, sv[0], sv[2], sv[3]);
+      if (!five_j) tet(aj, sv[0], sv[2], sv[1]), tet(aj, sv[0], sv[3], sv[2]);
+    }
+  }
+
+  // five_tets for a regular voxel cell, by flat sample index (same corners, order and tets).
+  void regular_five_tets(const int64_t* I) {
+    ++stats.five_tet_leaves;
+    const int64_t sx = ctx.sampler().ext(0), sxy = sx * ctx.sampler().ext(1);
+    const int64_t s0 = I[0] + sx * I[1] + sxy * I[2];
+    uint32_t v[8];
+    for (int c = 0; c < 8; ++c) v[c] = ctx.sample_vertex_at(size_t(s0 + (c & 1) + ((c >> 1) & 1) * sx + (c >> 2) * sxy));
+    const bool even = ((I[0] + I[1] + I[2]) & 1) == 0;
+    const int(*t)[4] = even ? kEvenTets : kOddTets;
+    for (int i = 0; i < 5; ++i) tet(v[t[i][0]], v[t[i][1]], v[t[i][2]], v[t[i][3]]);
+  }
+
   // The uniform fast path for a regular voxel cell (no split cell within one cell of it): its
   // rings are voxel cells, it owns the 3 edges at its (+b, +c) corner per axis and its 3 high
   // faces, and an interior cell is 5 tets. Same results as the general path on such cells.
@@ -256,61 +328,48 @@ struct Emitter {
     const size_t ci = ctx.cell_index(i, j, k);
     const uint8_t m = ctx.mask(ci);
     const int64_t I[3] = {i, j, k};
+    // Flat indices: cells and samples of the extended grid, strides per axis.
+    const int64_t cs[3] = {1, ctx.cells(0), ctx.cells(0) * ctx.cells(1)};
+    const int64_t ss[3] = {1, ctx.sampler().ext(0), ctx.sampler().ext(0) * ctx.sampler().ext(1)};
+    const int64_t si = i + ss[1] * j + ss[2] * k;  // sample (i, j, k): this cell's lowest corner
     const uint8_t* st = ctx.sampler().sample_states();
-    const int64_t sx = ctx.sampler().ext(0), sxy = sx * ctx.sampler().ext(1);
-    auto sstate = [&](int64_t a, int64_t b, int64_t c) { return st[a + sx * b + sxy * c]; };
     const bool overrides = !ctx.sampler().override_points().empty();
-    auto state_at = [&](int64_t a, int64_t b, int64_t c) -> uint8_t {
-      if (!overrides) return sstate(a, b, c);
-      return ctx.sampler().state({int32_t(a * kVoxel), int32_t(b * kVoxel), int32_t(c * kVoxel)});
+    auto state_at = [&](int64_t s) -> uint8_t {
+      if (!overrides) return st[s];
+      const int64_t z = s / ss[2], y = (s - z * ss[2]) / ss[1], x = s - z * ss[2] - y * ss[1];
+      return ctx.sampler().state({int32_t(x * kVoxel), int32_t(y * kVoxel), int32_t(z * kVoxel)});
     };
     for (int a = 0; a < 3; ++a) {
-      const int b = (a + 1) % 3, c = (a + 2) % 3;
+      const int b = a == 2 ? 0 : a + 1, c = a == 0 ? 2 : a - 1;
       const int c0 = (1 << b) | (1 << c), c1 = c0 | (1 << a);
       const bool in0 = (m >> c0) & 1, in1 = (m >> c1) & 1;
       if (!in0 && !in1) continue;
       if (surface && in0 == in1) continue;
       // Ring cells around the edge: quadrants (−,−) (+,−) (+,+) (−,+) in (b, c); this cell is (−,−).
-      int64_t q[4][3];
-      static const int db[4] = {0, 1, 1, 0}, dc[4] = {0, 0, 1, 1};
-      for (int r = 0; r < 4; ++r) {
-        q[r][0] = I[0], q[r][1] = I[1], q[r][2] = I[2];
-        q[r][b] += db[r];
-        q[r][c] += dc[r];
-      }
-      int64_t p0[3] = {I[0], I[1], I[2]};
-      p0[b] += 1;
-      p0[c] += 1;
-      int64_t p1[3] = {p0[0], p0[1], p0[2]};
-      p1[a] += 1;
+      const int64_t q[4] = {int64_t(ci), int64_t(ci) + cs[b], int64_t(ci) + cs[b] + cs[c], int64_t(ci) + cs[c]};
+      const int64_t p0 = si + ss[b] + ss[c], p1 = p0 + ss[a];
       if (in0 != in1) {
         uint32_t mz[4];
-        for (int r = 0; r < 4; ++r) {
-          const int rr = in0 ? r : 3 - r;
-          mz[r] = ctx.cell_minimizer(q[rr][0], q[rr][1], q[rr][2]);
-        }
-        const uint8_t sout = in0 ? state_at(p1[0], p1[1], p1[2]) : state_at(p0[0], p0[1], p0[2]);
-        const uint32_t v = surface ? 0 : (in0 ? ctx.sample_vertex(p0[0], p0[1], p0[2]) : ctx.sample_vertex(p1[0], p1[1], p1[2]));
+        for (int r = 0; r < 4; ++r) mz[r] = ctx.cell_minimizer_at(size_t(q[in0 ? r : 3 - r]));
+        const uint8_t sout = in0 ? state_at(p1) : state_at(p0);
+        const uint32_t v = surface ? 0 : ctx.sample_vertex_at(size_t(in0 ? p0 : p1));
         polygon(mz, 4, v, sout);
       } else {
         uint32_t va = ~0u, vb = ~0u;
         for (int r = 0; r < 4; ++r) {
           const int s2 = (r + 1) % 4;
-          const size_t cr = ctx.cell_index(q[r][0], q[r][1], q[r][2]), cs = ctx.cell_index(q[s2][0], q[s2][1], q[s2][2]);
-          const uint8_t mr = ctx.mask(cr), ms = ctx.mask(cs);
+          const uint8_t mr = ctx.mask(size_t(q[r])), ms = ctx.mask(size_t(q[s2]));
           if (mr == 0 || mr == 255 || ms == 0 || ms == 255) continue;
-          // The face between quadrants r and r+1: normal b for r even, c for r odd; its corners
-          // are the edge's two ends and the two points one step along the other axis.
-          const int other = (r % 2 == 0) ? c : b;
-          const int dir = (r == 0 || r == 3) ? -1 : 1;  // 0→1: c<0; 1→2: b>0; 2→3: c>0; 3→0: b<0
-          const int sgn = (r == 0) ? -1 : (r == 1 ? 1 : (r == 2 ? 1 : -1));
-          (void)dir;
-          int64_t e0[3] = {p0[0], p0[1], p0[2]}, e1[3] = {p1[0], p1[1], p1[2]};
-          e0[other] += sgn;
-          e1[other] += sgn;
-          if (state_at(e0[0], e0[1], e0[2]) == st_in && state_at(e1[0], e1[1], e1[2]) == st_in) continue;
-          if (va == ~0u) va = ctx.sample_vertex(p0[0], p0[1], p0[2]), vb = ctx.sample_vertex(p1[0], p1[1], p1[2]);
-          tet(va, vb, ctx.cell_minimizer(q[r][0], q[r][1], q[r][2]), ctx.cell_minimizer(q[s2][0], q[s2][1], q[s2][2]));
+          // The face between quadrants r and r+1 (0→1: c<0; 1→2: b>0; 2→3: c>0; 3→0: b<0); its
+          // corners are the edge's two ends and the two points one step along the other axis.
+          const int64_t step = (r == 0) ? -ss[c] : (r == 1 ? ss[b] : (r == 2 ? ss[c] : -ss[b]));
+          if (state_at(p0 + step) == st_in && state_at(p1 + step) == st_in) continue;
+          if (va == ~0u) va = ctx.sample_vertex_at(size_t(p0)), vb = ctx.sample_vertex_at(size_t(p1));
+          // The second ring cell's minimiser is made first (the order GCC gave the arguments of
+          // the former tet(va, vb, minimiser(r), minimiser(r + 1)) call; kept so numbering stays).
+          const uint32_t ms2 = ctx.cell_minimizer_at(size_t(q[s2]));
+          const uint32_t mr2 = ctx.cell_minimizer_at(size_t(q[r]));
+          tet(va, vb, mr2, ms2);
           ++stats.interior_edges;
         }
       }
@@ -329,31 +388,35 @@ struct Emitter {
       const uint8_t mj = ctx.mask(cj);
       const bool bl = m != 255, bh = mj != 255 && mj != 0;
       if (!bl && !bh) continue;
-      LPoint f0{int32_t(I[0] * kVoxel), int32_t(I[1] * kVoxel), int32_t(I[2] * kVoxel)};
-      f0[n] += kVoxel;
-      Tri3 tris[8];
-      const int nt = ctx.face_triangles(n, f0, kVoxel, tris);
-      if (bl) {
-        const uint32_t mz = ctx.cell_minimizer(I[0], I[1], I[2]);
-        for (int t = 0; t < nt; ++t) cone(mz, tris[t], false);
+      if (!ctx.regular(cj)) {  // the cell beyond may be a boundary leaf for its split neighbours
+        LPoint f0{int32_t(I[0] * kVoxel), int32_t(I[1] * kVoxel), int32_t(I[2] * kVoxel)};
+        f0[n] += kVoxel;
+        Tri3 tris[8];
+        const int nt = ctx.face_triangles(n, f0, kVoxel, tris);
+        if (bl) {
+          const uint32_t mz = ctx.cell_minimizer(I[0], I[1], I[2]);
+          for (int t = 0; t < nt; ++t) cone(mz, tris[t], false);
+        }
+        if (bh) {
+          const uint32_t mz = ctx.cell_minimizer(J[0], J[1], J[2]);
+          for (int t = 0; t < nt; ++t) cone(mz, tris[t], true);
+        }
+        continue;
       }
-      if (bh) {
-        const uint32_t mz = ctx.cell_minimizer(J[0], J[1], J[2]);
-        for (int t = 0; t < nt; ++t) cone(mz, tris[t], true);
-      }
+      regular_face(I, ci, cj, n, m, mj);
     }
-    if (m == 255) five_tets(Leaf{int32_t(I[0] * kVoxel), int32_t(I[1] * kVoxel), int32_t(I[2] * kVoxel), kDepth});
+    if (m == 255) regular_five_tets(I);
   }
 };
 
 }  // namespace
 
-// Voxel cells in z, y, x order; split voxels leaf by leaf (depth-first), regular cells by the
-// uniform fast path.
+// Voxel cells of layers k0 ≤ k < k1 in z, y, x order; split voxels leaf by leaf (depth-first),
+// regular cells by the uniform fast path.
 template <class E>
-static void walk(DualContext& ctx, E& e, bool surface) {
+static void walk(DualContext& ctx, E& e, bool surface, int64_t k0, int64_t k1) {
   const LeafSet& L = ctx.leaves();
-  for (int64_t k = 0; k < ctx.cells(2); ++k)
+  for (int64_t k = k0; k < k1; ++k)
     for (int64_t j = 0; j < ctx.cells(1); ++j)
       for (int64_t i = 0; i < ctx.cells(0); ++i) {
         const size_t c = ctx.cell_index(i, j, k);
@@ -372,15 +435,162 @@ static void walk(DualContext& ctx, E& e, bool surface) {
       }
 }
 
-TetStats tetrahedralize(DualContext& ctx) {
-  Emitter e{ctx, ctx.mesh(), {}, nullptr};
-  walk(ctx, e, false);
-  return e.stats;
+namespace {
+
+// Reads src[i] through the map g: appends a remapped array in one pass (no zero fill first).
+struct RemapIterator {
+  using iterator_category = std::random_access_iterator_tag;
+  using value_type = uint32_t;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const uint32_t*;
+  using reference = uint32_t;
+  const uint32_t* p;
+  const uint32_t* g;
+  uint32_t operator*() const { return g[*p]; }
+  RemapIterator& operator++() { return ++p, *this; }
+  RemapIterator operator++(int) { RemapIterator r = *this; ++p; return r; }
+  RemapIterator& operator--() { return --p, *this; }
+  RemapIterator& operator+=(difference_type n) { return p += n, *this; }
+  difference_type operator-(const RemapIterator& o) const { return p - o.p; }
+  bool operator==(const RemapIterator& o) const { return p == o.p; }
+  bool operator!=(const RemapIterator& o) const { return p != o.p; }
+};
+
+// Appends src with each vertex id mapped through `global`.
+void append_remapped(std::vector<uint32_t>& dst, const std::vector<uint32_t>& src, const std::vector<uint32_t>& global) {
+  grow_huge(dst, src.size());
+  const uint32_t *b = src.data(), *g = global.data();
+  dst.insert(dst.end(), RemapIterator{b, g}, RemapIterator{b + src.size(), g});
 }
 
-void extract_surface(DualContext& ctx, const SurfaceRequest& request) {
-  Emitter e{ctx, ctx.mesh(), {}, &request};
-  walk(ctx, e, true);
+template <class T>
+void append(std::vector<T>& dst, const std::vector<T>& src) {
+  grow_huge(dst, src.size());
+  dst.insert(dst.end(), src.begin(), src.end());
+}
+
+// Extraction over fixed z-slabs of `slab_layers` cell layers (the partition does not depend on
+// the thread count). Threads take slabs in order and walk each on its own into slab-local
+// vertices and elements; a walked slab is committed as soon as the slab before it is: its vertices
+// are numbered as one sequential walk would number them (DualContext::commit_slab) and its
+// elements remapped and appended. Commits run one at a time, in slab order, on whichever thread
+// finds the next slab ready; slab buffers go back to a pool, so after the first few slabs no
+// fresh memory is touched except the output's. Output is byte-identical to the sequential walk.
+TetStats run_slabs(DualContext& whole, const SurfaceRequest* surface, const ExtractOptions& opt) {
+  const int64_t nz = whole.cells(2);
+  int64_t t = opt.slab_layers > 0 ? opt.slab_layers : kDefaultSlabLayers;
+  // IVMESH_SLAB_LAYERS=N overrides the default (for checking that the partition changes nothing).
+  if (opt.slab_layers <= 0)
+    if (const char* env = std::getenv("IVMESH_SLAB_LAYERS")) t = std::max(std::atoi(env), 1);
+  t = std::max<int64_t>(t, 3);
+  const size_t S = size_t((nz + t - 1) / t);
+  const int threads = std::max(1, std::min(opt.threads > 0 ? opt.threads : thread_count(), int(S)));
+  const size_t per_layer = size_t(whole.cells(0) * whole.cells(1));
+  // Interior and boundary cell counts per slab, for reservations.
+  std::vector<size_t> inner(S), bnd(S);
+  parallel_tasks(S, threads, [&](int, size_t s) {
+    const size_t c0 = per_layer * size_t(int64_t(s) * t), c1 = per_layer * size_t(std::min(nz, int64_t(s + 1) * t));
+    size_t a = 0, b = 0;
+    for (size_t c = c0; c < c1; ++c) {
+      const uint8_t m = whole.mask(c);
+      a += m == 255;
+      b += m != 0 && m != 255;
+    }
+    inner[s] = a, bnd[s] = b;
+  });
+  // Likely sizes (an underestimate only costs a regrowth).
+  auto verts = [](size_t a, size_t b) { return a + 3 * b + 64; };
+  auto tets = [](size_t a, size_t b) { return 5 * a + 12 * b + 64; };
+  auto tris = [](size_t, size_t b) { return 2 * b + b / 4 + 64; };
+  {
+    size_t a = 0, b = 0;
+    for (size_t s = 0; s < S; ++s) a += inner[s], b += bnd[s];
+    Mesh& m = whole.mesh();
+    whole.reserve_vertices(verts(a, b));
+    if (!surface) {
+      reserve_huge(m.tets, m.tets.size() + 4 * tets(a, b));
+      reserve_huge(m.tet_region, m.tet_region.size() + tets(a, b));
+    }
+    reserve_huge(m.tris, m.tris.size() + 3 * tris(a, b));
+    reserve_huge(m.tri_tag, m.tri_tag.size() + tris(a, b));
+  }
+
+  std::vector<TetStats> stats(S);
+  std::vector<std::unique_ptr<DualContext>> workers(static_cast<size_t>(threads));
+  std::mutex mu;
+  std::vector<std::unique_ptr<SlabVertices>> pool, slab(S);
+  std::vector<uint8_t> walked(S, 0);
+  size_t next_commit = 0;
+  bool committing = false;
+  auto commit = [&](size_t s) {
+    SlabVertices& cur = *slab[s];
+    whole.commit_slab(cur, s > 0 ? slab[s - 1].get() : nullptr);
+    Mesh& m = whole.mesh();
+    const std::vector<uint32_t>& g = cur.global;
+    const size_t nt = cur.mesh.num_tets();
+    append_remapped(m.tets, cur.mesh.tets, g);
+    grow_huge(m.tet_region, nt);
+    m.tet_region.insert(m.tet_region.end(), nt, 1);
+    append_remapped(m.tris, cur.mesh.tris, g);
+    append(m.tri_tag, cur.mesh.tri_tag);
+    append_remapped(m.quads, cur.mesh.quads, g);
+    append(m.quad_tag, cur.mesh.quad_tag);
+  };
+  parallel_tasks(S, threads, [&](int th, size_t s) {
+    auto& w = workers[size_t(th)];
+    if (!w) w = std::make_unique<DualContext>(whole, DualContext::SlabWorker{});
+    std::unique_ptr<SlabVertices> out;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      if (!pool.empty()) out = std::move(pool.back()), pool.pop_back();
+    }
+    if (!out) out = std::make_unique<SlabVertices>();
+    const int64_t k0 = int64_t(s) * t, k1 = std::min(nz, k0 + t);
+    const size_t nv = verts(inner[s], bnd[s]);
+    reserve_huge(out->mesh.x, nv), reserve_huge(out->mesh.y, nv), reserve_huge(out->mesh.z, nv);
+    reserve_huge(out->cell_size, nv);
+    if (!surface) reserve_huge(out->mesh.tets, 4 * tets(inner[s], bnd[s]));
+    reserve_huge(out->mesh.tris, 3 * tris(inner[s], bnd[s])), reserve_huge(out->mesh.tri_tag, tris(inner[s], bnd[s]));
+    w->begin_slab(*out, k0, k1);
+    Emitter e{*w, w->mesh(), {}, surface};
+    walk(*w, e, surface != nullptr, k0, k1);
+    w->end_slab();
+    stats[s] = e.stats;
+    std::unique_lock<std::mutex> lock(mu);
+    slab[s] = std::move(out);
+    walked[s] = 1;
+    while (!committing && next_commit < S && walked[next_commit]) {
+      committing = true;
+      const size_t c = next_commit;
+      lock.unlock();
+      commit(c);
+      lock.lock();
+      if (c > 0) {  // the slab below is no longer needed
+        slab[c - 1]->clear();
+        pool.push_back(std::move(slab[c - 1]));
+      }
+      committing = false;
+      ++next_commit;
+    }
+  });
+  if (next_commit != S) throw internal_error("slab extraction: not every slab was committed");
+  TetStats total;
+  for (const TetStats& st : stats) {
+    total.sign_change_edges += st.sign_change_edges;
+    total.interior_edges += st.interior_edges;
+    total.interior_faces += st.interior_faces;
+    total.five_tet_leaves += st.five_tet_leaves;
+    total.steiner_leaves += st.steiner_leaves;
+  }
+  return total;
+}
+
+}  // namespace
+
+TetStats tetrahedralize(DualContext& ctx, const ExtractOptions& options) { return run_slabs(ctx, nullptr, options); }
+
+void extract_surface(DualContext& ctx, const SurfaceRequest& request, const ExtractOptions& options) {
+  run_slabs(ctx, &request, options);
 }
 
 }  // namespace ivmesh

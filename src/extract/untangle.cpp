@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/hash_map.hpp"
+#include "core/parallel.hpp"
 #include "extract/dual_context.hpp"
 
 namespace ivmesh {
@@ -92,19 +93,40 @@ struct Items {
 
 }  // namespace
 
-UntangleStats untangle(Mesh& m, const std::vector<Vec3>& anchor, const std::vector<double>& cell_size) {
+std::vector<Vec3> cell_anchors(const Mesh& m, const std::vector<float>& cell_size) {
+  std::vector<Vec3> anchor(m.num_vertices());
+  for (size_t v = 0; v < anchor.size(); ++v) {
+    const double h = cell_size[v];
+    if (h > 0)
+      anchor[v] = {std::floor(m.x[v] / h) * h + 0.5 * h, std::floor(m.y[v] / h) * h + 0.5 * h,
+                   std::floor(m.z[v] / h) * h + 0.5 * h};
+  }
+  return anchor;
+}
+
+UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
   UntangleStats st;
   const size_t nt = m.num_tets(), nv = m.num_vertices();
+  // The bad tets, in order (slabs of tets in parallel, concatenated in slab order).
   std::vector<size_t> bad;
-  for (size_t t = 0; t < nt; ++t)
-    if (joe_liu_cubed(vpos(m, m.tets[4 * t]), vpos(m, m.tets[4 * t + 1]), vpos(m, m.tets[4 * t + 2]),
-                      vpos(m, m.tets[4 * t + 3])) <= kMinQuality)
-      bad.push_back(t);
+  {
+    const int slabs = std::max(1, std::min(thread_count(), int(nt / 65536)));
+    std::vector<std::vector<size_t>> part(static_cast<size_t>(slabs));
+    parallel_slabs(nt, slabs, [&](int s, size_t b, size_t e) {
+      for (size_t t = b; t < e; ++t)
+        if (joe_liu_cubed(vpos(m, m.tets[4 * t]), vpos(m, m.tets[4 * t + 1]), vpos(m, m.tets[4 * t + 2]),
+                          vpos(m, m.tets[4 * t + 3])) <= kMinQuality)
+          part[size_t(s)].push_back(t);
+    });
+    for (const auto& p : part) bad.insert(bad.end(), p.begin(), p.end());
+  }
   st.inverted_before = bad.size();
   const Items items(m);
   for (size_t i = nt; i < items.size(); ++i)
     if (items.bad(i)) bad.push_back(i), ++st.folds_before;
   if (bad.empty()) return st;
+  std::vector<double> cell_size(cell_size_f.begin(), cell_size_f.end());
+  const std::vector<Vec3> anchor = cell_anchors(m, cell_size_f);
   // A star is judged first by how many of its items are bad (a vertex that cannot fix every tet
   // around it can still fix some; a neighbour's move may fix the rest), then whether its worst tet
   // is acceptable, then, among acceptable positions, by the distance from the vertex's own

@@ -17,7 +17,13 @@ struct UntangleStats {
   size_t folds_before = 0, folds_after = 0;  // boundary folds (pairs of triangles on one edge)
 };
 
-// anchor: cell centre of each vertex; cell_size: its cell's edge (0 for vertices that stay put).
-UntangleStats untangle(Mesh& mesh, const std::vector<Vec3>& anchor, const std::vector<double>& cell_size);
+// cell_size: the edge of each vertex's cell (0 for vertices that stay put; a power of two in index
+// units). A movable vertex lies strictly inside its cell, so the cell and its centre (the vertex's
+// anchor) follow from the vertex's position before untangling and this size.
+UntangleStats untangle(Mesh& mesh, const std::vector<float>& cell_size_f);
+
+// The anchors (cell centres) of the movable vertices, from their positions and cell sizes (exact in
+// binary: cells' corners are multiples of their power-of-two size); zero for fixed vertices.
+std::vector<Vec3> cell_anchors(const Mesh& mesh, const std::vector<float>& cell_size);
 
 }  // namespace ivmesh
