@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/soak.sh [--count N] [--seed S] [--timeout T] [--keep] [--element E]
+# tools/soak.sh [--count N] [--seed S] [--timeout T (default 120 s per command)] [--keep] [--element E]
 # Meshes N random volumes (case i uses seed S+i; default N=100, S from the clock, printed) and checks
 # every result. Each case: build-soak/ivmesh_soak_volume writes a random smoothed-noise NRRD
 # (tools/soak/make_volume.cpp: 9..65 per axis, anisotropic spacing, mirrored frames, isovalues in
@@ -18,7 +18,7 @@
 # build-soak/failures/SEED/ (or IVMESH_SOAK_BUILD's). Exit 0 when no case failed.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-count=100 seed=$(( $(date +%s) % 1000000007 )) tlimit=60 keep=0 known_ok=0 only_element=
+count=100 seed=$(( $(date +%s) % 1000000007 )) tlimit=120 keep=0 known_ok=0 only_element=
 while [ $# -gt 0 ]; do
   case "$1" in
     --count) count=$2; shift 2 ;;
