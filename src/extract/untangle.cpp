@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/hash_map.hpp"
 #include "core/parallel.hpp"
 #include "extract/dual_context.hpp"
 
@@ -28,55 +27,67 @@ constexpr double kFoldCos = 5e-5;
 struct Items {
   const Mesh& m;
   size_t nt = 0;
-  std::vector<uint32_t> pair_tris;  // 2 per pair (triangle indices)
-  std::vector<uint32_t> verts;      // 4 per item
-  std::vector<uint32_t> start, list;
+  std::vector<uint32_t> pair_tris;   // 2 per pair (triangle indices)
+  std::vector<uint32_t> pair_verts;  // 4 per pair: the triangle, then the other's far vertex
+  std::vector<uint32_t> start, list;  // the stars (build_stars)
 
-  explicit Items(const Mesh& mesh) : m(mesh), nt(mesh.num_tets()) {
-    verts.assign(m.tets.begin(), m.tets.end());
-    // Boundary edges shared by exactly two stored triangles.
-    const size_t ntri = m.num_tris();
-    HashMap64 first(2 * ntri + 16);
-    std::vector<uint8_t> seen_twice;
+  // Finds the pairs: boundary edges shared by exactly two stored triangles (through each vertex's
+  // triangles: small fresh memory, unlike a hash of all edges).
+  // only_folded: keep just the pairs folded now (a cheap first look).
+  Items(const Mesh& mesh, bool only_folded) : m(mesh), nt(mesh.num_tets()) {
+    const size_t ntri = m.num_tris(), nv = m.num_vertices();
+    std::vector<uint32_t> tstart(nv + 1, 0), tlist(3 * ntri);
+    for (uint32_t v : m.tris) ++tstart[v + 1];
+    for (size_t v = 0; v < nv; ++v) tstart[v + 1] += tstart[v];
+    {
+      std::vector<uint32_t> fill(tstart.begin(), tstart.end() - 1);
+      for (size_t t = 0; t < ntri; ++t)
+        for (int k = 0; k < 3; ++k) tlist[fill[m.tris[3 * t + k]]++] = uint32_t(t);
+    }
+    auto has = [&](uint32_t t, uint32_t v) {
+      const uint32_t* c = &m.tris[3 * t];
+      return c[0] == v || c[1] == v || c[2] == v;
+    };
     for (size_t t = 0; t < ntri; ++t)
       for (int e = 0; e < 3; ++e) {
         const uint32_t a = m.tris[3 * t + e], b = m.tris[3 * t + (e + 1) % 3];
-        const uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-        const auto [slot, inserted] = first.insert(key, uint32_t(pair_tris.size() / 2));
-        if (inserted) {
-          pair_tris.insert(pair_tris.end(), {uint32_t(t), ~0u});
-          seen_twice.push_back(0);
-        } else if (seen_twice[slot]++ == 0) {
-          pair_tris[2 * slot + 1] = uint32_t(t);
+        uint32_t other = ~0u, count = 0;
+        for (uint32_t i = tstart[a]; i < tstart[a + 1]; ++i) {
+          const uint32_t u = tlist[i];
+          if (u != t && has(u, b)) other = u, ++count;
+        }
+        if (count != 1 || other < t) continue;  // each pair once, from its lower triangle
+        const uint32_t* tb = &m.tris[3 * other];
+        uint32_t opp = tb[0];
+        for (int k = 0; k < 3; ++k)
+          if (tb[k] != a && tb[k] != b) opp = tb[k];
+        pair_tris.insert(pair_tris.end(), {uint32_t(t), other});
+        pair_verts.insert(pair_verts.end(), {m.tris[3 * t], m.tris[3 * t + 1], m.tris[3 * t + 2], opp});
+        if (only_folded && !bad(nt + pair_verts.size() / 4 - 1)) {
+          pair_tris.resize(pair_tris.size() - 2);
+          pair_verts.resize(pair_verts.size() - 4);
         }
       }
-    size_t w = 0;
-    for (size_t p = 0; p < seen_twice.size(); ++p)
-      if (seen_twice[p] == 1) pair_tris[2 * w] = pair_tris[2 * p], pair_tris[2 * w + 1] = pair_tris[2 * p + 1], ++w;
-    pair_tris.resize(2 * w);
-    for (size_t p = 0; p < w; ++p) {
-      const uint32_t* ta = &m.tris[3 * pair_tris[2 * p]];
-      const uint32_t* tb = &m.tris[3 * pair_tris[2 * p + 1]];
-      uint32_t opp = tb[0];
-      for (int k = 0; k < 3; ++k)
-        if (tb[k] != ta[0] && tb[k] != ta[1] && tb[k] != ta[2]) opp = tb[k];
-      verts.insert(verts.end(), {ta[0], ta[1], ta[2], opp});
-    }
+  }
+  // Each vertex's items (only needed when something is bad: big and fresh memory).
+  void build_stars() {
     const size_t nv = m.num_vertices(), ni = size();
     start.assign(nv + 1, 0);
-    for (uint32_t v : verts) ++start[v + 1];
+    for (size_t i = 0; i < ni; ++i)
+      for (int k = 0; k < 4; ++k) ++start[vert(i, k) + 1];
     for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-    list.resize(verts.size());
+    list.resize(start[nv]);
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
     for (size_t i = 0; i < ni; ++i)
-      for (int k = 0; k < 4; ++k) list[fill[verts[4 * i + k]]++] = uint32_t(i);
+      for (int k = 0; k < 4; ++k) list[fill[vert(i, k)]++] = uint32_t(i);
   }
-  size_t size() const { return verts.size() / 4; }
+  size_t size() const { return nt + pair_verts.size() / 4; }
   bool is_tet(size_t i) const { return i < nt; }
+  uint32_t vert(size_t i, int k) const { return i < nt ? m.tets[4 * i + size_t(k)] : pair_verts[4 * (i - nt) + size_t(k)]; }
   // Joe-Liu cubed of a tet (≤ 0 inverted or flat); for a pair, +1 or −1 (folded).
   double quality(size_t i) const {
     if (is_tet(i)) {
-      const uint32_t* q = &verts[4 * i];
+      const uint32_t* q = &m.tets[4 * i];
       return joe_liu_cubed(vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]));
     }
     const size_t p = i - nt;
@@ -121,10 +132,12 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
     for (const auto& p : part) bad.insert(bad.end(), p.begin(), p.end());
   }
   st.inverted_before = bad.size();
-  const Items items(m);
+  st.folds_before = Items(m, true).size() - nt;
+  if (bad.empty() && st.folds_before == 0) return st;
+  Items items(m, false);
   for (size_t i = nt; i < items.size(); ++i)
-    if (items.bad(i)) bad.push_back(i), ++st.folds_before;
-  if (bad.empty()) return st;
+    if (items.bad(i)) bad.push_back(i);
+  items.build_stars();
   std::vector<double> cell_size(cell_size_f.begin(), cell_size_f.end());
   const std::vector<Vec3> anchor = cell_anchors(m, cell_size_f);
   // A star is judged first by how many of its items are bad (a vertex that cannot fix every tet
@@ -198,7 +211,7 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
       Vec3 pick_at;
       Score pick_q{};
       for (int k = 0; k < 4; ++k) {
-        const uint32_t v = items.verts[4 * t + k];
+        const uint32_t v = items.vert(t, k);
         if (cell_size[v] <= 0) continue;
         Score q;
         const Vec3 at = search(v, q);
@@ -228,7 +241,7 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
     if (!items.bad(t)) continue;
     std::vector<uint32_t> group;
     for (int k = 0; k < 4; ++k)
-      if (cell_size[items.verts[4 * t + k]] > 0) group.push_back(items.verts[4 * t + k]);
+      if (cell_size[items.vert(t, k)] > 0) group.push_back(items.vert(t, k));
     for (int grow = 0; grow < 4 && !group.empty(); ++grow) {
       std::vector<size_t> around;
       for (uint32_t v : group)
@@ -260,7 +273,7 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
       for (size_t u : around)
         if (items.bad(u))
           for (int k = 0; k < 4; ++k)
-            if (cell_size[items.verts[4 * u + k]] > 0) more.push_back(items.verts[4 * u + k]);
+            if (cell_size[items.vert(u, k)] > 0) more.push_back(items.vert(u, k));
       set_lambda(1.0);
       std::sort(more.begin(), more.end());
       more.erase(std::unique(more.begin(), more.end()), more.end());
