@@ -58,7 +58,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
       {"outer", true, "exterior mode's outer boundary: sphere|box (default sphere)"},
       {"radius", true, "outer sphere radius, physical units (default: just inside the volume)"},
       {"no-topology", false, "skip the topology subdivision of ambiguous cells (paper §5)"},
-      {"max-splits", true, "most cells the subdivision may split (default 16 per voxel)"},
+      {"max-splits", true, "most cells the subdivision may split (default 2 per voxel, at least 200000)"},
       {"out", true, "output mesh: .vtu .msh .mesh .inp .off .stl .ply .obj"},
       {"report", true, "write a JSON report (parameters, counts, timings, quality, check)"},
       {"base64", false, "VTU: inline base64 instead of appended raw data"},

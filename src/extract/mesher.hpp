@@ -18,7 +18,7 @@ struct MeshParams {
   RegionSpec region;
   ElementType element = ElementType::tet;
   bool topology_subdivision = true;  // paper §5 (and the two-surface rule of §4.1)
-  size_t max_splits = 0;             // split-cell budget (0: LeafSet's default, 16 per voxel)
+  size_t max_splits = 0;             // split-cell budget (0: LeafSet's default)
   // Where the voxel cells' QEF minimisers are computed (regular_minimizers.hpp); the mesh is the
   // same on every backend.
   Backend backend = Backend::cpu;

@@ -21,7 +21,7 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits)
   }
   voxel_split_.assign(size_t(nc_[0] * nc_[1] * nc_[2]), 0);
   if (!subdivide) return;
-  max_splits_ = max_splits ? max_splits : kSplitsPerVoxel * size_t(nc_[0] * nc_[1] * nc_[2]);
+  max_splits_ = max_splits ? max_splits : std::max(kMinSplitBudget, kSplitsPerVoxel * size_t(nc_[0] * nc_[1] * nc_[2]));
 
   // Candidates: voxel cells with an in and an out corner, or corners on both sides of the interval.
   std::vector<Leaf> candidates;

@@ -32,10 +32,11 @@ class LeafSet {
  public:
   // Builds the voxel leaves of the extended grid and, when `subdivide`, splits ambiguous cells and
   // cells holding both surfaces until every leaf is manifold (throws resource Error past kDepth).
-  // At most max_splits split cells (0: kSplitsPerVoxel per voxel cell), else an input Error: a
-  // field whose subdivision explodes (thin interval shells over noise) gets a clear refusal.
+  // At most max_splits split cells (0: kSplitsPerVoxel per voxel cell, at least kMinSplitBudget),
+  // else an input Error: a field whose subdivision explodes (thin interval shells over noise) gets
+  // a clear refusal in seconds instead of minutes of work and tens of millions of tets.
   LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits = 0);
-  static constexpr size_t kSplitsPerVoxel = 16;
+  static constexpr size_t kSplitsPerVoxel = 2, kMinSplitBudget = 200000;
 
   const FieldSampler& sampler() const { return s_; }
   int64_t cells(int a) const { return nc_[a]; }
