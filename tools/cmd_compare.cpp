@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "backend_options.hpp"
+#include "mesh_options.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
 #include "extract/mesher.hpp"
@@ -58,26 +59,13 @@ double max_rel(const std::vector<double>& a, const std::vector<double>& b) {
   return m;
 }
 
-MeshMode parse_mode(const std::string& m) {
-  if (m == "interior") return MeshMode::interior;
-  if (m == "exterior") return MeshMode::exterior;
-  if (m == "interval") return MeshMode::interval;
-  return MeshMode::surface;
-}
-
 }  // namespace
 
 int cmd_compare(const std::vector<std::string>& argv) {
   auto spec = volume_option_specs();
+  const auto region_specs = mesh_option_specs();
+  spec.insert(spec.end(), region_specs.begin(), region_specs.end());
   const std::vector<OptionSpec> own = {
-      {"mode", true, "interior|exterior|interval|surface (default interior)"},
-      {"iso", true, "isovalue α (the lower one in interval mode)"},
-      {"iso2", true, "upper isovalue (interval mode)"},
-      {"below", false, "interior is F <= iso instead of F >= iso"},
-      {"element", true, "tet|hex|tri|quad (default tet; surface mode: tri)"},
-      {"outer", true, "exterior mode's outer boundary: sphere|box (default sphere)"},
-      {"radius", true, "outer sphere radius, physical units"},
-      {"no-topology", false, "skip the topology subdivision of ambiguous cells"},
       {"device", true, "Vulkan device index in the loader's order (default IVMESH_DEVICE, else by type)"},
       {"json", false, "print one JSON object"},
   };
@@ -88,22 +76,7 @@ int cmd_compare(const std::vector<std::string>& argv) {
     return 0;
   }
   const std::string input = args.positional()[0];
-  MeshParams p;
-  p.region.mode = parse_mode(args.get_choice("mode", "interior", {"interior", "exterior", "interval", "surface"}));
-  if (!args.has("iso")) throw usage_error("compare: --iso is required");
-  p.region.iso1 = parse_double(args.get("iso"), "--iso");
-  if (p.region.mode == MeshMode::interval) {
-    if (!args.has("iso2")) throw usage_error("compare: interval mode needs --iso2");
-    p.region.iso2 = parse_double(args.get("iso2"), "--iso2");
-  } else if (args.has("iso2")) {
-    throw usage_error("compare: --iso2 is only for --mode interval");
-  }
-  p.region.below = args.has("below");
-  const std::string el = args.get_choice("element", p.region.mode == MeshMode::surface ? "tri" : "tet", {"tet", "hex", "tri", "quad"});
-  p.element = el == "tet" ? ElementType::tet : el == "hex" ? ElementType::hex : el == "tri" ? ElementType::tri : ElementType::quad;
-  p.region.outer = args.get_choice("outer", "sphere", {"sphere", "box"}) == "box" ? OuterKind::box : OuterKind::sphere;
-  if (args.has("radius")) p.region.sphere_radius = args.get_double("radius", 0, 1e-300, 1e300);
-  p.topology_subdivision = !args.has("no-topology");
+  MeshParams p = mesh_params_from(args, "compare");
   p.device = device_from(args);
   validate_params(p);
   const Volume volume = read_volume(input, volume_options_from(args));

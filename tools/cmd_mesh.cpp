@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "backend_options.hpp"
+#include "mesh_options.hpp"
 #include "check/checker.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
@@ -19,20 +20,6 @@
 
 namespace ivmesh::cli {
 namespace {
-
-MeshMode parse_mode(const std::string& m) {
-  if (m == "interior") return MeshMode::interior;
-  if (m == "exterior") return MeshMode::exterior;
-  if (m == "interval") return MeshMode::interval;
-  return MeshMode::surface;
-}
-
-ElementType parse_element(const std::string& e) {
-  if (e == "tet") return ElementType::tet;
-  if (e == "hex") return ElementType::hex;
-  if (e == "tri") return ElementType::tri;
-  return ElementType::quad;
-}
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -49,16 +36,9 @@ std::string fmt(const nlohmann::json& v, const char* f = "%.4g") {
 
 int cmd_mesh(const std::vector<std::string>& argv) {
   auto spec = volume_option_specs();
+  const auto region_specs = mesh_option_specs();
+  spec.insert(spec.end(), region_specs.begin(), region_specs.end());
   const std::vector<OptionSpec> own = {
-      {"mode", true, "interior|exterior|interval|surface (default interior)"},
-      {"iso", true, "isovalue α (the lower one in interval mode)"},
-      {"iso2", true, "upper isovalue (interval mode)"},
-      {"below", false, "interior is F <= iso instead of F >= iso"},
-      {"element", true, "tet|hex|tri|quad (default tet; surface mode: tri or quad)"},
-      {"outer", true, "exterior mode's outer boundary: sphere|box (default sphere)"},
-      {"radius", true, "outer sphere radius, physical units (default: just inside the volume)"},
-      {"no-topology", false, "skip the topology subdivision of ambiguous cells (paper §5)"},
-      {"max-splits", true, "most cells the subdivision may split (default 2 per voxel, at least 200000)"},
       {"out", true, "output mesh: .vtu .msh .mesh .inp .off .stl .ply .obj"},
       {"report", true, "write a JSON report (parameters, counts, timings, quality, check)"},
       {"base64", false, "VTU: inline base64 instead of appended raw data"},
@@ -74,29 +54,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
     return 0;
   }
   const std::string input = args.positional()[0];
-  MeshParams p;
-  p.region.mode = parse_mode(args.get_choice("mode", "interior", {"interior", "exterior", "interval", "surface"}));
-  if (!args.has("iso")) throw usage_error("mesh: --iso is required");
-  p.region.iso1 = parse_double(args.get("iso"), "--iso");
-  if (p.region.mode == MeshMode::interval) {
-    if (!args.has("iso2")) throw usage_error("mesh: interval mode needs --iso2");
-    p.region.iso2 = parse_double(args.get("iso2"), "--iso2");
-  } else if (args.has("iso2")) {
-    throw usage_error("mesh: --iso2 is only for --mode interval");
-  }
-  p.region.below = args.has("below");
-  p.element = parse_element(args.get_choice("element", p.region.mode == MeshMode::surface ? "tri" : "tet",
-                                            {"tet", "hex", "tri", "quad"}));
-  p.region.outer = args.get_choice("outer", "sphere", {"sphere", "box"}) == "box" ? OuterKind::box : OuterKind::sphere;
-  if (args.has("outer") && p.region.mode != MeshMode::exterior)
-    throw usage_error("mesh: --outer is only for --mode exterior");
-  if (args.has("radius")) {
-    p.region.sphere_radius = args.get_double("radius", 0, 1e-300, 1e300);
-    if (p.region.mode != MeshMode::exterior || p.region.outer != OuterKind::sphere)
-      throw usage_error("mesh: --radius is only for --mode exterior --outer sphere");
-  }
-  p.topology_subdivision = !args.has("no-topology");
-  if (args.has("max-splits")) p.max_splits = size_t(args.get_double("max-splits", 0, 1, 1e15));
+  MeshParams p = mesh_params_from(args, "mesh");
   p.backend = backend_from(args, Backend::automatic);
   p.device = device_from(args);
   if (!args.has("out")) throw usage_error("mesh: --out FILE is required");

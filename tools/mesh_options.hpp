@@ -1,0 +1,15 @@
+// The region and element options of `mesh` and `compare` (--mode --iso --iso2 --below --element
+// --outer --radius --no-topology --max-splits), parsed into MeshParams with one set of messages.
+#pragma once
+#include <vector>
+
+#include "cli.hpp"
+#include "extract/mesher.hpp"
+
+namespace ivmesh::cli {
+
+std::vector<OptionSpec> mesh_option_specs();
+// Throws usage Error for a missing or contradictory option; `command` names the subcommand.
+MeshParams mesh_params_from(const Args& args, const std::string& command);
+
+}  // namespace ivmesh::cli
