@@ -179,23 +179,6 @@ std::vector<int> genus_list(const json& r) {
   return g;
 }
 
-// Union-find pieces of the hex mesh (hexes joined through shared vertices).
-int hex_pieces(const Mesh& m) {
-  std::vector<uint32_t> parent(m.num_vertices());
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](uint32_t a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  };
-  for (size_t h = 0; h < m.num_hexes(); ++h)
-    for (int i = 1; i < 8; ++i) {
-      const uint32_t a = find(m.hexes[8 * h]), b = find(m.hexes[8 * h + size_t(i)]);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
-  std::set<uint32_t> roots;
-  for (uint32_t v : m.hexes) roots.insert(find(v));
-  return int(roots.size());
-}
 
 // What every hex mesh must show: the checker's validity (positive corner Jacobians included), a
 // closed manifold boundary, its Euler characteristic twice the repaired set's, as many pieces, a
@@ -212,7 +195,7 @@ void check_hex(const HexRun& r) {
   CHECK(q["quality"]["scaled_jacobian"]["min"].get<double>() > 0);
   CHECK_FALSE(has_critical_block(r.set));
   CHECK(euler_sum(q) == 2 * r.chi.euler);
-  CHECK(hex_pieces(r.result.mesh) == r.chi.pieces);
+  CHECK(mesh_pieces(r.result.mesh) == r.chi.pieces);
   CHECK(r.result.counters.at("inverted_after_untangle") == 0);
   CHECK(r.result.counters.at("hex_bad_after_untangle") == 0);
   CHECK(r.result.counters.at("hex_min_scaled_jacobian") > kHexMinQuality);
@@ -344,7 +327,7 @@ TEST_CASE("hex: paper Fig. 11 ambiguous cell: the repaired set joins the two cor
       check_hex(r);
       CHECK(r.result.counters.at("well_composed_flips") == 2);
       CHECK(genus_list(r.report) == std::vector<int>{0});
-      CHECK(hex_pieces(r.result.mesh) == 1);
+      CHECK(mesh_pieces(r.result.mesh) == 1);
       CHECK(quad_tags(r.result.mesh) == (padded ? std::set<int>{1} : std::set<int>{1, 4}));
     }
 }

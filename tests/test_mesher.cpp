@@ -203,31 +203,6 @@ double max_outside_box(const Mesh& m, const Volume& v) {
   return out;
 }
 
-// Connected pieces of the meshed region: union-find over the vertices of each volume element.
-int mesh_pieces(const Mesh& m) {
-  std::vector<uint32_t> parent(m.num_vertices());
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](uint32_t a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  };
-  auto unite_elems = [&](const std::vector<uint32_t>& conn, int k) {
-    for (size_t e = 0; e + k <= conn.size(); e += k)
-      for (int i = 1; i < k; ++i) {
-        const uint32_t a = find(conn[e]), b = find(conn[e + i]);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-      }
-  };
-  unite_elems(m.tets, 4);
-  unite_elems(m.hexes, 8);
-  std::vector<char> used(m.num_vertices(), 0);
-  for (uint32_t v : m.tets) used[v] = 1;
-  for (uint32_t v : m.hexes) used[v] = 1;
-  std::set<uint32_t> roots;
-  for (uint32_t v = 0; v < m.num_vertices(); ++v)
-    if (used[v]) roots.insert(find(v));
-  return int(roots.size());
-}
 
 void facts(const std::string& name, const json& r, const std::string& extra = "") {
   if (!facts_enabled()) return;
