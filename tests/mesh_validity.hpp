@@ -48,3 +48,18 @@ inline int mesh_pieces(const ivmesh::Mesh& m) {
     if (used[v]) roots.insert(find(v));
   return int(roots.size());
 }
+
+// The genus of each boundary component of a check report, sorted (−99 where not a number).
+inline std::vector<int> genus_list(const nlohmann::json& r) {
+  std::vector<int> g;
+  for (const auto& c : r["boundary"]["components"]) g.push_back(c["genus"].is_number() ? c["genus"].get<int>() : -99);
+  std::sort(g.begin(), g.end());
+  return g;
+}
+
+// The sum of the boundary components' Euler characteristics.
+inline long long euler_total(const nlohmann::json& r) {
+  long long e = 0;
+  for (const auto& c : r["boundary"]["components"]) e += c["euler"].get<long long>();
+  return e;
+}

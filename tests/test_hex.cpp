@@ -166,18 +166,7 @@ HexRun mesh_hex(const Volume& v, const RegionSpec& region, const std::string& na
 
 std::set<int> quad_tags(const Mesh& m) { return std::set<int>(m.quad_tag.begin(), m.quad_tag.end()); }
 
-long long euler_sum(const json& r) {
-  long long e = 0;
-  for (const auto& c : r["boundary"]["components"]) e += c["euler"].get<long long>();
-  return e;
-}
 
-std::vector<int> genus_list(const json& r) {
-  std::vector<int> g;
-  for (const auto& c : r["boundary"]["components"]) g.push_back(c["genus"].is_number() ? c["genus"].get<int>() : -99);
-  std::sort(g.begin(), g.end());
-  return g;
-}
 
 
 // What every hex mesh must show: the checker's validity (positive corner Jacobians included), a
@@ -194,7 +183,7 @@ void check_hex(const HexRun& r) {
   CHECK(q["boundary"]["stored_faces_match"] == true);
   CHECK(q["quality"]["scaled_jacobian"]["min"].get<double>() > 0);
   CHECK_FALSE(has_critical_block(r.set));
-  CHECK(euler_sum(q) == 2 * r.chi.euler);
+  CHECK(euler_total(q) == 2 * r.chi.euler);
   CHECK(mesh_pieces(r.result.mesh) == r.chi.pieces);
   CHECK(r.result.counters.at("inverted_after_untangle") == 0);
   CHECK(r.result.counters.at("hex_bad_after_untangle") == 0);

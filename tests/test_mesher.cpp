@@ -94,18 +94,7 @@ std::string summary(const json& r) {
   return t.size() > 3000 ? t.substr(0, 3000) + "..." : t;
 }
 
-std::vector<int> genus_list(const json& r) {
-  std::vector<int> g;
-  for (const auto& c : r["boundary"]["components"]) g.push_back(c["genus"].is_number() ? c["genus"].get<int>() : -99);
-  std::sort(g.begin(), g.end());
-  return g;
-}
 
-int euler_total(const json& r) {
-  int e = 0;
-  for (const auto& c : r["boundary"]["components"]) e += c["euler"].get<int>();
-  return e;
-}
 
 std::string to_str(const std::vector<int>& v) {
   std::string s = "{";

@@ -15,6 +15,25 @@ int octree_levels(int64_t cx, int64_t cy, int64_t cz) {
   return l;
 }
 
+namespace {
+
+// Sorted per-slab key lists → one sorted list.
+std::vector<uint32_t> merge_parts(std::vector<std::vector<uint32_t>>& parts) {
+  std::vector<uint32_t> keys;
+  size_t total = 0;
+  for (const auto& p : parts) total += p.size();
+  keys.reserve(total);
+  for (auto& p : parts) {
+    const size_t mid = keys.size();
+    keys.insert(keys.end(), p.begin(), p.end());
+    std::inplace_merge(keys.begin(), keys.begin() + std::ptrdiff_t(mid), keys.end());
+    std::vector<uint32_t>().swap(p);
+  }
+  return keys;
+}
+
+}  // namespace
+
 std::vector<uint32_t> morton_keys(std::span<const uint8_t> code1, std::span<const uint8_t> code2, bool interval,
                                   int64_t cx, int64_t cy, int64_t cz, int slabs) {
   const size_t cells = size_t(cx) * size_t(cy) * size_t(cz);
@@ -37,34 +56,9 @@ std::vector<uint32_t> morton_keys(std::span<const uint8_t> code1, std::span<cons
     std::sort(out.begin(), out.end());
   });
   // Slabs of z overlap in Morton order: merge the sorted parts.
-  std::vector<uint32_t> keys;
-  for (auto& p : parts) {
-    const size_t mid = keys.size();
-    keys.insert(keys.end(), p.begin(), p.end());
-    std::inplace_merge(keys.begin(), keys.begin() + std::ptrdiff_t(mid), keys.end());
-    std::vector<uint32_t>().swap(p);
-  }
-  return keys;
+  return merge_parts(parts);
 }
 
-namespace {
-
-// Sorted per-slab key lists → one sorted list.
-std::vector<uint32_t> merge_parts(std::vector<std::vector<uint32_t>>& parts) {
-  std::vector<uint32_t> keys;
-  size_t total = 0;
-  for (const auto& p : parts) total += p.size();
-  keys.reserve(total);
-  for (auto& p : parts) {
-    const size_t mid = keys.size();
-    keys.insert(keys.end(), p.begin(), p.end());
-    std::inplace_merge(keys.begin(), keys.begin() + std::ptrdiff_t(mid), keys.end());
-    std::vector<uint32_t>().swap(p);
-  }
-  return keys;
-}
-
-}  // namespace
 
 std::vector<uint32_t> morton_keys_from_samples(std::span<const float> f, int64_t nx, int64_t ny, int64_t nz,
                                                const ClassifyParams& p, int slabs) {
