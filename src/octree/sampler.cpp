@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/field.hpp"
+#include "octree/ref/hermite.hpp"
 
 namespace ivmesh {
 
@@ -102,25 +103,22 @@ bool FieldSampler::sample_edge(const LPoint& in, const LPoint& out) const {
   return true;
 }
 
-// The normal at a crossing on a voxel edge: the sample gradients of its two ends blended by the
-// crossing's position, each weighted by how well it predicts the exact derivative along the edge
-// (f1 − f0 over the edge, which the interpolant has there), and that exact derivative as the
-// along-edge component. On smooth fields both ends predict it equally and this is the linear blend
-// of DESIGN §4; next to a sharp edge or corner the central difference of the end on the feature's
-// ridge straddles the feature and is rounded, and the other end's is kept, so the QEF recovers the
-// sharp feature instead of the interpolant's rounded one.
+// The normal at a crossing on a voxel edge: ref::edge_consistent_gradient over the sample
+// gradients of the edge's low and high ends. On smooth fields this is the linear blend of DESIGN
+// §4; next to a sharp edge or corner the central difference of the end on the feature's ridge
+// straddles the feature and is dropped, so the QEF recovers the sharp feature instead of the
+// interpolant's rounded one.
 Vec3 FieldSampler::edge_gradient(Vec3 a, Vec3 b, int axis, double t, double fa, double fb) const {
   auto sample = [&](Vec3 p) {
     return sample_gradient(vol_, int64_t(std::lround(p.x)), int64_t(std::lround(p.y)), int64_t(std::lround(p.z)));
   };
-  const Vec3 ga = sample(a), gb = sample(b);
-  const double d = (fb - fa) / ((b[axis] - a[axis]) * vol_.spacing[axis]);  // ∂F/∂x_axis on the edge
-  const double tiny = 1e-2 * d * d + 1e-300;
-  const double ea = ga[axis] - d, eb = gb[axis] - d;
-  const double wa = (1 - t) / (ea * ea + tiny), wb = t / (eb * eb + tiny);
-  Vec3 g = (1.0 / (wa + wb)) * (wa * ga + wb * gb);
-  g[axis] = d;
-  return g;
+  const bool up = b[axis] > a[axis];  // the in end a is the low end
+  const Vec3 glo = sample(up ? a : b), ghi = sample(up ? b : a);
+  const double flo = up ? fa : fb, fhi = up ? fb : fa;
+  const double gl[3] = {glo.x, glo.y, glo.z}, gh[3] = {ghi.x, ghi.y, ghi.z};
+  double g[3];
+  ref::edge_consistent_gradient(gl, gh, up ? t : 1 - t, (fhi - flo) / vol_.spacing[axis], axis, g);
+  return {g[0], g[1], g[2]};
 }
 
 double FieldSampler::value(const LPoint& p) const { return trilinear_value(vol_, lattice_to_index(p)); }

@@ -101,13 +101,7 @@ void hermite(std::span<const float> fs, int64_t nx, int64_t ny, int64_t nz, cons
           const int64_t xh = int64_t(lo[a]) + (a == axis ? 1 : 0);
           gh[a] = grad1(f, sh, st[a], xh, dims[a], p.spacing[a]);
         }
-        const double d = (fhi - flo) / p.spacing[axis];
-        const double tiny = 1e-2 * d * d + 1e-300;
-        const double el = gl[axis] - d, eh = gh[axis] - d;
-        const double wl = (1.0 - u) / (el * el + tiny), wh = u / (eh * eh + tiny);
-        const double ws = wl + wh;
-        for (int a = 0; a < 3; ++a) g[a] = (wl * gl[a] + wh * gh[a]) / ws;
-        g[axis] = d;
+        edge_consistent_gradient(gl, gh, u, (fhi - flo) / p.spacing[axis], axis, g);
         const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
         double nrm[3];
         if (!(len > 1e-30)) {

@@ -41,6 +41,20 @@ inline uint32_t in_mask(uint32_t code1, uint32_t code2, bool interval) {
   return interval ? (code1 & code2) : code1;
 }
 // Number of the cell's edges whose ends differ in the in-mask.
+// The normal's direction at a crossing on a voxel edge along `axis` (see "normal" above): gl, gh
+// the sample gradients at the edge's low and high ends, u the crossing's position from the low
+// end, d = (F_high − F_low)/spacing the exact derivative along the edge. Shared by this twin and
+// FieldSampler::crossing (shaders/hermite.comp repeats it).
+inline void edge_consistent_gradient(const double gl[3], const double gh[3], double u, double d, int axis,
+                                     double g[3]) {
+  const double tiny = 1e-2 * d * d + 1e-300;
+  const double el = gl[axis] - d, eh = gh[axis] - d;
+  const double wl = (1.0 - u) / (el * el + tiny), wh = u / (eh * eh + tiny);
+  const double ws = wl + wh;
+  for (int a = 0; a < 3; ++a) g[a] = (wl * gl[a] + wh * gh[a]) / ws;
+  g[axis] = d;
+}
+
 inline uint32_t sign_change_edges(uint32_t in) {
   uint32_t n = 0;
   for (const auto& e : kCellEdge) n += ((in >> e[0]) ^ (in >> e[1])) & 1u;
