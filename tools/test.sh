@@ -41,11 +41,9 @@ stage_sanitize() {
     ctest --test-dir build-asan --output-on-failure -j "$jobs" -E "$SAN_EXCLUDE"
 }
 stage_fuzz() { IVMESH_JOBS=$jobs bash tools/fuzz.sh all "$fuzz_secs"; }
-# The soak fails on crashes, broken refusals and unreadable output. Mesher defects still open on
-# the mesher issue (an invalid tet mesh: 2 of 2,600 cases in the last long run, soak seeds 31656
-# and 32417; a case past the time limit) are listed with their seeds by --known-defects-ok instead
-# of failing CI. Invalid hex meshes are never waived.
-stage_soak() { IVMESH_JOBS=$jobs IVMESH_SOAK_BUILD=build bash tools/soak.sh --count "$soak_count" --known-defects-ok; }
+# The soak fails on crashes, hangs, broken refusals, unreadable output and invalid meshes (the last
+# known invalid tet mesh, seed 32417, is fixed and replayed by tests/cli/soak_regressions.sh).
+stage_soak() { IVMESH_JOBS=$jobs IVMESH_SOAK_BUILD=build bash tools/soak.sh --count "$soak_count"; }
 
 total=$SECONDS
 for s in "${stages[@]}"; do

@@ -138,8 +138,11 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
   for (size_t i = nt; i < items.size(); ++i)
     if (items.bad(i)) bad.push_back(i);
   items.build_stars();
-  std::vector<double> cell_size(cell_size_f.begin(), cell_size_f.end());
-  const std::vector<Vec3> anchor = cell_anchors(m, cell_size_f);
+  // Where each vertex may go: a box of half-width reach[v] around anchor[v]. A minimiser stays in
+  // its cell (shrunk by 10%) around the cell centre; the lattice points stay put at first.
+  std::vector<double> reach(nv);
+  for (size_t v = 0; v < nv; ++v) reach[v] = 0.45 * double(cell_size_f[v]);
+  std::vector<Vec3> anchor = cell_anchors(m, cell_size_f);
   // A star is judged first by how many of its items are bad (a vertex that cannot fix every tet
   // around it can still fix some; a neighbour's move may fix the rest), then whether its worst tet
   // is acceptable, then, among acceptable positions, by the distance from the vertex's own
@@ -147,20 +150,24 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
   struct Score {
     size_t bad;
     bool acceptable;
-    double worst, dist2;
+    double worst, dist2, deficit;
     bool operator>(const Score& o) const {
       if (bad != o.bad) return bad < o.bad;
       if (acceptable != o.acceptable) return acceptable;
-      return acceptable ? dist2 < o.dist2 : worst > o.worst;
+      if (acceptable) return dist2 < o.dist2;
+      return by_deficit && bad > 0 ? deficit < o.deficit : worst > o.worst;
     }
+    bool by_deficit;
   };
+  bool by_deficit = false;
   std::vector<Vec3> home(nv);
   for (size_t v = 0; v < nv; ++v) home[v] = vpos(m, uint32_t(v));
   auto star_quality = [&](uint32_t v) {
-    Score s{0, false, 1e300, norm2(vpos(m, v) - home[v])};
+    Score s{0, false, 1e300, norm2(vpos(m, v) - home[v]), 0.0, by_deficit};
     for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) {
       const double q = items.quality(items.list[i]);
       s.bad += q <= kMinQuality;
+      if (q <= kMinQuality) s.deficit += kMinQuality - q;
       s.worst = std::min(s.worst, q);
     }
     s.acceptable = s.worst >= kAcceptable;
@@ -184,15 +191,15 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
       m.x[v] = keep.x, m.y[v] = keep.y, m.z[v] = keep.z;
       return best;
     }
-    const double h = cell_size[v];
-    for (const double step : {0.2 * h, 0.04 * h}) {
-      const Vec3 c = step > 0.1 * h ? anchor[v] : best;
+    const double r = reach[v];
+    for (const double step : {r * (4.0 / 9.0), r * (0.8 / 9.0)}) {
+      const Vec3 c = step > r * 0.2 ? anchor[v] : best;
       for (int a = -2; a <= 2; ++a)
         for (int b = -2; b <= 2; ++b)
           for (int d = -2; d <= 2; ++d) {
             const Vec3 p = c + Vec3(step * a, step * b, step * d);
-            if ((a || b || d) && std::abs(p.x - anchor[v].x) <= 0.45 * h && std::abs(p.y - anchor[v].y) <= 0.45 * h &&
-                std::abs(p.z - anchor[v].z) <= 0.45 * h)
+            if ((a || b || d) && std::abs(p.x - anchor[v].x) <= r && std::abs(p.y - anchor[v].y) <= r &&
+                std::abs(p.z - anchor[v].z) <= r)
               consider(p);
           }
     }
@@ -200,86 +207,126 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
     return best;
   };
   std::vector<uint8_t> moved(nv, 0);
-  for (int round = 0; round < 32 && !bad.empty(); ++round) {
-    std::vector<uint32_t> verts;
-    // Each bad item in turn: of its movable vertices, move the one whose best position is best
-    // (fixes its star with the smallest move from its minimiser), so the vertex that is really
-    // out of place moves, not the first one found.
+  // One repair: rounds of one-vertex moves, then the joint pull of what is left.
+  auto repair = [&] {
+    for (int round = 0; round < 32 && !bad.empty(); ++round) {
+      std::vector<uint32_t> verts;
+      // Each bad item in turn: of its movable vertices, move the one whose best position is best
+      // (fixes its star with the smallest move from its minimiser), so the vertex that is really
+      // out of place moves, not the first one found.
+      for (size_t t : bad) {
+        if (!items.bad(t)) continue;
+        uint32_t pick = ~0u;
+        Vec3 pick_at;
+        Score pick_q{};
+        // by_deficit: the vertex that gains most (fewer bad items, then less deficit), since stars
+        // that cannot be repaired differ in what else is bad in them
+        double pick_gain_bad = 0, pick_gain = 0;
+        for (int k = 0; k < 4; ++k) {
+          const uint32_t v = items.vert(t, k);
+          if (reach[v] <= 0) continue;
+          const Score before = star_quality(v);
+          Score q;
+          const Vec3 at = search(v, q);
+          if (by_deficit) {
+            const double gain_bad = double(before.bad) - double(q.bad), gain = before.deficit - q.deficit;
+            if (gain_bad > pick_gain_bad || (gain_bad == pick_gain_bad && gain > pick_gain))
+              pick = v, pick_at = at, pick_gain_bad = gain_bad, pick_gain = gain;
+          } else if (pick == ~0u || q > pick_q) {
+            pick = v, pick_at = at, pick_q = q;
+          }
+        }
+        if (pick == ~0u) continue;
+        if (!(pick_at == vpos(m, pick))) moved[pick] = 1;
+        m.x[pick] = pick_at.x, m.y[pick] = pick_at.y, m.z[pick] = pick_at.z;
+        verts.push_back(pick);
+      }
+      if (verts.empty()) break;
+      std::vector<size_t> next;
+      for (uint32_t v : verts)
+        for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) next.push_back(items.list[i]);
+      std::sort(next.begin(), next.end());
+      next.erase(std::unique(next.begin(), next.end()), next.end());
+      bad.clear();
+      for (size_t t : next)
+        if (items.bad(t)) bad.push_back(t);
+    }
+    // Joint repair of what one-vertex moves cannot fix (minimisers of several cells collapsed onto
+    // their shared edge): pull a group of vertices toward their anchors together, p = a + λ(p − a),
+    // with the largest λ that leaves no bad item around the group. Near λ = 0 the vertices sit at
+    // their cell centres, where the dual tets are positive except at some 2:1 transitions; a failing
+    // group grows by the vertices of the items it spoils.
     for (size_t t : bad) {
       if (!items.bad(t)) continue;
-      uint32_t pick = ~0u;
-      Vec3 pick_at;
-      Score pick_q{};
+      std::vector<uint32_t> group;
+      for (int k = 0; k < 4; ++k)
+        if (reach[items.vert(t, k)] > 0) group.push_back(items.vert(t, k));
+      for (int grow = 0; grow < 4 && !group.empty(); ++grow) {
+        std::vector<size_t> around;
+        for (uint32_t v : group)
+          for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) around.push_back(items.list[i]);
+        std::sort(around.begin(), around.end());
+        around.erase(std::unique(around.begin(), around.end()), around.end());
+        std::vector<Vec3> keep;
+        for (uint32_t v : group) keep.push_back(vpos(m, v));
+        auto set_lambda = [&](double lambda) {
+          for (size_t g = 0; g < group.size(); ++g) {
+            const Vec3 p = anchor[group[g]] + lambda * (keep[g] - anchor[group[g]]);
+            m.x[group[g]] = p.x, m.y[group[g]] = p.y, m.z[group[g]] = p.z;
+          }
+        };
+        bool fixed = false;
+        for (const double lambda : {0.9, 0.75, 0.5, 0.25, 0.1, 0.0}) {
+          set_lambda(lambda);
+          bool ok = true;
+          for (size_t u : around) ok = ok && !items.bad(u);
+          if (ok) {
+            fixed = true;
+            for (uint32_t v : group) moved[v] = 1;
+            break;
+          }
+        }
+        if (fixed) break;
+        set_lambda(0.0);  // find what the group spoils even at its anchors, add those vertices
+        std::vector<uint32_t> more = group;
+        for (size_t u : around)
+          if (items.bad(u))
+            for (int k = 0; k < 4; ++k)
+              if (reach[items.vert(u, k)] > 0) more.push_back(items.vert(u, k));
+        set_lambda(1.0);
+        std::sort(more.begin(), more.end());
+        more.erase(std::unique(more.begin(), more.end()), more.end());
+        if (more.size() == group.size()) break;
+        group = std::move(more);
+      }
+    }
+  };
+  repair();
+  bad.clear();  // a full look: an item with no movable vertex drops out of the rounds' list
+  for (size_t i = 0; i < items.size(); ++i)
+    if (items.bad(i)) bad.push_back(i);
+  // What is still bad sits between fixed lattice points and minimisers pinned against their cell
+  // faces (2:1 transitions, where the cell centres themselves make a flat tet). Interior lattice
+  // points (not on the boundary, so the surface stays where it is) may then move too, within a
+  // third of their shortest edge, and the repair runs again.
+  if (!bad.empty()) {
+    std::vector<uint8_t> on_boundary(nv, 0);
+    for (uint32_t v : m.tris) on_boundary[v] = 1;
+    for (size_t t : bad)
       for (int k = 0; k < 4; ++k) {
         const uint32_t v = items.vert(t, k);
-        if (cell_size[v] <= 0) continue;
-        Score q;
-        const Vec3 at = search(v, q);
-        if (pick == ~0u || q > pick_q) pick = v, pick_at = at, pick_q = q;
-      }
-      if (pick == ~0u) continue;
-      if (!(pick_at == vpos(m, pick))) moved[pick] = 1;
-      m.x[pick] = pick_at.x, m.y[pick] = pick_at.y, m.z[pick] = pick_at.z;
-      verts.push_back(pick);
-    }
-    if (verts.empty()) break;
-    std::vector<size_t> next;
-    for (uint32_t v : verts)
-      for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) next.push_back(items.list[i]);
-    std::sort(next.begin(), next.end());
-    next.erase(std::unique(next.begin(), next.end()), next.end());
-    bad.clear();
-    for (size_t t : next)
-      if (items.bad(t)) bad.push_back(t);
-  }
-  // Joint repair of what one-vertex moves cannot fix (minimisers of several cells collapsed onto
-  // their shared edge): pull a group of vertices toward their anchors together, p = a + λ(p − a),
-  // with the largest λ that leaves no bad item around the group. Near λ = 0 the vertices sit at
-  // their cell centres, where the dual tets are positive except at some 2:1 transitions; a failing
-  // group grows by the vertices of the items it spoils.
-  for (size_t t : bad) {
-    if (!items.bad(t)) continue;
-    std::vector<uint32_t> group;
-    for (int k = 0; k < 4; ++k)
-      if (cell_size[items.vert(t, k)] > 0) group.push_back(items.vert(t, k));
-    for (int grow = 0; grow < 4 && !group.empty(); ++grow) {
-      std::vector<size_t> around;
-      for (uint32_t v : group)
-        for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) around.push_back(items.list[i]);
-      std::sort(around.begin(), around.end());
-      around.erase(std::unique(around.begin(), around.end()), around.end());
-      std::vector<Vec3> keep;
-      for (uint32_t v : group) keep.push_back(vpos(m, v));
-      auto set_lambda = [&](double lambda) {
-        for (size_t g = 0; g < group.size(); ++g) {
-          const Vec3 p = anchor[group[g]] + lambda * (keep[g] - anchor[group[g]]);
-          m.x[group[g]] = p.x, m.y[group[g]] = p.y, m.z[group[g]] = p.z;
+        if (reach[v] > 0 || on_boundary[v]) continue;
+        double shortest = 1e300;
+        for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) {
+          const size_t u = items.list[i];
+          if (!items.is_tet(u)) continue;
+          for (int j = 0; j < 4; ++j)
+            if (items.vert(u, j) != v) shortest = std::min(shortest, norm(vpos(m, items.vert(u, j)) - vpos(m, v)));
         }
-      };
-      bool fixed = false;
-      for (const double lambda : {0.9, 0.75, 0.5, 0.25, 0.1, 0.0}) {
-        set_lambda(lambda);
-        bool ok = true;
-        for (size_t u : around) ok = ok && !items.bad(u);
-        if (ok) {
-          fixed = true;
-          for (uint32_t v : group) moved[v] = 1;
-          break;
-        }
+        if (shortest < 1e300) reach[v] = shortest / 3, anchor[v] = vpos(m, v);
       }
-      if (fixed) break;
-      set_lambda(0.0);  // find what the group spoils even at its anchors, add those vertices
-      std::vector<uint32_t> more = group;
-      for (size_t u : around)
-        if (items.bad(u))
-          for (int k = 0; k < 4; ++k)
-            if (cell_size[items.vert(u, k)] > 0) more.push_back(items.vert(u, k));
-      set_lambda(1.0);
-      std::sort(more.begin(), more.end());
-      more.erase(std::unique(more.begin(), more.end()), more.end());
-      if (more.size() == group.size()) break;
-      group = std::move(more);
-    }
+    by_deficit = true;
+    repair();
   }
   // Whatever is still bad anywhere (a move above may have spoiled an item it was not looking at).
   for (size_t i = 0; i < items.size(); ++i)

@@ -3,7 +3,9 @@
 // of its vertices is moved within its own cell (the segment toward the cell centre, then grids over
 // the cell): the vertex and position that repair its star with the smallest move from the
 // minimiser. Rounds repeat until nothing is bad; what is left is pulled toward the cell centres as
-// a group.
+// a group. Should anything still be bad (2:1 transitions, where the cell centres themselves make a
+// flat tet), the interior lattice points of those tets may move too and the repair runs again,
+// each move then chosen by how much it reduces the bad tets' negative quality.
 #pragma once
 #include <vector>
 

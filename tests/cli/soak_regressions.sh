@@ -7,6 +7,9 @@
 #   1000        interval: a boundary fold at the volume's cap
 #   1195, 1876  tets inverted after untangling: in points on the cap plane, minimisers of four cells
 #               collapsed onto their shared edge (cap points now count as beyond it; joint untangle)
+#   32417       interval over rough noise: 2 tets inverted after untangling at a 2:1 transition,
+#               where fixed interior lattice points and minimisers pinned on their cell faces made
+#               every one-vertex move fail (interior lattice points may now move in a second pass)
 set -euo pipefail
 : "${IVMESH:?IVMESH must name the ivmesh binary}"
 GEN=$(dirname "$IVMESH")/ivmesh_soak_volume
@@ -14,7 +17,7 @@ GEN=$(dirname "$IVMESH")/ivmesh_soak_volume
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-for s in 1319 1505 1000 1195 1876; do
+for s in 1319 1505 1000 1195 1876 32417; do
   DIMS= SPACING= SMOOTH= MODE= ISO= ISO2= BELOW= ELEMENT= OUTER= EXPECT=
   eval "$("$GEN" "$s" "$tmp/v.nrrd")"
   args=(--mode "$MODE" --iso "$ISO" --element "$ELEMENT")
