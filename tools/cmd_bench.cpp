@@ -17,6 +17,7 @@
 #include "extract/mesher.hpp"
 #include "octree/octree.hpp"
 #include "io/volume_reader.hpp"
+#include "mesh_options.hpp"
 #include "synth/phantom.hpp"
 #include "volume_options.hpp"
 
@@ -24,12 +25,10 @@ namespace ivmesh::cli {
 
 int cmd_bench(const std::vector<std::string>& argv) {
   auto spec = volume_option_specs();
+  const auto mesh_specs = mesh_option_specs();  // --iso defaults to 0 for the phantom
+  spec.insert(spec.end(), mesh_specs.begin(), mesh_specs.end());
   const std::vector<OptionSpec> own = {
       {"phantom", true, "bench the bundled phantom of size N instead of a file (default 129)"},
-      {"iso", true, "isovalue (default 0 for the phantom)"},
-      {"mode", true, "interior|exterior|interval|surface (default interior)"},
-      {"iso2", true, "upper isovalue (interval mode)"},
-      {"element", true, "tet|hex|tri|quad (default tet)"},
       {"repeat", true, "runs per measurement; the fastest is reported (default 3)"},
       {"json", false, "print one JSON object"},
   };
@@ -53,16 +52,9 @@ int cmd_bench(const std::vector<std::string>& argv) {
     input = "phantom " + std::to_string(n);
     volume = make_phantom(n);
   }
-  MeshParams p;
+  MeshParams p = mesh_params_from(args, "bench", 0.0);
   const std::string mode = args.get_choice("mode", "interior", {"interior", "exterior", "interval", "surface"});
-  p.region.mode = mode == "interior" ? MeshMode::interior
-                  : mode == "exterior" ? MeshMode::exterior
-                  : mode == "interval" ? MeshMode::interval
-                                       : MeshMode::surface;
-  p.region.iso1 = args.has("iso") ? parse_double(args.get("iso"), "--iso") : 0.0;
-  if (p.region.mode == MeshMode::interval) p.region.iso2 = parse_double(args.get("iso2"), "--iso2");
   const std::string el = args.get_choice("element", p.region.mode == MeshMode::surface ? "tri" : "tet", {"tet", "hex", "tri", "quad"});
-  p.element = el == "tet" ? ElementType::tet : el == "hex" ? ElementType::hex : el == "tri" ? ElementType::tri : ElementType::quad;
   const int repeat = int(args.get_int("repeat", 3, 1, 100));
   p.backend = backend_from(args, Backend::automatic);
   p.device = device_from(args);

@@ -18,15 +18,15 @@ std::vector<OptionSpec> mesh_option_specs() {
   };
 }
 
-MeshParams mesh_params_from(const Args& args, const std::string& command) {
+MeshParams mesh_params_from(const Args& args, const std::string& command, std::optional<double> default_iso) {
   MeshParams p;
   const std::string mode = args.get_choice("mode", "interior", {"interior", "exterior", "interval", "surface"});
   p.region.mode = mode == "interior"   ? MeshMode::interior
                   : mode == "exterior" ? MeshMode::exterior
                   : mode == "interval" ? MeshMode::interval
                                        : MeshMode::surface;
-  if (!args.has("iso")) throw usage_error(command + ": --iso is required");
-  p.region.iso1 = parse_double(args.get("iso"), "--iso");
+  if (!args.has("iso") && !default_iso) throw usage_error(command + ": --iso is required");
+  p.region.iso1 = args.has("iso") ? parse_double(args.get("iso"), "--iso") : *default_iso;
   if (p.region.mode == MeshMode::interval) {
     if (!args.has("iso2")) throw usage_error(command + ": interval mode needs --iso2");
     p.region.iso2 = parse_double(args.get("iso2"), "--iso2");

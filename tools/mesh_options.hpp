@@ -1,6 +1,8 @@
 // The region and element options of `mesh` and `compare` (--mode --iso --iso2 --below --element
-// --outer --radius --no-topology --max-splits), parsed into MeshParams with one set of messages.
+// --outer --radius --no-topology --max-splits) of `mesh`, `compare` and `bench`, parsed into
+// MeshParams with one set of messages.
 #pragma once
+#include <optional>
 #include <vector>
 
 #include "cli.hpp"
@@ -10,6 +12,7 @@ namespace ivmesh::cli {
 
 std::vector<OptionSpec> mesh_option_specs();
 // Throws usage Error for a missing or contradictory option; `command` names the subcommand.
-MeshParams mesh_params_from(const Args& args, const std::string& command);
+// default_iso: the isovalue when --iso is not given (bench's phantom); without it --iso is required.
+MeshParams mesh_params_from(const Args& args, const std::string& command, std::optional<double> default_iso = {});
 
 }  // namespace ivmesh::cli

@@ -4,28 +4,12 @@
 # IVMESH_THREADS=1 vs 2, every mode, and one-line usage errors with exit code 2 (and no output file
 # left behind) for bad parameters.
 set -u
-: "${IVMESH:?IVMESH must name the ivmesh binary}"
-PY=/usr/bin/python3
-[ -x "$PY" ] || { echo "skip: $PY not found"; exit 77; }
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/ivmesh_mesh_cli.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/common.bash"
+cli_setup mesh_cli
 
 "$IVMESH" phantom --size 33 --out "$tmp/ph.nrrd" > /dev/null || { echo "FAIL: ivmesh phantom exited $?"; exit 1; }
-# A torus (R 9.3, r 3.7 about z through the centre of a 33^3 grid), raw float32: F = r - dist.
-"$PY" - "$tmp/torus.raw" <<'PYCODE'
-import math, struct, sys
-n, c, R, r = 33, 16.0, 9.3, 3.7
-vals = []
-for k in range(n):
-    for j in range(n):
-        for i in range(n):
-            rho = math.hypot(i - c, j - c)
-            vals.append(r - math.hypot(rho - R, k - c))
-open(sys.argv[1], "wb").write(struct.pack("<%df" % len(vals), *vals))
-PYCODE
-TORUS=("$tmp/torus.raw" --raw --dims 33,33,33 --type float32)
+write_torus "$tmp/torus.raw"
+TORUS=("$tmp/torus.raw" "${TORUS_ARGS[@]}")
 
 # --- A plain run: exit 0, summary, report keys and contents. ---
 rc=0; "$IVMESH" mesh "$tmp/ph.nrrd" --iso 0 --out "$tmp/ph.vtu" --report "$tmp/ph.json" > "$tmp/out.txt" 2>&1 || rc=$?
@@ -152,5 +136,4 @@ expect_usage "--outer outside exterior mode" "outer" mesh "$tmp/ph.nrrd" --iso 0
 expect_usage "missing input" "" mesh "$tmp/nope.nrrd" --iso 0 --out "$tmp/bad.vtu"
 [ ! -e "$tmp/bad.xyz" ] && [ ! -e "$tmp/bad.stl" ] || fail "a refused run left an output file"
 
-[ "$failures" = 0 ] || { echo "$failures failure(s)"; exit 1; }
-echo "ok"
+cli_finish

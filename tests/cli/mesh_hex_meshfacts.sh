@@ -7,29 +7,19 @@
 # Cases: a torus (genus 1), the phantom (genus {0, 1}), nested spheres as an interval (tags 1, 2).
 # Exit 77 (skip) when meshio or meshfacts.py is missing.
 set -u
-: "${IVMESH:?IVMESH must name the ivmesh binary}"
-PY=/usr/bin/python3
-facts="${SHARED:-}/tools/meshfacts.py"
-if [ ! -x "$PY" ] || [ ! -f "$facts" ] || ! "$PY" -c 'import meshio, numpy' 2> /dev/null; then
-  echo "skip: meshio or meshfacts.py missing"
-  exit 77
-fi
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/ivmesh_hexfacts.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/common.bash"
+cli_setup hexfacts meshfacts
 
 "$IVMESH" phantom --size 33 --out "$tmp/ph.nrrd" > /dev/null || { echo "FAIL: ivmesh phantom"; exit 1; }
+write_torus "$tmp/torus.raw"
 "$PY" - "$tmp" <<'PYCODE'
 import math, struct, sys
 n, c = 33, 16.0
-torus, shell = [], []
+shell = []
 for k in range(n):
     for j in range(n):
         for i in range(n):
-            torus.append(3.7 - math.hypot(math.hypot(i - c, j - c) - 9.3, k - c))
             shell.append(math.sqrt((i - c) ** 2 + (j - c) ** 2 + (k - c) ** 2))
-open(sys.argv[1] + "/torus.raw", "wb").write(struct.pack("<%df" % len(torus), *torus))
 open(sys.argv[1] + "/shell.raw", "wb").write(struct.pack("<%df" % len(shell), *shell))
 PYCODE
 
@@ -72,9 +62,8 @@ PYCODE
 }
 
 # Torus: 2 pi^2 R r^2. Phantom at 33: h = 14, V = h^3 * 1.0283983. Shell: 4/3 pi (r2^3 - r1^3).
-cross_check torus 2513.14 "[1]" "[1]" "$tmp/torus.raw" --raw --dims 33,33,33 --type float32 --iso 0
+cross_check torus 2513.14 "[1]" "[1]" "$tmp/torus.raw" "${TORUS_ARGS[@]}" --iso 0
 cross_check phantom 2821.92 "[0, 1]" "[1, 1]" "$tmp/ph.nrrd" --iso 0
 cross_check shell 6982.6 "[0, 0]" "[1, 2]" "$tmp/shell.raw" --raw --dims 33,33,33 --type float32 --mode interval --iso 5.3 --iso2 12.2
 
-[ "$failures" = 0 ] || { echo "$failures failure(s)"; exit 1; }
-echo "ok"
+cli_finish

@@ -4,29 +4,11 @@
 # inverted count, boundary components (count, Euler, genus) and closedness, and the analytic truth.
 # Exit 77 (skip) when meshio or meshfacts.py is missing.
 set -u
-: "${IVMESH:?IVMESH must name the ivmesh binary}"
-PY=/usr/bin/python3
-facts="${SHARED:-}/tools/meshfacts.py"
-if [ ! -x "$PY" ] || [ ! -f "$facts" ] || ! "$PY" -c 'import meshio, numpy' 2> /dev/null; then
-  echo "skip: meshio or meshfacts.py missing"
-  exit 77
-fi
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/ivmesh_meshfacts.XXXXXX")
-trap 'rm -rf "$tmp"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/common.bash"
+cli_setup meshfacts meshfacts
 
 "$IVMESH" phantom --size 33 --out "$tmp/ph.nrrd" > /dev/null || { echo "FAIL: ivmesh phantom"; exit 1; }
-"$PY" - "$tmp/torus.raw" <<'PYCODE'
-import math, struct, sys
-n, c, R, r = 33, 16.0, 9.3, 3.7
-vals = []
-for k in range(n):
-    for j in range(n):
-        for i in range(n):
-            vals.append(r - math.hypot(math.hypot(i - c, j - c) - R, k - c))
-open(sys.argv[1], "wb").write(struct.pack("<%df" % len(vals), *vals))
-PYCODE
+write_torus "$tmp/torus.raw"
 
 # name, truth volume, truth genus list, input arguments...
 cross_check() {
@@ -65,7 +47,6 @@ PYCODE
 # Phantom at 33: h = 14, V = h^3 * 1.0283983 (src/synth/phantom.hpp).
 cross_check phantom 2821.92 "[0, 1]" "$tmp/ph.nrrd" --iso 0
 # Torus: 2 pi^2 R r^2.
-cross_check torus 2513.14 "[1]" "$tmp/torus.raw" --raw --dims 33,33,33 --type float32 --iso 0
+cross_check torus 2513.14 "[1]" "$tmp/torus.raw" "${TORUS_ARGS[@]}" --iso 0
 
-[ "$failures" = 0 ] || { echo "$failures failure(s)"; exit 1; }
-echo "ok"
+cli_finish
