@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "core/parallel.hpp"
 #include "octree/backend_internal.hpp"
 #include "octree/octree.hpp"
@@ -39,17 +40,20 @@ void octree_cpu(const Volume& v, const OctreeRequest& req, OctreeResult& r) {
   r.host_ms["classify"] = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
   const size_t n = L0.key.size();
-  L0.code1.resize(n), L0.code2.resize(n), L0.fmin.resize(n), L0.fmax.resize(n);
+  // resize_huge throughout: the zero-fill of fresh arrays runs on one thread, and its page faults
+  // (not the kernels) were what kept two threads from scaling.
+  for (auto* a : {&L0.code1, &L0.code2}) resize_huge(*a, n);
+  resize_huge(L0.fmin, n), resize_huge(L0.fmax, n);
   auto& H = r.hermite;
-  H.ecount.resize(n), H.eoff.resize(n);
+  resize_huge(H.ecount, n), resize_huge(H.eoff, n);
   ref::hermite_cells(v.data, nx, ny, fp, L0.key, L0.code1, L0.code2, L0.fmin, L0.fmax, H.ecount, slabs);
   const uint32_t slots = ref::scan(H.ecount, H.eoff, slabs);
-  for (auto* a : {&H.px, &H.py, &H.pz, &H.qx, &H.qy, &H.qz}) a->resize(slots);
+  for (auto* a : {&H.px, &H.py, &H.pz, &H.qx, &H.qy, &H.qz}) resize_huge(*a, slots);
   ref::hermite(v.data, nx, ny, nz, fp, L0.key, L0.code1, L0.code2, H.eoff, H.px, H.py, H.pz, H.qx, H.qy, H.qz, slabs);
-  L0.qef.resize(n * ref::kQefStride);
+  resize_huge(L0.qef, n * ref::kQefStride);
   ref::qef_leaf(H.eoff, H.ecount, H.px, H.py, H.pz, H.qx, H.qy, H.qz, fp, L0.qef, slabs);
-  L0.err.assign(n, 0.0);
-  L0.x.resize(n), L0.y.resize(n), L0.z.resize(n);
+  resize_huge(L0.err, n);
+  for (auto* a : {&L0.x, &L0.y, &L0.z}) resize_huge(*a, n);
   ref::qef_solve(L0.qef, 1.0, fp, L0.x, L0.y, L0.z, slabs);
   r.host_ms["level0"] = ms_since(t0);
   if (!req.all_levels) return;
@@ -59,21 +63,24 @@ void octree_cpu(const Volume& v, const OctreeRequest& req, OctreeResult& r) {
   for (int l = 0; l < top && !r.levels.back().key.empty(); ++l) {
     const OctreeLevel& c = r.levels[size_t(l)];
     const size_t nc = c.key.size();
-    std::vector<uint32_t> heads(nc), offsets(nc);
+    std::vector<uint32_t> heads, offsets;
+    resize_huge(heads, nc), resize_huge(offsets, nc);
     ref::reduce_heads(c.key, heads, slabs);
     const uint32_t np = ref::scan(heads, offsets, slabs);
-    std::vector<uint32_t> starts(np);
+    std::vector<uint32_t> starts;
+    resize_huge(starts, np);
     ref::compact(heads, offsets, 0, starts, slabs);
     OctreeLevel P;
     P.level = l + 1;
-    for (auto* a : {&P.key, &P.code1, &P.code2, &P.mid1, &P.mid2, &P.safe}) a->resize(np);
-    P.fmin.resize(np), P.fmax.resize(np), P.qef.resize(size_t(np) * ref::kQefStride);
-    std::vector<double> errc(np);
+    for (auto* a : {&P.key, &P.code1, &P.code2, &P.mid1, &P.mid2, &P.safe}) resize_huge(*a, np);
+    resize_huge(P.fmin, np), resize_huge(P.fmax, np), resize_huge(P.qef, size_t(np) * ref::kQefStride);
+    std::vector<double> errc;
+    resize_huge(errc, np);
     ref::reduce_level({c.key, c.code1, c.code2, c.fmin, c.fmax, c.qef, c.err}, starts, double(int64_t(1) << l), fp,
                       {P.key, P.code1, P.code2, P.mid1, P.mid2, P.safe, P.fmin, P.fmax, P.qef, errc}, slabs);
-    P.err.resize(np);
+    resize_huge(P.err, np);
     ref::error_eq5(v.data, nx, ny, nz, l + 1, P.key, errc, P.err, slabs);
-    P.x.resize(np), P.y.resize(np), P.z.resize(np);
+    for (auto* a : {&P.x, &P.y, &P.z}) resize_huge(*a, np);
     ref::qef_solve(P.qef, double(int64_t(1) << (l + 1)), fp, P.x, P.y, P.z, slabs);
     r.levels.push_back(std::move(P));
   }
