@@ -85,6 +85,16 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
   return *this;
 }
 
+BufferRange Buffer::window(uint64_t first, uint64_t end, uint64_t elem_bytes) const {
+  const uint64_t align = ctx_->offset_alignment();
+  const uint64_t elems = bytes_ / elem_bytes;  // elements the buffer holds (≥ 1 but for tiny ones)
+  uint64_t base = std::min(first, elems ? elems - 1 : 0);
+  while ((base * elem_bytes) % align) --base;  // at most align − 1 steps; 0 is always aligned
+  const uint64_t offset = base * elem_bytes;
+  const uint64_t want = end > base ? (end - base) * elem_bytes : 4;
+  return BufferRange(this, offset, std::min(std::max<uint64_t>(want, 4), bytes_ - offset), base);
+}
+
 void Buffer::upload(const void* data, uint64_t bytes, uint64_t offset) {
   if (bytes == 0) return;
   if (mapped_) {  // no command may be in flight on this buffer: Recorder waits for each submission

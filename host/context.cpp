@@ -220,6 +220,20 @@ Context::Context(const ContextOptions& options) : forced_(options.forced) {
     chunk_bytes_ = std::min<uint64_t>(properties.limits.maxStorageBufferRange, uint64_t(256) << 20);
     if (heap) chunk_bytes_ = std::min<uint64_t>(chunk_bytes_, heap / 8);
     if (options.max_chunk_bytes) chunk_bytes_ = std::min<uint64_t>(chunk_bytes_, options.max_chunk_bytes);
+    offset_alignment_ = std::max<uint64_t>(4, properties.limits.minStorageBufferOffsetAlignment);
+    // Whole arrays are single allocations (bound in windows), so their limit is the allocation size.
+    max_allocation_bytes_ = heap ? heap : uint64_t(1) << 30;
+    vk.vkGetPhysicalDeviceProperties2 = reinterpret_cast<PFN_vkGetPhysicalDeviceProperties2>(
+        vk.vkGetInstanceProcAddr(instance, "vkGetPhysicalDeviceProperties2"));
+    if (vk.vkGetPhysicalDeviceProperties2 && properties.apiVersion >= VK_API_VERSION_1_1) {
+      VkPhysicalDeviceMaintenance3Properties m3{};
+      m3.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES;
+      VkPhysicalDeviceProperties2 p2{};
+      p2.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2;
+      p2.pNext = &m3;
+      vk.vkGetPhysicalDeviceProperties2(physical, &p2);
+      if (m3.maxMemoryAllocationSize) max_allocation_bytes_ = std::min<uint64_t>(max_allocation_bytes_, m3.maxMemoryAllocationSize);
+    }
     workgroup_size = std::min<uint32_t>(256, properties.limits.maxComputeWorkGroupSize[0]);
     workgroup_size = std::min<uint32_t>(workgroup_size, properties.limits.maxComputeWorkGroupInvocations);
   } catch (...) {

@@ -57,8 +57,13 @@ class Context {
   // Throws Error{device} for a failed result: "vulkan: <what> failed on <device>: <VkResult>".
   void check(VkResult r, const std::string& what) const;
 
-  // The largest buffer one descriptor may reach, after the test hook; the host splits larger arrays.
+  // The largest range one descriptor may bind, after the test hook. Arrays larger than this live in
+  // one allocation and are bound as windows of at most chunk_bytes() (Buffer::window).
   uint64_t chunk_bytes() const { return chunk_bytes_; }
+  // The largest single allocation: maxMemoryAllocationSize (Vulkan 1.1), capped by the heap.
+  uint64_t max_allocation_bytes() const { return max_allocation_bytes_; }
+  // minStorageBufferOffsetAlignment: every window's offset is a multiple of it (a power of 2, ≤ 256).
+  uint64_t offset_alignment() const { return offset_alignment_; }
   // Memory type index with all of `required` among `type_bits`; prefers `preferred` too.
   uint32_t memory_type(uint32_t type_bits, VkMemoryPropertyFlags required,
                        VkMemoryPropertyFlags preferred) const;
@@ -91,6 +96,8 @@ class Context {
   void destroy();
 
   uint64_t chunk_bytes_ = 0;
+  uint64_t max_allocation_bytes_ = 0;
+  uint64_t offset_alignment_ = 16;
   mutable ForcedFailure forced_ = ForcedFailure::none;
   mutable bool lost_ = false;
   std::map<std::string, std::unique_ptr<Pipeline>> pipelines_;

@@ -72,6 +72,13 @@ void Recorder::fill(Buffer& dst, uint32_t value) {
   barrier();
 }
 
+void Recorder::fill(const BufferRange& dst, uint32_t value) {
+  begin_if_needed();
+  const uint64_t bytes = dst.bytes ? dst.bytes : dst.buffer->bytes() - dst.offset;
+  ctx_.vk.vkCmdFillBuffer(cmd_, dst.buffer->handle(), dst.offset, bytes & ~uint64_t(3), value);
+  barrier();
+}
+
 void Recorder::copy(const Buffer& src, Buffer& dst, uint64_t bytes, uint64_t src_offset, uint64_t dst_offset) {
   begin_if_needed();
   VkBufferCopy region{src_offset, dst_offset, bytes};
@@ -79,7 +86,7 @@ void Recorder::copy(const Buffer& src, Buffer& dst, uint64_t bytes, uint64_t src
   barrier();
 }
 
-void Recorder::dispatch(Pipeline& p, std::initializer_list<const Buffer*> bindings, const void* push,
+void Recorder::dispatch(Pipeline& p, std::initializer_list<BufferRange> bindings, const void* push,
                         uint64_t invocations, const std::string& label) {
   if (bindings.size() != p.bindings() || bindings.size() > k_max_bindings)
     throw internal_error("vulkan: " + p.name() + " takes " + std::to_string(p.bindings()) + " buffers");
@@ -110,8 +117,13 @@ void Recorder::dispatch(Pipeline& p, std::initializer_list<const Buffer*> bindin
   VkDescriptorBufferInfo infos[k_max_bindings];
   VkWriteDescriptorSet writes[k_max_bindings];
   uint32_t i = 0;
-  for (const Buffer* b : bindings) {
-    infos[i] = {b->handle(), 0, VK_WHOLE_SIZE};
+  for (const BufferRange& b : bindings) {
+    const uint64_t bytes = b.bytes ? b.bytes : b.buffer->bytes() - b.offset;
+    if (bytes > ctx_.chunk_bytes() || b.offset % ctx_.offset_alignment() || b.offset + bytes > b.buffer->bytes())
+      throw internal_error("vulkan: binding " + std::to_string(i) + " of " + p.name() + " covers " +
+                           std::to_string(bytes) + " bytes at offset " + std::to_string(b.offset) +
+                           ", beyond one storage-buffer window (" + std::to_string(ctx_.chunk_bytes()) + ")");
+    infos[i] = {b.buffer->handle(), b.offset, bytes};
     writes[i] = {};
     writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     writes[i].dstSet = set;

@@ -14,6 +14,7 @@
 namespace ivmesh::host {
 
 class Buffer;
+struct BufferRange;
 class Context;
 class Pipeline;
 
@@ -25,10 +26,13 @@ class Recorder {
   Recorder& operator=(const Recorder&) = delete;
 
   void fill(Buffer& dst, uint32_t value);  // the whole buffer (tests poison outputs with this)
+  void fill(const BufferRange& dst, uint32_t value);  // one window
   void copy(const Buffer& src, Buffer& dst, uint64_t bytes, uint64_t src_offset = 0, uint64_t dst_offset = 0);
   // Dispatches enough workgroups for `invocations` invocations, on a 2D grid when one dimension's
-  // limit is too small (shaders fold gl_GlobalInvocationID.y into a linear index).
-  void dispatch(Pipeline& p, std::initializer_list<const Buffer*> bindings, const void* push,
+  // limit is too small (shaders fold gl_GlobalInvocationID.y into a linear index). Each binding is
+  // a whole buffer or a window; one that exceeds Context::chunk_bytes() or is misaligned is an
+  // internal Error (the caller must split the dispatch), never an out-of-range descriptor.
+  void dispatch(Pipeline& p, std::initializer_list<BufferRange> bindings, const void* push,
                 uint64_t invocations, const std::string& label);
   void submit_and_wait(const std::string& what);
 

@@ -81,6 +81,8 @@ struct VkApi {
   IVMESH_VK_INSTANCE_FNS(IVMESH_VK_DECLARE)
   IVMESH_VK_DEVICE_FNS(IVMESH_VK_DECLARE)
 #undef IVMESH_VK_DECLARE
+  // Vulkan 1.1 (optional: null on a 1.0 instance): maxMemoryAllocationSize.
+  PFN_vkGetPhysicalDeviceProperties2 vkGetPhysicalDeviceProperties2 = nullptr;
 };
 
 // A short name for a VkResult ("VK_ERROR_DEVICE_LOST").
