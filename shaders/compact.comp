@@ -5,6 +5,7 @@
 //   code2 is mixed; "mixed" = neither 0 nor 255), else 0. Codes are packed 4 per uint32.
 // phase 1 (write): with offsets = exclusive scan of flags, out[offsets[i]] = base + i for every
 //   flagged i. The output size is the scan total, read back from the device before this phase.
+//   The output may be a window of a larger array: element offsets[i] − out_base of the binding.
 // Indices are uint32: enough for volumes of up to 2^32-1 cells (about 1625^3 samples).
 #version 450
 layout(local_size_x_id = 0) in;
@@ -20,6 +21,7 @@ layout(push_constant) uniform Params {
   uint base;      // global index of the slab's first cell
   uint interval;  // 1: code2 counts too
   uint phase;     // 0: flags, 1: write
+  uint out_base;  // phase 1: the array index of the output window's first element
 } p;
 
 bool mixed(uint c) { return c != 0u && c != 255u; }
@@ -34,6 +36,6 @@ void main() {
     if (p.interval != 0u) on = on || mixed((code2[i >> 2u] >> shift) & 255u);
     flags[i] = on ? 1u : 0u;
   } else if (flags[i] != 0u) {
-    outv[offsets[i]] = p.base + i;
+    outv[offsets[i] - p.out_base] = p.base + i;
   }
 }

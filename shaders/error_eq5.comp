@@ -1,6 +1,14 @@
 // error_eq5: the paper's Eq. 5 per cell of level l ≥ 1, made monotone with the children's errors.
 // Twin of ivmesh::ref::error_eq5 (src/octree/ref/error_eq5.cpp; definitions in error_eq5.hpp):
 // the same 27 samples, the same lerp chains and midpoint order, `precise` doubles.
+//
+// The samples are a view of the volume at the level's stride h = 2^(l−1) (decimate.comp): view
+// sample v is the volume sample at min(v·h, n−1) per axis, so the twin's lattice point
+// min(c·2^l + g·h, n−1) is view sample min(2c + g, m−1) (m samples per axis in the view); at level
+// 1 the view is the volume itself. Why a view: a level-l cell spans 2^l + 1 sample planes, more
+// than one storage-buffer window holds at the top levels of a big volume, but only 3 view planes.
+// Chunked: invocation t handles cell first + t of the per-cell windows; view sample s is element
+// s − sample_base of the sample window (the chunk's view z planes).
 #version 450
 layout(local_size_x_id = 0) in;
 
@@ -10,9 +18,11 @@ layout(std430, binding = 2) readonly buffer Errc { double errc[]; };
 layout(std430, binding = 3) writeonly buffer Err { double err[]; };
 
 layout(push_constant) uniform Params {
-  uint nx, ny, nz;
+  uint nx, ny, nz;   // samples per axis of the view
   uint n;
   uint level;
+  uint first;        // the chunk's first cell in the per-cell windows
+  uint sample_base;  // index in the view of the sample window's first sample
 } p;
 
 uint compact3(uint v) {
@@ -30,17 +40,18 @@ double lerp(double a, double b, double t) {
 }
 
 void main() {
-  const uint c = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
-  if (c >= p.n) return;
+  const uint t = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
+  if (t >= p.n) return;
+  const uint c = p.first + t;
   const uint key = keys[c];
-  const uint s = 1u << p.level, h = s / 2u;
+  const uint s = 1u << p.level;
   const uint ci = compact3(key), cj = compact3(key >> 1u), ck = compact3(key >> 2u);
   double v[27];
   for (uint g = 0u; g < 27u; ++g) {
-    const uint x = min(ci * s + (g % 3u) * h, p.nx - 1u);
-    const uint y = min(cj * s + ((g / 3u) % 3u) * h, p.ny - 1u);
-    const uint z = min(ck * s + (g / 9u) * h, p.nz - 1u);
-    v[g] = double(f[x + p.nx * (y + p.ny * z)]);
+    const uint x = min(2u * ci + g % 3u, p.nx - 1u);
+    const uint y = min(2u * cj + (g / 3u) % 3u, p.ny - 1u);
+    const uint z = min(2u * ck + g / 9u, p.nz - 1u);
+    v[g] = double(f[x + p.nx * (y + p.ny * z) - p.sample_base]);
   }
   const double inv_s = 1.0lf / double(s);
   const double f000 = v[0], f100 = v[2], f010 = v[6], f110 = v[8];

@@ -7,10 +7,14 @@
 //   crossing position (corner-relative) and unit normal of each sign-change edge, in edge order.
 // Doubles from the float samples; every result is `precise` (no contraction into fused ops), so
 // the device and the twin (built with -ffp-contract=off) agree bit for bit.
+// Chunked dispatch (octree_device.cpp): every binding is a window of its array. Invocation t
+// handles cell first + t of the per-cell windows; samples are read at global index s as element
+// s − sample_base of the sample window (the chunk's z planes with one plane of halo below and two
+// above, for the gradients); slot e of the Hermite arrays is element e − slot_base.
 #version 450
 layout(local_size_x_id = 0) in;
 
-layout(std430, binding = 0) readonly buffer Samples { float f[]; };
+layout(std430, binding = 0) readonly buffer Samples { float fw[]; };
 layout(std430, binding = 1) readonly buffer Keys { uint keys[]; };
 layout(std430, binding = 2) buffer Code1 { uint code1[]; };
 layout(std430, binding = 3) buffer Code2 { uint code2[]; };
@@ -31,7 +35,12 @@ layout(push_constant) uniform Params {
   uint n;             // cells
   uint interval;
   uint phase;
+  uint first;        // the chunk's first cell in the per-cell windows
+  uint sample_base;  // global index of the sample window's first sample
+  uint slot_base;    // global index of the slot windows' first slot
 } p;
+
+float f_at(uint s) { return fw[s - p.sample_base]; }
 
 const uint E0[12] = uint[12](0u, 4u, 2u, 6u, 0u, 1u, 4u, 5u, 0u, 2u, 1u, 3u);
 const uint E1[12] = uint[12](1u, 5u, 3u, 7u, 2u, 3u, 6u, 7u, 4u, 6u, 5u, 7u);
@@ -50,14 +59,15 @@ double grad1(uint s, uint st, uint x, uint n, double spacing) {
   const uint lo = x > 0u ? x - 1u : 0u, hi = x + 1u < n ? x + 1u : n - 1u;
   precise double span = double(hi - lo);
   if (!(span > 0.0lf)) return 0.0lf;
-  const double fh = double(f[s + (hi - x) * st]), fl = double(f[s - (x - lo) * st]);
+  const double fh = double(f_at(s + (hi - x) * st)), fl = double(f_at(s - (x - lo) * st));
   precise double g = (fh - fl) / (span * spacing);
   return g;
 }
 
 void main() {
-  const uint c = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
-  if (c >= p.n) return;
+  const uint t = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
+  if (t >= p.n) return;
+  const uint c = p.first + t;
   const uint key = keys[c];
   const uint ci[3] = uint[3](compact3(key), compact3(key >> 1u), compact3(key >> 2u));
   const uint st[3] = uint[3](1u, p.nx, p.nx * p.ny);
@@ -67,7 +77,7 @@ void main() {
   const bool interval = p.interval != 0u;
   if (p.phase == 0u) {
     float v[8];
-    for (uint q = 0u; q < 8u; ++q) v[q] = f[s0 + (q & 1u) * st[0] + ((q >> 1u) & 1u) * st[1] + ((q >> 2u) & 1u) * st[2]];
+    for (uint q = 0u; q < 8u; ++q) v[q] = f_at(s0 + (q & 1u) * st[0] + ((q >> 1u) & 1u) * st[1] + ((q >> 2u) & 1u) * st[2]);
     uint c1 = 0u, c2 = 0u;
     float mn = v[0], mx = v[0];
     for (uint q = 0u; q < 8u; ++q) {
@@ -91,7 +101,7 @@ void main() {
   }
   const uint cd1 = code1[c];
   const uint in_ = interval ? (cd1 & code2[c]) : cd1;
-  uint slot = edges[c];
+  uint slot = edges[c] - p.slot_base;
   const double a1 = double(p.alpha1), a2 = double(p.alpha2);
   for (uint e = 0u; e < 12u; ++e) {
     const uint e0 = E0[e], e1 = E1[e];
@@ -101,7 +111,7 @@ void main() {
     const uint cout_ = in0 ? e1 : e0;
     const uint sl = s0 + (e0 & 1u) * st[0] + ((e0 >> 1u) & 1u) * st[1] + ((e0 >> 2u) & 1u) * st[2];
     const uint sh = sl + st[axis];
-    const double flo = double(f[sl]), fhi = double(f[sh]);
+    const double flo = double(f_at(sl)), fhi = double(f_at(sh));
     const double fa = in0 ? flo : fhi, fb = in0 ? fhi : flo;
     const double alpha = (interval && ((cd1 >> cout_) & 1u) != 0u) ? a2 : a1;
     precise double t = fb != fa ? (alpha - fa) / (fb - fa) : 0.5lf;

@@ -5,6 +5,8 @@
 // (or, in interval mode, code2) is mixed; then scan and compact (phase 1, base) write the codes of
 // the flagged ones, so the level-0 list is sorted by key and sized by the device's count.
 // Codes are packed 4 per uint32 (byte q of word w = cell 4w + q, row-major), as classify writes them.
+// The code arrays are windows covering this range's z planes: cell c is byte c − code_base of the
+// binding (code_base a multiple of 4, so words stay whole).
 #version 450
 layout(local_size_x_id = 0) in;
 
@@ -17,6 +19,7 @@ layout(push_constant) uniform Params {
   uint base;        // first Morton code of this range
   uint n;           // codes in this range
   uint interval;
+  uint code_base;   // first cell of the code windows
 } p;
 
 uint compact3(uint v) {
@@ -28,7 +31,8 @@ uint compact3(uint v) {
   return v;
 }
 
-uint code_at(uint c, bool second) {
+uint code_at(uint cell, bool second) {
+  const uint c = cell - p.code_base;
   const uint w = second ? code2[c >> 2u] : code1[c >> 2u];
   return (w >> (8u * (c & 3u))) & 255u;
 }

@@ -1,6 +1,8 @@
 // qef_leaf: per level-0 cell, the QEF sums of its Hermite slots. Twin of ivmesh::ref::qef_leaf
 // (src/octree/ref/qef_leaf.cpp; layout in qef_leaf.hpp: 14 doubles a cell, points relative to the
 // cell's corner and scaled by the spacing). `precise`: no fused operations, as in the twin.
+// Chunked: invocation t handles cell first + t of the per-cell windows; slot e (eoff holds global
+// slots) is element e − slot_base of the slot windows.
 #version 450
 layout(local_size_x_id = 0) in;
 
@@ -17,14 +19,17 @@ layout(std430, binding = 8) writeonly buffer Qef { double qef[]; };
 layout(push_constant) uniform Params {
   double sx, sy, sz;
   uint n;
+  uint first;      // the chunk's first cell in the per-cell windows
+  uint slot_base;  // global index of the slot windows' first slot
 } p;
 
 void main() {
-  const uint c = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
-  if (c >= p.n) return;
+  const uint t = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
+  if (t >= p.n) return;
+  const uint c = p.first + t;
   precise double q[14];
   for (uint k = 0u; k < 14u; ++k) q[k] = 0.0lf;
-  const uint s0 = eoff[c], s1 = s0 + ecount[c];
+  const uint s0 = eoff[c] - p.slot_base, s1 = s0 + ecount[c];
   for (uint s = s0; s < s1; ++s) {
     precise double x = px[s] * p.sx, y = py[s] * p.sy, z = pz[s] * p.sz;
     const double nx = qx[s], ny = qy[s], nz = qz[s];

@@ -14,6 +14,7 @@ layout(push_constant) uniform Params {
   double sx, sy, sz;
   double size;  // cell edge, voxels
   uint n;
+  uint first;  // chunked dispatch: invocation t solves cell first + t of the windows
 } p;
 
 const double kMargin = 0.05lf;  // ref::kCellMargin
@@ -82,8 +83,9 @@ double qef_error(in double q[14], in double x[3]) {
 }
 
 void main() {
-  const uint c = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
-  if (c >= p.n) return;
+  const uint t = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
+  if (t >= p.n) return;
+  const uint c = p.first + t;
   double q[14];
   for (uint k = 0u; k < 14u; ++k) q[k] = qef[14u * c + k];
   const double sp[3] = double[3](p.sx, p.sy, p.sz);

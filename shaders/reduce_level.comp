@@ -4,6 +4,14 @@
 // phase 0: heads[i] = first child of its parent. Between the phases the host runs scan and
 //   compact over the heads, so `starts` (the parents' first children) is sized on the device.
 // phase 1: one invocation per parent reduces its children in key order (no atomics).
+// Chunked dispatch (octree_device.cpp): every binding is a window of its array.
+//   phase 0: invocation t writes heads[t]; its child is in_key[first + t], where the key window
+//     starts `first` elements before the chunk (0 for the first chunk, else enough to see the
+//     previous child).
+//   phase 1: invocation t reduces parent first + t of the parent windows (starts included, which
+//     reaches one parent past the chunk when there is one); starts holds global child indices,
+//     child c is element c − child_base of the child windows, and n is the global index one past
+//     the chunk's last child.
 #version 450
 layout(local_size_x_id = 0) in;
 
@@ -33,6 +41,8 @@ layout(push_constant) uniform Params {
   uint np;            // parents (phase 1)
   uint interval;
   uint phase;
+  uint first;       // see above
+  uint child_base;  // phase 1: global index of the child windows' first child
 } p;
 
 bool topology_safe(uint mid) {
@@ -76,11 +86,13 @@ void main() {
   const uint t = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
   if (p.phase == 0u) {
     if (t >= p.n) return;
-    starts[t] = (t == 0u || (in_key[t] >> 3u) != (in_key[t - 1u] >> 3u)) ? 1u : 0u;
+    const uint i = p.first + t;  // 0 only for the array's first child
+    starts[t] = (i == 0u || (in_key[i] >> 3u) != (in_key[i - 1u] >> 3u)) ? 1u : 0u;
     return;
   }
   if (t >= p.np) return;
-  const uint c0 = starts[t], c1 = t + 1u < p.np ? starts[t + 1u] : p.n;
+  const uint pi = p.first + t;
+  const uint c0 = starts[pi] - p.child_base, c1 = (t + 1u < p.np ? starts[pi + 1u] : p.n) - p.child_base;
   precise double q[14];
   for (uint k = 0u; k < 14u; ++k) q[k] = 0.0lf;
   float mn = in_fmin[c0], mx = in_fmax[c0];
@@ -117,14 +129,14 @@ void main() {
   }
   const bool interval = p.interval != 0u;
   if (!interval) m2 = 0u;
-  out_key[t] = in_key[c0] >> 3u;
-  out_mid1[t] = m1;
-  out_mid2[t] = m2;
-  out_code1[t] = corner_code(m1);
-  out_code2[t] = corner_code(m2);
-  out_safe[t] = (topology_safe(m1) ? 1u : 0u) | (interval && topology_safe(m2) ? 2u : 0u);
-  out_fmin[t] = mn;
-  out_fmax[t] = mx;
-  out_errc[t] = em;
-  for (uint k = 0u; k < 14u; ++k) out_qef[14u * t + k] = q[k];
+  out_key[pi] = in_key[c0] >> 3u;
+  out_mid1[pi] = m1;
+  out_mid2[pi] = m2;
+  out_code1[pi] = corner_code(m1);
+  out_code2[pi] = corner_code(m2);
+  out_safe[pi] = (topology_safe(m1) ? 1u : 0u) | (interval && topology_safe(m2) ? 2u : 0u);
+  out_fmin[pi] = mn;
+  out_fmax[pi] = mx;
+  out_errc[pi] = em;
+  for (uint k = 0u; k < 14u; ++k) out_qef[14u * pi + k] = q[k];
 }

@@ -7,6 +7,8 @@
 // phase 1 (add): o[i] += sums[block of i], where `sums` now holds the scanned block totals.
 // The host scans the block sums with the same two phases recursively until one block remains; that
 // block's total is the array's total. Integer addition, so the result is independent of scheduling.
+// carry: added to every output of phase 0, so an array scanned in windows (each bound as its own
+//   descriptor range) continues the previous windows' total; the block sums never include it.
 #version 450
 layout(local_size_x_id = 0) in;
 
@@ -17,6 +19,7 @@ layout(std430, binding = 2) buffer Sums { uint sums[]; };
 layout(push_constant) uniform Params {
   uint n;      // elements at this level
   uint phase;  // 0: block scan, 1: add scanned block sums
+  uint carry;  // phase 0: added to every output (the total of the windows before this one)
 } p;
 
 const uint ITEMS = 16u;
@@ -51,6 +54,6 @@ void main() {
   }
   const uint before = t > 0u ? s[t - 1u] : 0u;
   for (uint q = 0u; q < ITEMS; ++q)
-    if (first + q < p.n) o[first + q] = before + v[q];
+    if (first + q < p.n) o[first + q] = p.carry + before + v[q];
   if (t == wg - 1u) sums[block] = s[t];
 }

@@ -142,10 +142,11 @@ void run_backend(BackendChoice& choice, const std::function<void(host::Context&)
 
 // Records a multi-level exclusive scan of `in` (n elements) into `out`; returns the buffer whose
 // element 0 will hold the total. Scratch buffers are kept in `scratch` until the submission ends.
-const host::Buffer& record_scan(host::Context& ctx, host::Recorder& rec, const host::Buffer& in, host::Buffer& out,
-                                uint32_t n, std::deque<host::Buffer>& scratch, bool poison) {
+const host::Buffer& record_scan(host::Context& ctx, host::Recorder& rec, const host::BufferRange& in,
+                                const host::BufferRange& out, uint32_t n, std::deque<host::Buffer>& scratch,
+                                bool poison, uint32_t carry) {
   if (n == 0) throw internal_error("vulkan: scan of an empty array");
-  auto& pipe = ctx.pipeline("scan", 3, 8);
+  auto& pipe = ctx.pipeline("scan", 3, 12);
   const uint64_t block = k_scan_items * pipe.workgroup_size();
   const uint64_t groups = (uint64_t(n) + block - 1) / block;
   host::Buffer& sums = scratch.emplace_back(ctx, groups * 4, "scan block sums");
@@ -153,13 +154,13 @@ const host::Buffer& record_scan(host::Context& ctx, host::Recorder& rec, const h
     rec.fill(out, k_poison);
     rec.fill(sums, k_poison);
   }
-  const uint32_t p0[2] = {n, 0};
-  rec.dispatch(pipe, {&in, &out, &sums}, p0, groups * pipe.workgroup_size(), "scan");
+  const uint32_t p0[3] = {n, 0, carry};
+  rec.dispatch(pipe, {in, out, &sums}, p0, groups * pipe.workgroup_size(), "scan");
   if (groups == 1) return sums;
   host::Buffer& scanned = scratch.emplace_back(ctx, groups * 4, "scanned block sums");
-  const host::Buffer& top = record_scan(ctx, rec, sums, scanned, uint32_t(groups), scratch, poison);
-  const uint32_t p1[2] = {n, 1};
-  rec.dispatch(pipe, {&in, &out, &scanned}, p1, groups * pipe.workgroup_size(), "scan");
+  const host::Buffer& top = record_scan(ctx, rec, &sums, &scanned, uint32_t(groups), scratch, poison);
+  const uint32_t p1[3] = {n, 1, 0};
+  rec.dispatch(pipe, {in, out, &scanned}, p1, groups * pipe.workgroup_size(), "scan");
   return top;
 }
 
@@ -181,7 +182,7 @@ struct ClassifyPush {
   float alpha1, alpha2;
 };
 struct CompactPush {
-  uint32_t n, base, interval, phase;
+  uint32_t n, base, interval, phase, out_base;
 };
 
 }  // namespace
@@ -240,9 +241,9 @@ ClassifyResult detail::classify_device(host::Context& ctx, const Volume& v, cons
     }
     const ClassifyPush cp{uint32_t(nx), uint32_t(ny), n, params.interval ? 1u : 0u, params.alpha1, params.alpha2};
     rec.dispatch(classify, {&samples, &code1, &c2, &fmin, &fmax}, &cp, (uint64_t(n) + 3) / 4, "classify");
-    const CompactPush flag_push{n, uint32_t(base), params.interval ? 1u : 0u, 0};
+    const CompactPush flag_push{n, uint32_t(base), params.interval ? 1u : 0u, 0, 0};
     rec.dispatch(compact, {&code1, &c2, &flags, &dummy, &dummy}, &flag_push, n, "compact");
-    const host::Buffer& total = record_scan(ctx, rec, flags, offsets, n, scratch, poison);
+    const host::Buffer& total = record_scan(ctx, rec, &flags, &offsets, n, scratch, poison);
     rec.submit_and_wait("classify");
     add_timings(choice, rec);
 
@@ -252,7 +253,7 @@ ClassifyResult detail::classify_device(host::Context& ctx, const Volume& v, cons
     host::Buffer out(ctx, uint64_t(count) * 4, "active cell indices");
     host::Recorder rec2(ctx);
     if (poison) rec2.fill(out, k_poison);
-    const CompactPush write_push{n, uint32_t(base), params.interval ? 1u : 0u, 1};
+    const CompactPush write_push{n, uint32_t(base), params.interval ? 1u : 0u, 1, 0};
     rec2.dispatch(compact, {&code1, &c2, &flags, &offsets, &out}, &write_push, n, "compact");
     rec2.submit_and_wait("compact");
     add_timings(choice, rec2);
@@ -316,7 +317,7 @@ uint32_t run_scan(std::span<const uint32_t> in, std::vector<uint32_t>& out, Back
           src.upload(in.data() + b, uint64_t(n) * 4);
           std::deque<host::Buffer> scratch;
           host::Recorder rec(ctx);
-          const host::Buffer& total = record_scan(ctx, rec, src, dst, n, scratch, choice.poison_outputs);
+          const host::Buffer& total = record_scan(ctx, rec, &src, &dst, n, scratch, choice.poison_outputs);
           rec.submit_and_wait("scan");
           add_timings(choice, rec);
           dst.download(out.data() + b, uint64_t(n) * 4);

@@ -9,6 +9,7 @@
 
 namespace ivmesh::host {
 class Buffer;
+struct BufferRange;
 class Context;
 class Recorder;
 }  // namespace ivmesh::host
@@ -20,10 +21,12 @@ namespace ivmesh::detail {
 void run_backend(BackendChoice& choice, const std::function<void(host::Context&)>& device,
                  const std::function<void()>& cpu);
 void add_timings(BackendChoice& choice, const host::Recorder& rec);
-// Records an exclusive scan of n elements of `in` into `out`; element 0 of the returned buffer
-// holds the total after submission. Scratch buffers live in `scratch` until then.
-const host::Buffer& record_scan(host::Context& ctx, host::Recorder& rec, const host::Buffer& in, host::Buffer& out,
-                                uint32_t n, std::deque<host::Buffer>& scratch, bool poison);
+// Records an exclusive scan of n elements of `in` into `out` (buffers or windows of at most one
+// storage buffer), plus `carry` on every output; element 0 of the returned buffer holds the total
+// of these n elements (without the carry) after submission. Scratch buffers live in `scratch`.
+const host::Buffer& record_scan(host::Context& ctx, host::Recorder& rec, const host::BufferRange& in,
+                                const host::BufferRange& out, uint32_t n, std::deque<host::Buffer>& scratch,
+                                bool poison, uint32_t carry = 0);
 uint32_t read_u32(const host::Buffer& b);
 ClassifyResult classify_device(host::Context& ctx, const Volume& v, const ref::ClassifyParams& params,
                                BackendChoice& choice);
