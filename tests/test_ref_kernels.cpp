@@ -2,6 +2,8 @@
 // definitions, and their independence of the slab (thread) count.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -9,6 +11,7 @@
 
 #include "octree/ref/classify.hpp"
 #include "octree/ref/compact.hpp"
+#include "octree/ref/decimate.hpp"
 #include "octree/ref/scan.hpp"
 
 using namespace ivmesh;
@@ -173,4 +176,27 @@ TEST_CASE("ref kernels: 1 and 2 slabs give identical arrays on a sphere", "[ref]
   const auto la = ref::active_cells(a.code1, a.code2, true, 0, 1);
   CHECK(la == ref::active_cells(b.code1, b.code2, true, 0, 2));
   CHECK(la.size() > 1000);
+}
+
+TEST_CASE("ref::decimate: view l holds the sample at min(v * 2^(l-1), n-1), the lattice error_eq5 reads", "[ref]") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  const std::array<int64_t, 3> n{13, 2, 40};  // odd, minimal and even axes
+  std::vector<float> volume(size_t(n[0] * n[1] * n[2]));
+  for (auto& s : volume) s = u(rng);
+  std::vector<float> view = volume;
+  std::array<int64_t, 3> m = n;
+  for (int level = 2; level <= 7; ++level) {
+    std::array<int64_t, 3> o;
+    view = ivmesh::ref::decimate(view, m, o);
+    m = o;
+    const int64_t h = int64_t(1) << (level - 1);
+    for (int a = 0; a < 3; ++a) REQUIRE(m[size_t(a)] == (n[size_t(a)] - 1 + h - 1) / h + 1);
+    for (int64_t k = 0; k < m[2]; ++k)
+      for (int64_t j = 0; j < m[1]; ++j)
+        for (int64_t i = 0; i < m[0]; ++i) {
+          const int64_t x = std::min(i * h, n[0] - 1), y = std::min(j * h, n[1] - 1), z = std::min(k * h, n[2] - 1);
+          REQUIRE(view[size_t(i + m[0] * (j + m[1] * k))] == volume[size_t(x + n[0] * (y + n[1] * z))]);
+        }
+  }
 }

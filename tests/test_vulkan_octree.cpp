@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/volume.hpp"
 #include "io/volume_reader.hpp"
 #include "octree/backend.hpp"
@@ -80,8 +81,10 @@ void require_equal(const OctreeResult& g, const OctreeResult& c) {
   }
 }
 
-// Runs both backends; returns the number of level-0 cells.
-size_t compare(const Volume& v, float a1, float a2 = 0, bool interval = false) {
+// Runs both backends (the device one with windows of at most max_chunk_bytes, 0: the device's
+// limit); returns the number of level-0 cells, and the device run's extra chunks in *chunks.
+size_t compare(const Volume& v, float a1, float a2 = 0, bool interval = false, uint64_t max_chunk_bytes = 0,
+               size_t* chunks = nullptr) {
   OctreeRequest req;
   req.keep_classify = true;
   req.field.alpha1 = a1, req.field.alpha2 = a2, req.field.interval = interval;
@@ -92,8 +95,10 @@ size_t compare(const Volume& v, float a1, float a2 = 0, bool interval = false) {
   BackendChoice vk;
   vk.requested = Backend::vulkan;
   vk.poison_outputs = true;
+  vk.max_chunk_bytes = max_chunk_bytes;
   const OctreeResult got = run_octree(v, req, vk);
   REQUIRE(vk.used == Backend::vulkan);
+  if (chunks) *chunks = vk.chunks;
   require_equal(got, want);
   CHECK(want.levels.back().key.size() <= 1);  // reduced to the root
   return want.levels.at(0).key.size();
@@ -169,4 +174,58 @@ TEST_CASE("vulkan octree equals the CPU twins on real volumes (crops)", "[vulkan
     ++ran;
   }
   if (ran == 0) WARN("no volumes in " << dir.string() << ": skipped");
+}
+
+// The split paths at CI sizes: a forced window of a few hundred KiB (lavapipe's is 128 MiB) makes
+// every kernel run in chunks (classify slabs, Morton sub-cubes over code windows, hermite over z
+// windows with halos, windowed scans and compacts, reduce_level over child windows, error_eq5
+// over decimated views), and the arrays must still equal the CPU twins bit for bit.
+TEST_CASE("vulkan octree in small forced windows equals the CPU twins", "[vulkan][octree]") {
+  if (!have_vulkan()) return;
+  size_t chunks = 0;
+  // 101³ phantom: a sample plane is 40 KiB, so 256 KiB windows hold 6 planes (hermite needs 4).
+  CHECK(compare(make_phantom(101), 0.f, 0, false, 256 << 10, &chunks) > 10000);
+  CHECK(chunks > 500);
+  const uint64_t seed = std::random_device{}();
+  WARN("chunked octree noise seed " << seed);
+  INFO("chunked octree noise seed " << seed);
+  std::mt19937_64 rng(seed);
+  // Rough noise: level 0 holds a third of the cells, more than one 512 KiB window of uint32
+  // (131,008 after alignment), so the scans and compacts split too.
+  const Volume noise = make_smoothed_noise(rng(), {96, 80, 90}, 2.0);
+  CHECK(compare(noise, 0.f, 0, false, 512 << 10, &chunks) > 140000);
+  CHECK(chunks > 100);
+  compare(noise, -0.1f, 0.1f, true, 512 << 10, &chunks);
+  CHECK(chunks > 100);
+  // A limit just above the minimum that is a multiple of no alignment, on a non-cube grid.
+  const Volume odd = make_smoothed_noise(rng(), {23, 31, 27}, 1.5);
+  compare(odd, 0.f, 0, false, 23 * 31 * 4 * 4 + 20, &chunks);
+  CHECK(chunks > 100);
+}
+
+TEST_CASE("vulkan octree: a window too small for one cell is a device Error, auto falls back", "[vulkan][octree]") {
+  if (!have_vulkan()) return;
+  const Volume v = make_phantom(101);  // classify's 2 planes fit 100 KiB, hermite's 4 do not
+  OctreeRequest req;
+  BackendChoice vk;
+  vk.requested = Backend::vulkan;
+  vk.max_chunk_bytes = 100 << 10;
+  try {
+    run_octree(v, req, vk);
+    FAIL("expected a device Error");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::device);
+    CHECK(std::string(e.what()).find("sample planes") != std::string::npos);
+  }
+  BackendChoice cpu;
+  cpu.requested = Backend::cpu;
+  const OctreeResult want = run_octree(v, req, cpu);
+  BackendChoice aut;
+  aut.requested = Backend::automatic;
+  aut.device = 0;  // an explicit device: auto uses lavapipe too
+  aut.max_chunk_bytes = 100 << 10;
+  const OctreeResult got = run_octree(v, req, aut);
+  CHECK(aut.used == Backend::cpu);
+  CHECK(aut.note.find("using the CPU path") != std::string::npos);
+  require_equal(got, want);
 }
