@@ -8,8 +8,11 @@
 // root (one cell, key 0). Only active cells (some surface crosses them) are listed: a parent is
 // active exactly when one of its children is, since siblings share the parent's centre.
 //
-// The device path keeps the whole volume in one storage buffer and each array in one buffer: larger
-// inputs are a device Error (and with --backend auto the CPU path); classify alone splits into slabs.
+// The device path keeps each array (the volume, every per-cell and per-slot array) in one device
+// allocation and dispatches each kernel over chunks whose bindings fit one storage-buffer window
+// (octree_device.cpp), so inputs beyond maxStorageBufferRange run; an array beyond the largest
+// allocation, or a window too small for one cell's sample planes, is a device Error (and with
+// --backend auto the CPU path).
 #pragma once
 #include <array>
 #include <cstdint>
