@@ -229,3 +229,31 @@ TEST_CASE("vulkan octree: a window too small for one cell is a device Error, aut
   CHECK(aut.note.find("using the CPU path") != std::string::npos);
   require_equal(got, want);
 }
+
+TEST_CASE("vulkan octree: any forced window either equals the CPU twins or is a device Error", "[vulkan][octree]") {
+  if (!have_vulkan()) return;
+  const Volume v = make_phantom(21);
+  OctreeRequest req;
+  req.keep_classify = true;
+  BackendChoice cpu;
+  cpu.requested = Backend::cpu;
+  const OctreeResult want = run_octree(v, req, cpu);
+  int ran = 0;
+  for (uint64_t limit : {uint64_t(1), uint64_t(16), uint64_t(3000), uint64_t(8000), uint64_t(9001), uint64_t(12000),
+                         uint64_t(20000), uint64_t(33333), uint64_t(70000)}) {
+    INFO("max_chunk_bytes " << limit);
+    BackendChoice vk;
+    vk.requested = Backend::vulkan;
+    vk.poison_outputs = true;
+    vk.max_chunk_bytes = limit;
+    try {
+      const OctreeResult got = run_octree(v, req, vk);
+      require_equal(got, want);
+      ++ran;
+    } catch (const Error& e) {
+      INFO(e.what());
+      CHECK(e.kind() == ErrorKind::device);  // never an internal error from an oversized binding
+    }
+  }
+  CHECK(ran >= 4);
+}
