@@ -87,7 +87,7 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
 
 BufferRange Buffer::window(uint64_t first, uint64_t end, uint64_t elem_bytes) const {
   const uint64_t align = ctx_->offset_alignment();
-  const uint64_t elems = bytes_ / elem_bytes;  // elements the buffer holds (≥ 1 but for tiny ones)
+  const uint64_t elems = bytes_ / elem_bytes;  // whole elements the buffer holds
   uint64_t base = std::min(first, elems ? elems - 1 : 0);
   while ((base * elem_bytes) % align) --base;  // at most align − 1 steps; 0 is always aligned
   const uint64_t offset = base * elem_bytes;

@@ -221,7 +221,9 @@ Context::Context(const ContextOptions& options) : forced_(options.forced) {
     if (heap) chunk_bytes_ = std::min<uint64_t>(chunk_bytes_, heap / 8);
     if (options.max_chunk_bytes) chunk_bytes_ = std::min<uint64_t>(chunk_bytes_, options.max_chunk_bytes);
     offset_alignment_ = std::max<uint64_t>(4, properties.limits.minStorageBufferOffsetAlignment);
-    // Whole arrays are single allocations (bound in windows), so their limit is the allocation size.
+    // Whole arrays are single allocations (bound in windows), so their limit is the allocation size:
+    // maxMemoryAllocationSize where the device reports it, never more than the heap (1 GiB, the
+    // spec's guaranteed minimum, when neither is known).
     max_allocation_bytes_ = heap ? heap : uint64_t(1) << 30;
     vk.vkGetPhysicalDeviceProperties2 = reinterpret_cast<PFN_vkGetPhysicalDeviceProperties2>(
         vk.vkGetInstanceProcAddr(instance, "vkGetPhysicalDeviceProperties2"));

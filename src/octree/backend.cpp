@@ -140,8 +140,9 @@ void run_backend(BackendChoice& choice, const std::function<void(host::Context&)
   dispatch_backend(choice, [&](host::Context& ctx) { device(ctx); }, [&] { cpu(); });
 }
 
-// Records a multi-level exclusive scan of `in` (n elements) into `out`; returns the buffer whose
-// element 0 will hold the total. Scratch buffers are kept in `scratch` until the submission ends.
+// Records a multi-level exclusive scan of `in` (n elements) into `out`, plus `carry` on every output
+// (windows of a longer array continue the previous windows' total); returns the buffer whose
+// element 0 will hold the total of these n. Scratch buffers stay in `scratch` until the submission ends.
 const host::Buffer& record_scan(host::Context& ctx, host::Recorder& rec, const host::BufferRange& in,
                                 const host::BufferRange& out, uint32_t n, std::deque<host::Buffer>& scratch,
                                 bool poison, uint32_t carry) {
