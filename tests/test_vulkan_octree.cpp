@@ -190,12 +190,12 @@ TEST_CASE("vulkan octree in small forced windows equals the CPU twins", "[vulkan
   WARN("chunked octree noise seed " << seed);
   INFO("chunked octree noise seed " << seed);
   std::mt19937_64 rng(seed);
-  // Rough noise: level 0 holds a third of the cells, more than one 512 KiB window of uint32
-  // (131,008 after alignment), so the scans and compacts split too.
-  const Volume noise = make_smoothed_noise(rng(), {96, 80, 90}, 2.0);
-  CHECK(compare(noise, 0.f, 0, false, 512 << 10, &chunks) > 140000);
+  // Rough noise: level 0 holds about a third of the cells, more than one 256 KiB window of uint32
+  // (65,472 after alignment), so the scans and compacts split too.
+  const Volume noise = make_smoothed_noise(rng(), {66, 64, 70}, 2.0);
+  CHECK(compare(noise, 0.f, 0, false, 256 << 10, &chunks) > 70000);
   CHECK(chunks > 100);
-  compare(noise, -0.1f, 0.1f, true, 512 << 10, &chunks);
+  compare(noise, -0.1f, 0.1f, true, 256 << 10, &chunks);
   CHECK(chunks > 100);
   // A limit just above the minimum that is a multiple of no alignment, on a non-cube grid.
   const Volume odd = make_smoothed_noise(rng(), {23, 31, 27}, 1.5);
