@@ -257,3 +257,14 @@ TEST_CASE("vulkan octree: any forced window either equals the CPU twins or is a 
   }
   CHECK(ran >= 4);
 }
+
+TEST_CASE("vulkan octree with level arrays beyond maxStorageBufferRange", "[.slow][vulkan][octree]") {
+  if (!have_vulkan()) return;
+  // Rough 200³ noise: about 2.6 M level-0 cells, so the QEF sums (112 bytes a cell, ~290 MB) and
+  // the slot arrays exceed lavapipe's 128 MiB window at its real limit, not only through the hook.
+  const Volume v = make_smoothed_noise(12345, {200, 200, 200}, 2.0);
+  size_t chunks = 0;
+  const size_t n = compare(v, 0.f, 0, false, 0, &chunks);
+  WARN(n << " level-0 cells, " << chunks << " extra chunks");
+  CHECK(n * 112 > (size_t(128) << 20));
+}
