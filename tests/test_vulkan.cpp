@@ -17,6 +17,7 @@
 #include "core/volume.hpp"
 #include "io/volume_reader.hpp"
 #include "octree/backend.hpp"
+#include "vulkan_env.hpp"
 #include "octree/ref/classify.hpp"
 #include "octree/ref/compact.hpp"
 #include "octree/ref/scan.hpp"
@@ -25,21 +26,7 @@ using namespace ivmesh;
 
 namespace {
 
-constexpr const char* k_lavapipe = "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json";
-
-// True when a Vulkan device exists (lavapipe by default); sets the driver variables once.
-bool have_vulkan() {
-  static const bool have = [] {
-    if (!std::getenv("VK_DRIVER_FILES") && !std::getenv("VK_ICD_FILENAMES") && std::filesystem::exists(k_lavapipe)) {
-      setenv("VK_DRIVER_FILES", k_lavapipe, 1);
-      setenv("VK_ICD_FILENAMES", k_lavapipe, 1);  // loaders older than 1.3.207
-    }
-    unsetenv("IVMESH_FORCE_DEVICE_FAILURE");
-    return !list_devices().empty();
-  }();
-  if (!have) WARN("no Vulkan device: skipping the Vulkan comparison");
-  return have;
-}
+bool have_vulkan() { return test::have_vulkan("Vulkan comparison"); }
 
 BackendChoice vulkan_choice() {
   BackendChoice c;

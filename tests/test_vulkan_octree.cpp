@@ -15,6 +15,7 @@
 #include "core/volume.hpp"
 #include "io/volume_reader.hpp"
 #include "octree/backend.hpp"
+#include "vulkan_env.hpp"
 #include "octree/octree.hpp"
 #include "synth/analytic.hpp"
 #include "synth/noise.hpp"
@@ -24,20 +25,7 @@ using namespace ivmesh;
 
 namespace {
 
-constexpr const char* k_lavapipe = "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json";
-
-bool have_vulkan() {
-  static const bool have = [] {
-    if (!std::getenv("VK_DRIVER_FILES") && !std::getenv("VK_ICD_FILENAMES") && std::filesystem::exists(k_lavapipe)) {
-      setenv("VK_DRIVER_FILES", k_lavapipe, 1);
-      setenv("VK_ICD_FILENAMES", k_lavapipe, 1);
-    }
-    unsetenv("IVMESH_FORCE_DEVICE_FAILURE");
-    return !list_devices().empty();
-  }();
-  if (!have) WARN("no Vulkan device: skipping the Vulkan octree comparison");
-  return have;
-}
+bool have_vulkan() { return test::have_vulkan("Vulkan octree comparison"); }
 
 template <class T>
 void require_same(const std::vector<T>& got, const std::vector<T>& want, const std::string& what) {

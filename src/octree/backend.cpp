@@ -186,19 +186,26 @@ struct CompactPush {
   uint32_t n, base, interval, phase, out_base;
 };
 
-}  // namespace
-
-ClassifyResult detail::classify_device(host::Context& ctx, const Volume& v, const ref::ClassifyParams& params,
-                               BackendChoice& choice) {
+// The result arrays of classify for v's cells (none when v has no cell), to be filled.
+ClassifyResult classify_arrays(const Volume& v, const ref::ClassifyParams& params) {
   ClassifyResult r;
-  const int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
-  const size_t cells = ref::cell_count(nx, ny, nz);
+  const size_t cells = ref::cell_count(v.dims[0], v.dims[1], v.dims[2]);
   if (cells == 0) return r;
-  r.cells = {nx - 1, ny - 1, nz - 1};
+  r.cells = {v.dims[0] - 1, v.dims[1] - 1, v.dims[2] - 1};
   r.code1.resize(cells);
   if (params.interval) r.code2.resize(cells);
   r.fmin.resize(cells);
   r.fmax.resize(cells);
+  return r;
+}
+
+}  // namespace
+
+ClassifyResult detail::classify_device(host::Context& ctx, const Volume& v, const ref::ClassifyParams& params,
+                               BackendChoice& choice) {
+  ClassifyResult r = classify_arrays(v, params);
+  const int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
+  if (r.code1.empty()) return r;
 
   // z-slabs of cells whose sample planes (cell planes + 1: one plane of overlap) fit one buffer.
   const uint64_t plane_bytes = uint64_t(nx) * uint64_t(ny) * 4;
@@ -274,15 +281,9 @@ ClassifyResult detail::classify_device(host::Context& ctx, const Volume& v, cons
 }
 
 ClassifyResult detail::classify_cpu(const Volume& v, const ref::ClassifyParams& params) {
-  ClassifyResult r;
+  ClassifyResult r = classify_arrays(v, params);
   const int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
-  const size_t cells = ref::cell_count(nx, ny, nz);
-  if (cells == 0) return r;
-  r.cells = {nx - 1, ny - 1, nz - 1};
-  r.code1.resize(cells);
-  if (params.interval) r.code2.resize(cells);
-  r.fmin.resize(cells);
-  r.fmax.resize(cells);
+  if (r.code1.empty()) return r;
   const int slabs = thread_count();
   ref::classify(v.data, nx, ny, nz, params, r.code1, r.code2, r.fmin, r.fmax, slabs);
   r.active = ref::active_cells(r.code1, r.code2, params.interval, 0, slabs);
