@@ -309,24 +309,62 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
   // faces (2:1 transitions, where the cell centres themselves make a flat tet). Interior lattice
   // points (not on the boundary, so the surface stays where it is) may then move too, within a
   // third of their shortest edge, and the repair runs again.
+  std::vector<uint8_t> on_boundary(nv, 0);
+  auto mobilise = [&](uint32_t v) {
+    if (reach[v] > 0 || on_boundary[v]) return;
+    double shortest = 1e300;
+    for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) {
+      const size_t u = items.list[i];
+      if (!items.is_tet(u)) continue;
+      for (int j = 0; j < 4; ++j)
+        if (items.vert(u, j) != v) shortest = std::min(shortest, norm(vpos(m, items.vert(u, j)) - vpos(m, v)));
+    }
+    if (shortest < 1e300) reach[v] = shortest / 3, anchor[v] = vpos(m, v);
+  };
   if (!bad.empty()) {
-    std::vector<uint8_t> on_boundary(nv, 0);
     for (uint32_t v : m.tris) on_boundary[v] = 1;
     for (size_t t : bad)
-      for (int k = 0; k < 4; ++k) {
-        const uint32_t v = items.vert(t, k);
-        if (reach[v] > 0 || on_boundary[v]) continue;
-        double shortest = 1e300;
-        for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) {
-          const size_t u = items.list[i];
-          if (!items.is_tet(u)) continue;
-          for (int j = 0; j < 4; ++j)
-            if (items.vert(u, j) != v) shortest = std::min(shortest, norm(vpos(m, items.vert(u, j)) - vpos(m, v)));
-        }
-        if (shortest < 1e300) reach[v] = shortest / 3, anchor[v] = vpos(m, v);
-      }
+      for (int k = 0; k < 4; ++k) mobilise(items.vert(t, k));
     by_deficit = true;
     repair();
+    bad.clear();
+    for (size_t i = 0; i < items.size(); ++i)
+      if (items.bad(i)) bad.push_back(i);
+  }
+  // Still bad: the neighbours make room. Sweeps over the vertices within two rings of what is bad
+  // (lattice points included), each moved to its star's best position (fewest bad items, least
+  // deficit, else the best worst tet), until nothing is bad or a sweep moves nothing.
+  std::vector<uint8_t> widened(bad.empty() ? 0 : nv, 0);
+  for (int sweep = 0; sweep < 24 && !bad.empty(); ++sweep) {
+    std::vector<uint32_t> region;
+    for (size_t t : bad)
+      for (int k = 0; k < 4; ++k) region.push_back(items.vert(t, k));
+    for (int ring = 0; ring < 2; ++ring) {
+      const size_t n = region.size();
+      for (size_t r = 0; r < n; ++r)
+        for (uint32_t i = items.start[region[r]]; i < items.start[region[r] + 1]; ++i)
+          for (int k = 0; k < 4; ++k) region.push_back(items.vert(items.list[i], k));
+      std::sort(region.begin(), region.end());
+      region.erase(std::unique(region.begin(), region.end()), region.end());
+    }
+    bool changed = false;
+    for (uint32_t v : region) {
+      mobilise(v);
+      if (!widened[v] && reach[v] > 0) reach[v] *= 1.5, widened[v] = 1;
+      if (reach[v] <= 0) continue;
+      Score q;
+      const Vec3 at = search(v, q);
+      if (at == vpos(m, v)) continue;
+      m.x[v] = at.x, m.y[v] = at.y, m.z[v] = at.z;
+      moved[v] = 1, changed = true;
+    }
+    bad.clear();
+    for (uint32_t v : region)
+      for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i)
+        if (items.bad(items.list[i])) bad.push_back(items.list[i]);
+    std::sort(bad.begin(), bad.end());
+    bad.erase(std::unique(bad.begin(), bad.end()), bad.end());
+    if (!changed) break;
   }
   // Whatever is still bad anywhere (a move above may have spoiled an item it was not looking at).
   for (size_t i = 0; i < items.size(); ++i)

@@ -5,7 +5,9 @@
 // minimiser. Rounds repeat until nothing is bad; what is left is pulled toward the cell centres as
 // a group. Should anything still be bad (2:1 transitions, where the cell centres themselves make a
 // flat tet), the interior lattice points of those tets may move too and the repair runs again,
-// each move then chosen by how much it reduces the bad tets' negative quality.
+// each move then chosen by how much it reduces the bad tets' negative quality. Last, sweeps over
+// two rings around what is still bad let the neighbours make room, in boxes 1.5 times as wide (a
+// vertex may then leave its cell by up to a sixth of it; every move keeps its star valid).
 #pragma once
 #include <vector>
 

@@ -10,6 +10,8 @@
 #   32417       interval over rough noise: 2 tets inverted after untangling at a 2:1 transition,
 #               where fixed interior lattice points and minimisers pinned on their cell faces made
 #               every one-vertex move fail (interior lattice points may now move in a second pass)
+#   40760       the same, where the neighbours had to make room (a third pass sweeps two rings
+#               around what is still bad, in a box 1.5 times the cell's)
 set -euo pipefail
 : "${IVMESH:?IVMESH must name the ivmesh binary}"
 GEN=$(dirname "$IVMESH")/ivmesh_soak_volume
@@ -17,7 +19,7 @@ GEN=$(dirname "$IVMESH")/ivmesh_soak_volume
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
-for s in 1319 1505 1000 1195 1876 32417; do
+for s in 1319 1505 1000 1195 1876 32417 40760; do
   DIMS= SPACING= SMOOTH= MODE= ISO= ISO2= BELOW= ELEMENT= OUTER= EXPECT=
   eval "$("$GEN" "$s" "$tmp/v.nrrd")"
   args=(--mode "$MODE" --iso "$ISO" --element "$ELEMENT")
