@@ -301,10 +301,16 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
       }
     }
   };
+  // A full look (an item with no movable vertex drops out of the rounds' list, and a move may
+  // spoil an item it was not looking at).
+  auto all_bad = [&] {
+    std::vector<size_t> b;
+    for (size_t i = 0; i < items.size(); ++i)
+      if (items.bad(i)) b.push_back(i);
+    return b;
+  };
   repair();
-  bad.clear();  // a full look: an item with no movable vertex drops out of the rounds' list
-  for (size_t i = 0; i < items.size(); ++i)
-    if (items.bad(i)) bad.push_back(i);
+  bad = all_bad();
   // What is still bad sits between fixed lattice points and minimisers pinned against their cell
   // faces (2:1 transitions, where the cell centres themselves make a flat tet). Interior lattice
   // points (not on the boundary, so the surface stays where it is) may then move too, within a
@@ -327,14 +333,13 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
       for (int k = 0; k < 4; ++k) mobilise(items.vert(t, k));
     by_deficit = true;
     repair();
-    bad.clear();
-    for (size_t i = 0; i < items.size(); ++i)
-      if (items.bad(i)) bad.push_back(i);
+    bad = all_bad();
   }
   // Still bad: the neighbours make room. Sweeps over the vertices within two rings of what is bad
   // (lattice points included), each moved to its star's best position (fewest bad items, least
   // deficit, else the best worst tet), until nothing is bad or a sweep moves nothing.
   std::vector<uint8_t> widened(bad.empty() ? 0 : nv, 0);
+  const bool sweeps = !bad.empty();
   for (int sweep = 0; sweep < 24 && !bad.empty(); ++sweep) {
     std::vector<uint32_t> region;
     for (size_t t : bad)
@@ -366,9 +371,11 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
     bad.erase(std::unique(bad.begin(), bad.end()), bad.end());
     if (!changed) break;
   }
-  // Whatever is still bad anywhere (a move above may have spoiled an item it was not looking at).
-  for (size_t i = 0; i < items.size(); ++i)
-    if (items.is_tet(i) ? items.quality(i) <= 0 : items.bad(i)) ++(items.is_tet(i) ? st.inverted_after : st.folds_after);
+  // What is left (the sweeps looked only around themselves); bad tets that are merely flat do not
+  // count as inverted.
+  if (sweeps) bad = all_bad();
+  for (size_t i : bad)
+    if (!items.is_tet(i) || items.quality(i) <= 0) ++(items.is_tet(i) ? st.inverted_after : st.folds_after);
   for (uint8_t b : moved) st.vertices_moved += b;
   return st;
 }
