@@ -406,6 +406,34 @@ TEST_CASE("check: iso distance maps physical coordinates back to index space", "
   CHECK(r["iso_distance_vox"]["count"] == 0);
 }
 
+TEST_CASE("check: iso distance walks to the isosurface where the first-order estimate overshoots", "[check]") {
+  Lattice l;
+  l.kuhn_cube(0, 0, 0);
+  store_boundary(l.m, 1);
+  Volume v = make_volume(4, 4, 4);
+  const float ramp[4] = {0.0f, 0.1f, 1.0f, 2.0f};  // a plateau, then a steep rise through 0.5
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) v.at(i, j, k) = ramp[i];
+  CheckOptions o;
+  o.volume = &v;
+  o.iso1 = 0.5;
+  json r = check_mesh(l.m, o);
+  const json& d = r["iso_distance_vox"];
+  REQUIRE(d["count"] == 8);
+  // F = 0.5 at x = 1 + 0.4/0.9. The vertices at x = 0 sit on the plateau, where |∇F| = 0.1 makes the
+  // first-order estimate 0.5/0.1 = 5 voxels; the true distance is 1.444.
+  CHECK(d["first_order_max"].get<double>() == Approx(5.0));
+  CHECK(d["max"].get<double>() == Approx(1.0 + 0.4 / 0.9).epsilon(1e-9));
+  CHECK(d["mean"].get<double>() == Approx(0.5 * (1.0 + 0.4 / 0.9) + 0.5 * (0.4 / 0.9)).epsilon(1e-9));
+  CHECK(d["unbracketed"] == 0);
+  // An isovalue the field never reaches: nothing to walk to, so the first-order estimate stays.
+  o.iso1 = 10.0;
+  r = check_mesh(l.m, o);
+  CHECK(r["iso_distance_vox"]["unbracketed"] == 8);
+  CHECK(r["iso_distance_vox"]["max"].get<double>() == Approx(r["iso_distance_vox"]["first_order_max"].get<double>()));
+}
+
 TEST_CASE("check: check output does not depend on the thread count", "[check]") {
   Lattice l;
   for (int k = 0; k < 6; ++k)

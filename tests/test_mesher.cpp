@@ -918,6 +918,7 @@ TEST_CASE("mesher: hydrogen orbital at 0.05 and 0.2: valid, 3 components genus {
     check_valid(r);
     check_topology(r, 3, {0, 0, 1});
     CHECK(euler_total(r) == 4);
+    CHECK(iso_max(r) < 0.5);  // a smooth field: the boundary is close to F = iso everywhere
   }
 }
 
@@ -946,6 +947,10 @@ void check_real_crop(const char* file, double iso, int label = 0, int64_t size =
   const json r = mesh_real(name, c, iso);
   INFO(name << ": iso_max " << iso_max(r));
   check_valid(r);
+  // Every boundary vertex stays within a cell diagonal (√3 voxels) of the isosurface: a dual vertex
+  // lies in a cell the surface crosses, and repair must not drag it away. (The checker's distance is
+  // an upper bound, so this cannot pass by underestimating.)
+  CHECK(iso_max(r) < 1.75);
 }
 
 }  // namespace

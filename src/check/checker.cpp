@@ -117,7 +117,9 @@ std::string format_check_report(const json& r) {
   if (r.contains("iso_distance_vox")) {
     const json& d = r["iso_distance_vox"];
     o << "  iso distance (voxels): max " << num(d["max"]) << ", mean " << num(d["mean"]) << " over "
-      << d["count"] << " vertices\n";
+      << d["count"] << " vertices";
+    if (d.value("unbracketed", size_t(0)) > 0) o << " (" << d["unbracketed"] << " by first-order estimate)";
+    o << "\n";
   }
   return o.str();
 }

@@ -39,13 +39,19 @@
 //   histograms            {name: {lo, hi, counts[], below, above}} fixed bins per metric
 //   examples              {criterion: [up to 10 element / vertex ids]}; hexes are numbered after
 //                         tets (surface-only: quads after triangles)
-//   iso_distance_vox      with a volume and iso1: {max, mean, count, flat}: over boundary vertices
-//                         on tag-1 (α1) or tag-2 (α2) faces, |F(v) − α| / |∇F(v)| with v mapped back
-//                         to index space by the inverse of origin + direction·diag(spacing)·idx,
-//                         F the trilinear interpolant and ∇F its exact gradient in index units
-//                         (interpolant_gradient_index). Vertices with no tagged face and no tag-3/4
-//                         face use the nearer of the given isovalues; `flat` counts vertices with
-//                         ∇F = 0 (left out).
+//   iso_distance_vox      with a volume and iso1: {max, mean, count, flat, unbracketed,
+//                         first_order_max, first_order_mean}: over boundary vertices on tag-1 (α1)
+//                         or tag-2 (α2) faces, with v mapped back to index space by the inverse of
+//                         origin + direction·diag(spacing)·idx, F the trilinear interpolant and ∇F
+//                         its exact gradient in index units (interpolant_gradient_index). max/mean:
+//                         the distance to the nearest point of F = α found along the line v ± t∇F
+//                         and, when that is over ¼ voxel, on the edges of an 8³ sub-lattice of the
+//                         cells within reach (an upper bound on the true distance, within about
+//                         0.22 voxel of it; beyond the outer samples F is the clamped field);
+//                         first_order_*: |F(v) − α| / |∇F(v)|, also used for the `unbracketed`
+//                         vertices with no crossing found within 8 voxels. Vertices with no
+//                         tagged face and no tag-3/4 face use the nearer of the given isovalues;
+//                         `flat` counts vertices with ∇F = 0 (left out).
 // valid additionally requires: a non-empty mesh, no folds, an oriented boundary and, when the mesh
 // stores boundary faces, that they match the computed boundary and point the same way.
 #pragma once

@@ -1,12 +1,134 @@
-// iso_distance_vox: how far the boundary vertices lie from their isosurface, in voxels (first-order
-// estimate |F − α| / |∇F| with F the trilinear interpolant and ∇F its exact gradient in index
-// units). See checker.hpp for which vertices are measured against which isovalue.
+// iso_distance_vox: how far the boundary vertices lie from their isosurface, in voxels. The
+// first-order estimate |F − α| / |∇F| (F the trilinear interpolant, ∇F its exact gradient in index
+// units) is cheap but overshoots where |∇F| is small, e.g. on the noisy plateaus of CT; so each vertex
+// also walks the line through it along ±∇F to the first crossing of F = α and bisects it, and where
+// that crossing is more than a quarter voxel away (a slanted gradient, a missed thin feature) looks
+// for a nearer crossing on a fine lattice of the cells around it. Both find points of the isosurface,
+// so the distance reported in max/mean is an upper bound on the true one; vertices with no crossing
+// within reach keep the first-order estimate and are counted as `unbracketed`. See checker.hpp for
+// which vertices are measured against which isovalue.
+#include <algorithm>
 #include <cmath>
 
 #include "check/check_internal.hpp"
 #include "core/field.hpp"
 
 namespace ivmesh::check_detail {
+
+namespace {
+
+// Distance from p along the unit direction u to the first point where F − α changes sign, or −1 when
+// there is none within `reach` voxels inside the image extent. Steps of 1/8 voxel, then bisection.
+// Beyond the outer samples F is the clamped field F(clamp(q)), as trilinear_value and the mesher have it.
+double crossing_along(const Volume& vol, const Vec3& p, const Vec3& u, double alpha, double f0, double reach) {
+  constexpr double step = 0.125;
+  auto inside = [&](const Vec3& q) {  // the image extent: half a voxel beyond the outer samples
+    for (int a = 0; a < 3; ++a)
+      if (!(q[a] >= -0.5 && q[a] <= double(vol.dims[size_t(a)]) - 0.5)) return false;
+    return true;
+  };
+  const bool above = f0 > alpha;
+  double t0 = 0;
+  for (double t1 = step; t0 < reach; t0 = t1, t1 += step) {
+    const Vec3 q = p + t1 * u;
+    if (!inside(q)) return -1;
+    const double f = trilinear_value(vol, q);
+    if ((f > alpha) == above && f != alpha) continue;
+    double lo = t0, hi = t1;  // F − α keeps the sign of f0 at lo and not at hi
+    for (int it = 0; it < 40; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const double fm = trilinear_value(vol, p + mid * u);
+      ((fm > alpha) == above && fm != alpha ? lo : hi) = mid;
+    }
+    return hi;
+  }
+  return -1;
+}
+
+// Distance from p to the nearest point of F = α that lies on the edges of an 8×8×8 sub-lattice of
+// the cells within `radius` voxels, or +∞ when there is none. The trilinear interpolant is linear
+// along every axis-parallel line, so each such crossing is exactly on the isosurface: the result is
+// an upper bound on the true distance, within about one sub-cell diagonal (0.22 voxel) of it.
+// Cells are visited in shells of growing Chebyshev radius around p's cell and skipped when their box
+// is farther than the best crossing so far, or when their corners do not straddle α. Outside the
+// sample box the field is clamped, so a crossing on the box's face stands for the whole ray out of it
+// (the vertices on the image extent's faces, half a voxel out, are measured to that ray).
+double nearest_on_sublattice(const Volume& vol, const Vec3& p, double alpha, double radius) {
+  constexpr int n = 8;
+  int64_t home[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    if (vol.dims[size_t(a)] < 2) return INFINITY;
+    hi[a] = vol.dims[size_t(a)] - 2;
+    home[a] = std::clamp<int64_t>(int64_t(std::floor(p[a])), 0, hi[a]);
+  }
+  double best2 = radius * radius;
+  double best = radius;
+  bool found = false;
+  const int64_t R = int64_t(std::ceil(radius)) + 1;
+  double f[n + 1][n + 1][n + 1];
+  for (int64_t r = 0; r <= R && double(r - 1) < best; ++r)
+    for (int64_t dk = -r; dk <= r; ++dk)
+      for (int64_t dj = -r; dj <= r; ++dj)
+        for (int64_t di = -r; di <= r; ++di) {
+          if (std::max({std::llabs(di), std::llabs(dj), std::llabs(dk)}) != r) continue;
+          const int64_t c[3] = {home[0] + di, home[1] + dj, home[2] + dk};
+          if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] > hi[0] || c[1] > hi[1] || c[2] > hi[2]) continue;
+          double box2 = 0;
+          for (int a = 0; a < 3; ++a) {
+            const double lo = c[a] == 0 ? -INFINITY : double(c[a]), up = c[a] == hi[a] ? INFINITY : double(c[a] + 1);
+            const double g = std::max({lo - p[a], 0.0, p[a] - up});
+            box2 += g * g;
+          }
+          if (box2 >= best2) continue;
+          double v[2][2][2], lo = INFINITY, up = -INFINITY;
+          for (int z = 0; z < 2; ++z)
+            for (int y = 0; y < 2; ++y)
+              for (int x = 0; x < 2; ++x) {
+                v[z][y][x] = double(vol.at(c[0] + x, c[1] + y, c[2] + z));
+                lo = std::min(lo, v[z][y][x]);
+                up = std::max(up, v[z][y][x]);
+              }
+          if (!(lo <= alpha && alpha <= up)) continue;
+          for (int z = 0; z <= n; ++z)
+            for (int y = 0; y <= n; ++y)
+              for (int x = 0; x <= n; ++x) {
+                const double u = double(x) / n, w = double(y) / n, t = double(z) / n;
+                const double a0 = v[0][0][0] + u * (v[0][0][1] - v[0][0][0]);
+                const double a1 = v[0][1][0] + u * (v[0][1][1] - v[0][1][0]);
+                const double a2 = v[1][0][0] + u * (v[1][0][1] - v[1][0][0]);
+                const double a3 = v[1][1][0] + u * (v[1][1][1] - v[1][1][0]);
+                const double b0 = a0 + w * (a1 - a0), b1 = a2 + w * (a3 - a2);
+                f[z][y][x] = b0 + t * (b1 - b0) - alpha;
+              }
+          auto consider = [&](double x, double y, double z) {
+            const double q[3] = {double(c[0]) + x / n, double(c[1]) + y / n, double(c[2]) + z / n};
+            double d2 = 0;
+            for (int a = 0; a < 3; ++a) {  // distance to q's preimage under the clamp
+              const double lo = q[a] <= 0 ? -INFINITY : q[a], up = q[a] >= double(hi[a] + 1) ? INFINITY : q[a];
+              const double g = std::max({lo - p[a], 0.0, p[a] - up});
+              d2 += g * g;
+            }
+            if (d2 < best2) {
+              best2 = d2;
+              best = std::sqrt(d2);
+              found = true;
+            }
+          };
+          // Along each axis-parallel sub-edge whose ends differ in sign (or touch zero): the crossing.
+          for (int z = 0; z <= n; ++z)
+            for (int y = 0; y <= n; ++y)
+              for (int x = 0; x <= n; ++x) {
+                const double f0 = f[z][y][x];
+                if (f0 == 0) consider(x, y, z);
+                if (x < n && (f0 < 0) != (f[z][y][x + 1] < 0)) consider(x + f0 / (f0 - f[z][y][x + 1]), y, z);
+                if (y < n && (f0 < 0) != (f[z][y + 1][x] < 0)) consider(x, y + f0 / (f0 - f[z][y + 1][x]), z);
+                if (z < n && (f0 < 0) != (f[z + 1][y][x] < 0)) consider(x, y, z + f0 / (f0 - f[z + 1][y][x]));
+              }
+        }
+  return found ? best : INFINITY;
+}
+
+}  // namespace
 
 nlohmann::json iso_distance(const Mesh& m, const std::vector<BFace>& faces, const std::vector<int32_t>& face_tag,
                             const Volume& vol, double iso1, std::optional<double> iso2) {
@@ -34,6 +156,8 @@ nlohmann::json iso_distance(const Mesh& m, const std::vector<BFace>& faces, cons
       inv[r][c] = (A[r1][c1] * A[r2][c2] - A[r1][c2] * A[r2][c1]) / det;
     }
   std::vector<double> dist(nv, -1.0);  // −1: not measured, −2: flat gradient
+  std::vector<double> first(nv, -1.0);  // first-order estimate, where measured
+  std::vector<uint8_t> unbracketed(nv, 0);
   const int slabs = std::max(1, std::min(thread_count(), int(nv / 16384 + 1)));
   parallel_slabs(nv, slabs, [&](int, size_t v0, size_t v1) {
     for (size_t v = v0; v < v1; ++v) {
@@ -53,25 +177,56 @@ nlohmann::json iso_distance(const Mesh& m, const std::vector<BFace>& faces, cons
       Vec3 p;
       for (int r = 0; r < 3; ++r) p[r] = inv[r][0] * d[0] + inv[r][1] * d[1] + inv[r][2] * d[2];
       const double F = trilinear_value(vol, p);
-      const double g = norm(interpolant_gradient_index(vol, p));
+      const Vec3 grad = interpolant_gradient_index(vol, p);
+      const double g = norm(grad);
       double best = INFINITY;
       for (int i = 0; i < na; ++i) best = std::min(best, std::fabs(F - alphas[i]));
       if (best == 0) {
-        dist[v] = 0;
-      } else if (!(g > 0) || !std::isfinite(best / g)) {
+        dist[v] = first[v] = 0;
+        continue;
+      }
+      if (!(g > 0) || !std::isfinite(best / g)) {
         dist[v] = -2;
+        continue;
+      }
+      first[v] = best / g;
+      // Look a little past the first-order estimate, at least 2 and at most 8 voxels.
+      const double reach = std::clamp(2 * first[v], 2.0, 8.0);
+      // The walk follows the clamped field: beyond the outer samples it is constant across the face.
+      Vec3 dir = grad;
+      for (int a = 0; a < 3; ++a)
+        if (p[a] < 0 || p[a] > double(vol.dims[size_t(a)] - 1)) dir[a] = 0;
+      const double dn = norm(dir);
+      const Vec3 u = dn > 0 ? (1 / dn) * dir : (1 / g) * grad, w = -1.0 * u;
+      double line = INFINITY;
+      for (int i = 0; i < na; ++i)
+        for (const Vec3* dir : {&u, &w}) {
+          const double t = crossing_along(vol, p, *dir, alphas[i], F, std::min(reach, line));
+          if (t >= 0) line = std::min(line, t);
+        }
+      // Where the line's answer is not clearly small (a slanted or missed crossing), search the
+      // cells around v for a nearer point of the isosurface.
+      if (!(line <= 0.25))
+        for (int i = 0; i < na; ++i)
+          line = std::min(line, nearest_on_sublattice(vol, p, alphas[i], std::min(line, 8.0)));
+      if (std::isfinite(line)) {
+        dist[v] = line;
       } else {
-        dist[v] = best / g;
+        dist[v] = first[v];
+        unbracketed[v] = 1;
       }
     }
   });
-  double mx = 0, sum = 0;
-  size_t count = 0, flat = 0;
+  double mx = 0, sum = 0, fmx = 0, fsum = 0;
+  size_t count = 0, flat = 0, nunbracketed = 0;
   for (size_t v = 0; v < nv; ++v) {
     if (dist[v] == -2) ++flat;
     if (dist[v] < 0) continue;
     mx = std::max(mx, dist[v]);
     sum += dist[v];
+    fmx = std::max(fmx, first[v]);
+    fsum += first[v];
+    nunbracketed += unbracketed[v];
     ++count;
   }
   nlohmann::json j;
@@ -79,6 +234,10 @@ nlohmann::json iso_distance(const Mesh& m, const std::vector<BFace>& faces, cons
   j["mean"] = count ? nlohmann::json(sum / double(count)) : nlohmann::json(nullptr);
   j["count"] = count;
   j["flat"] = flat;
+  j["unbracketed"] = nunbracketed;
+  j["first_order_max"] = count ? nlohmann::json(fmx) : nlohmann::json(nullptr);
+  j["first_order_mean"] = count ? nlohmann::json(fsum / double(count)) : nlohmann::json(nullptr);
+  j["method"] = "gradient_line_search";
   j["gradient"] = "interpolant_gradient_index";
   return j;
 }
