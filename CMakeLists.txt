@@ -63,8 +63,10 @@ if(IVMESH_TESTS)
   add_library(catch_main STATIC ${CMAKE_SOURCE_DIR}/tests/catch_main.cpp)
   target_link_libraries(catch_main PUBLIC Catch2::Catch2)
   file(GLOB IVMESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
-  add_executable(ivmesh_tests ${IVMESH_TEST_SOURCES})
-  target_include_directories(ivmesh_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  # huge_pages.cpp: the program's operator new (tools/huge_pages.cpp), so the suite allocates as
+  # ivmesh does and its own tests can check it.
+  add_executable(ivmesh_tests ${IVMESH_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/tools/huge_pages.cpp)
+  target_include_directories(ivmesh_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/tools)
   target_link_libraries(ivmesh_tests PRIVATE ivmesh_lib catch_main)
   target_compile_definitions(ivmesh_tests PRIVATE
     IVMESH_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"

@@ -12,6 +12,7 @@
 
 #include "backend_options.hpp"
 #include "cli.hpp"
+#include "huge_pages.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "extract/mesher.hpp"
@@ -107,6 +108,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
   j["mesh_backend"] = mesh_backend;
   if (!chosen.choice.note.empty()) j["backend_note"] = chosen.choice.note;
   j["threads"] = thread_count();
+  j["transparent_hugepages"] = transparent_hugepage_mode();
+  j["huge_page_advice"] = huge_page_advice();
   j["input"] = {{"name", input}, {"dims", volume.dims}};
   j["tets"] = tets;
   j["elements"] = elements;
@@ -132,9 +135,10 @@ int cmd_bench(const std::vector<std::string>& argv) {
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  std::printf("ivmesh bench: %s (%lld x %lld x %lld), %s %s, %d thread(s), best of %d, mesh minimisers on %s\n", input.c_str(),
-              (long long)volume.dims[0], (long long)volume.dims[1], (long long)volume.dims[2], mode.c_str(),
-              el.c_str(), thread_count(), repeat, mesh_backend.c_str());
+  std::printf("ivmesh bench: %s (%lld x %lld x %lld), %s %s, %d thread(s), best of %d, mesh minimisers on %s, THP %s\n",
+              input.c_str(), (long long)volume.dims[0], (long long)volume.dims[1], (long long)volume.dims[2],
+              mode.c_str(), el.c_str(), thread_count(), repeat, mesh_backend.c_str(),
+              j["transparent_hugepages"].get<std::string>().c_str());
   std::printf("  %-10s %10s %10s %14s\n", "stage", "ms", "cpu ms", "rate");
   for (auto& [k, v] : j["stages"].items()) {
     std::printf("  %-10s %10.1f %10.1f %14.3g %s", k.c_str(), v["ms"].get<double>(), v["cpu_ms"].get<double>(),
