@@ -30,12 +30,10 @@
 #if IVMESH_OWN_NEW
 namespace {
 
-constexpr std::size_t kAdviseFrom = std::size_t(4) << 20;  // as reserve_huge
-
 void* allocate(std::size_t n) {
   for (;;) {
     if (void* p = std::malloc(n ? n : 1)) {
-      if (n >= kAdviseFrom) ivmesh::advise_huge_pages(p, n);
+      if (n >= ivmesh::kHugeAdviceMinBytes) ivmesh::advise_huge_pages(p, n);
       return p;
     }
     const std::new_handler h = std::get_new_handler();

@@ -17,6 +17,10 @@ namespace ivmesh::check_detail {
 
 namespace {
 
+// How far x lies outside [lo, up] (0 inside); an infinite end stands for the clamped field's ray
+// beyond the outer samples.
+double gap(double x, double lo, double up) { return std::max({lo - x, 0.0, x - up}); }
+
 // Distance from p along the unit direction u to the first point where F − α changes sign, or −1 when
 // there is none within `reach` voxels inside the image extent. Steps of 1/8 voxel, then bisection.
 // Beyond the outer samples F is the clamped field F(clamp(q)), as trilinear_value and the mesher have it.
@@ -75,8 +79,7 @@ double nearest_on_sublattice(const Volume& vol, const Vec3& p, double alpha, dou
           if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] > hi[0] || c[1] > hi[1] || c[2] > hi[2]) continue;
           double box2 = 0;
           for (int a = 0; a < 3; ++a) {
-            const double lo = c[a] == 0 ? -INFINITY : double(c[a]), up = c[a] == hi[a] ? INFINITY : double(c[a] + 1);
-            const double g = std::max({lo - p[a], 0.0, p[a] - up});
+            const double g = gap(p[a], c[a] == 0 ? -INFINITY : double(c[a]), c[a] == hi[a] ? INFINITY : double(c[a] + 1));
             box2 += g * g;
           }
           if (box2 >= best2) continue;
@@ -89,6 +92,8 @@ double nearest_on_sublattice(const Volume& vol, const Vec3& p, double alpha, dou
                 up = std::max(up, v[z][y][x]);
               }
           if (!(lo <= alpha && alpha <= up)) continue;
+          // The trilinear interpolant of this cell's corners, written out rather than 729 calls of
+          // trilinear_value: its locate() per point cost 1 CPU-s more on the MRI's check.
           for (int z = 0; z <= n; ++z)
             for (int y = 0; y <= n; ++y)
               for (int x = 0; x <= n; ++x) {
@@ -104,8 +109,7 @@ double nearest_on_sublattice(const Volume& vol, const Vec3& p, double alpha, dou
             const double q[3] = {double(c[0]) + x / n, double(c[1]) + y / n, double(c[2]) + z / n};
             double d2 = 0;
             for (int a = 0; a < 3; ++a) {  // distance to q's preimage under the clamp
-              const double lo = q[a] <= 0 ? -INFINITY : q[a], up = q[a] >= double(hi[a] + 1) ? INFINITY : q[a];
-              const double g = std::max({lo - p[a], 0.0, p[a] - up});
+              const double g = gap(p[a], q[a] <= 0 ? -INFINITY : q[a], q[a] >= double(hi[a] + 1) ? INFINITY : q[a]);
               d2 += g * g;
             }
             if (d2 < best2) {
@@ -200,8 +204,8 @@ nlohmann::json iso_distance(const Mesh& m, const std::vector<BFace>& faces, cons
       const Vec3 u = dn > 0 ? (1 / dn) * dir : (1 / g) * grad, w = -1.0 * u;
       double line = INFINITY;
       for (int i = 0; i < na; ++i)
-        for (const Vec3* dir : {&u, &w}) {
-          const double t = crossing_along(vol, p, *dir, alphas[i], F, std::min(reach, line));
+        for (const Vec3* way : {&u, &w}) {
+          const double t = crossing_along(vol, p, *way, alphas[i], F, std::min(reach, line));
           if (t >= 0) line = std::min(line, t);
         }
       // Where the line's answer is not clearly small (a slanted or missed crossing), search the
@@ -237,7 +241,7 @@ nlohmann::json iso_distance(const Mesh& m, const std::vector<BFace>& faces, cons
   j["unbracketed"] = nunbracketed;
   j["first_order_max"] = count ? nlohmann::json(fmx) : nlohmann::json(nullptr);
   j["first_order_mean"] = count ? nlohmann::json(fsum / double(count)) : nlohmann::json(nullptr);
-  j["method"] = "gradient_line_search";
+  j["method"] = "gradient_line_then_sublattice";
   j["gradient"] = "interpolant_gradient_index";
   return j;
 }

@@ -12,13 +12,16 @@ namespace ivmesh {
 // Advises huge pages for the 2 MiB-aligned part of [p, p + bytes) (Linux; elsewhere a no-op).
 void advise_huge_pages(void* p, size_t bytes);
 
+// The smallest fresh block worth the advice (smaller ones are mostly reused heap memory).
+inline constexpr size_t kHugeAdviceMinBytes = size_t(4) << 20;
+
 // Reserves room for n elements and, when that allocated fresh memory of at least 4 MiB, advises
 // huge pages for it before anything touches it.
 template <class T>
 void reserve_huge(std::vector<T>& v, size_t n) {
   if (v.capacity() >= n) return;
   v.reserve(n);
-  if (n * sizeof(T) >= (size_t(4) << 20)) advise_huge_pages(v.data() + v.size(), (v.capacity() - v.size()) * sizeof(T));
+  if (n * sizeof(T) >= kHugeAdviceMinBytes) advise_huge_pages(v.data() + v.size(), (v.capacity() - v.size()) * sizeof(T));
 }
 
 // Room for `extra` more elements: on a shortfall the vector grows by at least half (advised as
