@@ -8,7 +8,7 @@
 #include "core/field.hpp"
 #include "extract/dual_context.hpp"
 #include "extract/mesher.hpp"
-#include "extract/region.hpp"
+#include "core/region.hpp"
 #include "extract/tetrahedralize.hpp"
 #include "mesh_validity.hpp"
 #include "octree/leaf_set.hpp"

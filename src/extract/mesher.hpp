@@ -7,7 +7,7 @@
 
 #include "core/mesh.hpp"
 #include "core/volume.hpp"
-#include "extract/region.hpp"
+#include "core/region.hpp"
 #include "octree/backend.hpp"
 
 namespace ivmesh {

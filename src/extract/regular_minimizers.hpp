@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "core/volume.hpp"
-#include "extract/region.hpp"
+#include "core/region.hpp"
 #include "octree/backend.hpp"
 
 namespace ivmesh {

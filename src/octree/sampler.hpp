@@ -10,7 +10,7 @@
 #include "core/hash_map.hpp"
 #include "core/vec3.hpp"
 #include "core/volume.hpp"
-#include "extract/region.hpp"
+#include "core/region.hpp"
 #include "octree/lattice.hpp"
 
 namespace ivmesh {

@@ -1,4 +1,4 @@
-#include "extract/region.hpp"
+#include "core/region.hpp"
 
 #include <algorithm>
 #include <cmath>
