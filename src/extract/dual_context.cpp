@@ -25,8 +25,8 @@ void fill_none(std::vector<uint32_t>& v, size_t n) {
 
 }  // namespace
 
-DualContext::DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers* pre)
-    : L_(leaves), mesh_(&mesh), whole_(true), pre_(pre), cell_size_(&own_cell_size_) {
+DualContext::DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers* pre, const LevelMinimizers* coarse)
+    : L_(leaves), mesh_(&mesh), whole_(true), pre_(pre), coarse_(coarse), cell_size_(&own_cell_size_) {
   const FieldSampler& S = sampler();
   for (int a = 0; a < 3; ++a) nc_[a] = L_.cells(a), ns_[a] = S.ext(a);
   nc01_ = size_t(nc_[0] * nc_[1]), ns01_ = size_t(ns_[0] * ns_[1]);
@@ -79,12 +79,37 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers
           own_irregular_[cell >> 6] |= uint64_t(1) << (cell & 63);
         }
   }
+  if (L_.has_coarse()) mark_beside_coarse();
   mask_ = own_mask_.data();
   irregular_ = own_irregular_.data();
 }
 
+// Voxel leaves with a coarse leaf among their 26 neighbours take the general path (their rings
+// hold bigger leaves); so do the cells inside coarse leaves, which the walk reaches through them.
+void DualContext::mark_beside_coarse() {
+  parallel_slabs(size_t(nc_[2]), thread_count(), [&](int, size_t kb, size_t ke) {
+    for (int64_t k = int64_t(kb); k < int64_t(ke); ++k)
+      for (int64_t j = 0; j < nc_[1]; ++j)
+        for (int64_t i = 0; i < nc_[0]; ++i) {
+          bool beside = L_.voxel_level(i, j, k) > kDepth;
+          for (int64_t dk = -1; dk <= 1 && !beside; ++dk)
+            for (int64_t dj = -1; dj <= 1 && !beside; ++dj)
+              for (int64_t di = -1; di <= 1 && !beside; ++di) {
+                const int64_t a = i + di, b = j + dj, c = k + dk;
+                if (a < 0 || b < 0 || c < 0 || a >= nc_[0] || b >= nc_[1] || c >= nc_[2]) continue;
+                beside = L_.voxel_level(a, b, c) > kDepth;
+              }
+          if (beside) {
+            const size_t cell = cell_index(i, j, k);
+            // Slabs of z own whole 64-bit words only where a layer is a multiple of 64 cells.
+            __atomic_fetch_or(&own_irregular_[cell >> 6], uint64_t(1) << (cell & 63), __ATOMIC_RELAXED);
+          }
+        }
+  });
+}
+
 DualContext::DualContext(const DualContext& whole, SlabWorker)
-    : L_(whole.L_), mesh_(nullptr), whole_(false), pre_(whole.pre_), cell_size_(&own_cell_size_),
+    : L_(whole.L_), mesh_(nullptr), whole_(false), pre_(whole.pre_), coarse_(whole.coarse_), cell_size_(&own_cell_size_),
       nc01_(whole.nc01_), ns01_(whole.ns01_), mask_(whole.mask_), irregular_(whole.irregular_) {
   for (int a = 0; a < 3; ++a) nc_[a] = whole.nc_[a], ns_[a] = whole.ns_[a];
 }
@@ -298,8 +323,16 @@ uint32_t DualContext::minimizer(const Leaf& l) {
   if (found != ~0u) return found;
   if (slab_ && ((l.z >> kDepth) < slab_k0_ - 1 || (l.z >> kDepth) > slab_k1_))
     throw internal_error("extraction reached a leaf outside its slab");
-  const LeafBoundary B = L_.boundary(l);
-  const uint32_t id = solve_minimizer(l, &B);
+  uint32_t id;
+  Vec3 x;
+  // A coarse leaf takes its octree cell's minimiser: the QEF of all its voxel edges' Hermite data.
+  if (l.level > kDepth && coarse_ && coarse_->find(l, x)) {
+    const double size = double(l.size()) / kVoxel;
+    id = add_vertex(x, true, lattice_to_index(l.corner()) + Vec3(0.5 * size, 0.5 * size, 0.5 * size), size);
+  } else {
+    const LeafBoundary B = L_.boundary(l);
+    id = solve_minimizer(l, &B);
+  }
   leaf_ids_.insert(key, id);
   if (slab_) slab_->split_key.push_back(key), slab_->split_local.push_back(id), slab_->split_is_leaf.push_back(1);
   return id;

@@ -17,6 +17,7 @@
 #include "core/hash_map.hpp"
 #include "core/mesh.hpp"
 #include "extract/regular_minimizers.hpp"
+#include "octree/leaf_selection.hpp"
 #include "octree/leaf_set.hpp"
 
 namespace ivmesh {
@@ -52,7 +53,10 @@ class DualContext {
   // first use) and its vertices go to `mesh`.
   // `pre`: minimisers of regular voxel cells from the octree backend (regular_minimizers.hpp), used
   // where present so the mesh is the same on every backend; null: solve every cell here.
-  DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers* pre = nullptr);
+  // `coarse`: the octree minimisers of coarse leaves (leaf_selection.hpp); a coarse leaf without one
+  // is solved here from its boundary edges.
+  DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers* pre = nullptr,
+              const LevelMinimizers* coarse = nullptr);
   // A slab worker that shares `whole`'s masks (whole must outlive it); start each slab with
   // begin_slab and finish it with end_slab.
   struct SlabWorker {};
@@ -132,6 +136,7 @@ class DualContext {
   uint32_t sample_vertex_slow(size_t index);
   uint32_t cell_minimizer_slow(size_t index);
   void set_range(int64_t k0, int64_t k1);
+  void mark_beside_coarse();
   void copy_edge_layers(std::vector<uint64_t>& out, int64_t sample_layer, int64_t cell_layer) const;
 
  public:
@@ -143,6 +148,7 @@ class DualContext {
   const bool whole_;
   SlabVertices* slab_ = nullptr;
   const CellMinimizers* pre_ = nullptr;
+  const LevelMinimizers* coarse_ = nullptr;
   HashMap64 lattice_ids_, leaf_ids_, five_tet_memo_;
   mutable HashMap64 kind_memo_;
   std::vector<float> own_cell_size_;

@@ -15,6 +15,7 @@
 #include "core/volume.hpp"
 #include "core/region.hpp"
 #include "octree/backend.hpp"
+#include "octree/octree.hpp"
 
 namespace ivmesh {
 
@@ -29,7 +30,18 @@ struct CellMinimizers {
   int64_t find(uint64_t c) const;
 };
 
-// Empty when the region's mode is not covered (see above).
+// The octree for a region's surfaces: level 0 only, or all levels for leaf selection (every mode;
+// --below runs as the interval [lowest, A], so its surface is the octree's surface 2).
+struct RegionOctree {
+  OctreeResult octree;
+  bool ran = false;            // false: not covered (see above), nothing ran
+  bool level0_usable = false;  // level 0's in-masks are the sampler's (the covered modes)
+  bool interval = false;       // the octree's field is an interval
+  int out1_surface = 1;        // the octree surface of the sampler's st_out1 crossings
+};
+RegionOctree region_octree(const Volume& volume, const RegionSpec& region, bool all_levels, BackendChoice& choice);
+// Level 0's minimisers; empty when the region's mode is not covered (see above).
+CellMinimizers level0_minimizers(const Volume& volume, const RegionOctree& octree);
 CellMinimizers regular_minimizers(const Volume& volume, const RegionSpec& region, BackendChoice& choice);
 
 }  // namespace ivmesh

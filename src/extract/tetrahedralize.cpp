@@ -169,8 +169,8 @@ struct Emitter {
           }
           if (split || owner < 0 || ring[size_t(owner)] != l) continue;
           if (in0 != in1) {
-            const uint32_t v = in0 ? ctx.lattice_vertex(p0) : ctx.lattice_vertex(p1);
-            sign_change_edge(ring, surface ? 0 : v, in0, in0 ? s1 : s0);
+            const uint32_t v = surface ? 0 : (in0 ? ctx.lattice_vertex(p0) : ctx.lattice_vertex(p1));
+            sign_change_edge(ring, v, in0, in0 ? s1 : s0);
           } else {
             interior_edge(p0, p1, a, ring);
           }
@@ -412,7 +412,8 @@ struct Emitter {
 }  // namespace
 
 // Voxel cells of layers k0 ≤ k < k1 in z, y, x order; split voxels leaf by leaf (depth-first),
-// regular cells by the uniform fast path.
+// coarse leaves at their lowest voxel cell, both on the general path; regular cells by the uniform
+// fast path.
 template <class E>
 static void walk(DualContext& ctx, E& e, bool surface, int64_t k0, int64_t k1) {
   const LeafSet& L = ctx.leaves();
@@ -420,8 +421,8 @@ static void walk(DualContext& ctx, E& e, bool surface, int64_t k0, int64_t k1) {
     for (int64_t j = 0; j < ctx.cells(1); ++j)
       for (int64_t i = 0; i < ctx.cells(0); ++i) {
         const size_t c = ctx.cell_index(i, j, k);
-        if (L.voxel_split(i, j, k) || !ctx.regular(c)) {
-          L.for_each_leaf_in_voxel(i, j, k, [&](const Leaf& l) {
+        if (L.voxel_level(i, j, k) != kDepth || !ctx.regular(c)) {
+          L.for_each_leaf_at_voxel(i, j, k, [&](const Leaf& l) {
             const LeafKind kd = ctx.kind(l);
             if (kd == LeafKind::empty || (surface && kd != LeafKind::boundary)) return;
             e.edges_of(l);

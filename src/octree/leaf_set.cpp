@@ -13,13 +13,21 @@ inline int local_slot(int u, int v, int w) { return u + 3 * (v + 3 * w); }
 
 }  // namespace
 
-LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits) : s_(sampler) {
+LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits, const std::vector<uint8_t>* coarse)
+    : s_(sampler) {
   for (int a = 0; a < 3; ++a) {
     nc_[a] = s_.ext(a) - 1;
     if ((nc_[a] + 1) * int64_t(kVoxel) * 2 > kMaxLatticeCoord * 2)
       throw input_error("volume too large for the lattice: at most 32765 samples per axis");
   }
-  voxel_split_.assign(size_t(nc_[0] * nc_[1] * nc_[2]), 0);
+  const size_t nvox = size_t(nc_[0] * nc_[1] * nc_[2]);
+  if (coarse) {
+    if (coarse->size() != nvox) throw internal_error("leaf set: the coarse levels do not match the grid");
+    voxel_level_ = *coarse;
+    balance_coarse();
+  } else {
+    voxel_level_.assign(nvox, uint8_t(kDepth));
+  }
   if (!subdivide) return;
   max_splits_ = max_splits ? max_splits : std::max(kMinSplitBudget, kSplitsPerVoxel * size_t(nc_[0] * nc_[1] * nc_[2]));
 
@@ -32,6 +40,7 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits)
       const uint8_t* r[4] = {st + j * sx + k * sxy, st + (j + 1) * sx + k * sxy, st + j * sx + (k + 1) * sxy,
                              st + (j + 1) * sx + (k + 1) * sxy};
       for (int64_t i = 0; i < nc_[0]; ++i) {
+        if (voxel_level_[vindex(i, j, k)] != kDepth) continue;  // inside a coarse leaf (below)
         // Bits of the states present among the 8 corners.
         unsigned seen = 0;
         for (int q = 0; q < 4; ++q) seen |= (1u << r[q][i]) | (1u << r[q][i + 1]);
@@ -40,6 +49,10 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits)
           candidates.push_back(Leaf{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth});
       }
     }
+  if (coarse_leaves_ > 0)
+    for_each_leaf([&](const Leaf& l) {
+      if (l.level > kDepth && in_corners(l) % 8 != 0) candidates.push_back(l);
+    });
   // Rounds: test every candidate against the current leaf set, then split all that fail (with 2:1
   // balance), then retest what the splits touched. The fixed point does not depend on order.
   while (!candidates.empty()) {
@@ -126,8 +139,63 @@ void LeafSet::tie_break(const Leaf& f, std::vector<Leaf>& touched) {
 }
 
 bool LeafSet::is_split(const Leaf& l) const {
-  if (l.level == kDepth) return voxel_split_[vindex(l.x / kVoxel, l.y / kVoxel, l.z / kVoxel)] != 0;
+  if (l.level >= kDepth) return voxel_level_[vindex(l.x / kVoxel, l.y / kVoxel, l.z / kVoxel)] < l.level;
   return split_sub_.contains(leaf_key(l));
+}
+
+Leaf LeafSet::coarse_leaf(int64_t i, int64_t j, int64_t k, int level) const {
+  const int m = level - kDepth;
+  auto lo = [&](int64_t e) { return int32_t(((((e - 1) >> m) << m) + 1) * kVoxel); };
+  return Leaf{lo(i), lo(j), lo(k), level};
+}
+
+void LeafSet::set_level(const Leaf& l, uint8_t level) {
+  const int64_t i0 = l.x / kVoxel, j0 = l.y / kVoxel, k0 = l.z / kVoxel, n = std::max(1, l.size() / kVoxel);
+  for (int64_t k = k0; k < k0 + n; ++k)
+    for (int64_t j = j0; j < j0 + n; ++j) std::fill_n(&voxel_level_[vindex(i0, j, k)], n, level);
+}
+
+// Whether a voxel cell across a face or an edge of coarse leaf l (its shell, corners left out)
+// holds a leaf more than one level finer.
+bool LeafSet::coarse_unbalanced(const Leaf& l) const {
+  const int64_t i0 = l.x / kVoxel, j0 = l.y / kVoxel, k0 = l.z / kVoxel, n = l.size() / kVoxel;
+  const int lo[3] = {int(i0), int(j0), int(k0)};
+  for (int64_t k = std::max<int64_t>(k0 - 1, 0); k <= std::min(k0 + n, nc_[2] - 1); ++k)
+    for (int64_t j = std::max<int64_t>(j0 - 1, 0); j <= std::min(j0 + n, nc_[1] - 1); ++j) {
+      const int64_t c[3] = {0, j, k};
+      int outside = 0;
+      for (int a = 1; a < 3; ++a) outside += c[a] < lo[a] || c[a] >= lo[a] + n;
+      for (int64_t i = std::max<int64_t>(i0 - 1, 0); i <= std::min(i0 + n, nc_[0] - 1); ++i) {
+        const int out = outside + (i < i0 || i >= i0 + n);
+        if (out == 0 || out == 3) continue;
+        if (voxel_level_[vindex(i, j, k)] + 1 < l.level) return true;
+      }
+    }
+  return false;
+}
+
+// 2:1 balance of the selected levels: coarse leaves from the finest up are split while a leaf more
+// than one level finer touches them (split() keeps the balance of what it makes); repeated until
+// nothing changes, which gives the unique coarsest balanced refinement.
+void LeafSet::balance_coarse() {
+  std::vector<Leaf> touched;
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<Leaf> coarse;
+    for_each_leaf([&](const Leaf& l) {
+      if (l.level > kDepth + 1) coarse.push_back(l);
+    });
+    std::stable_sort(coarse.begin(), coarse.end(), [](const Leaf& a, const Leaf& b) { return a.level < b.level; });
+    for (const Leaf& l : coarse)
+      if (!is_split(l) && locate(2 * int64_t(l.x) + 1, 2 * int64_t(l.y) + 1, 2 * int64_t(l.z) + 1) == l &&
+          coarse_unbalanced(l)) {
+        split(l, touched);
+        changed = true;
+      }
+    touched.clear();
+  }
+  coarse_leaves_ = 0;
+  for_each_leaf([&](const Leaf& l) { coarse_leaves_ += l.level > kDepth; });
 }
 
 Leaf LeafSet::locate(int64_t qx, int64_t qy, int64_t qz) const {
@@ -135,8 +203,10 @@ Leaf LeafSet::locate(int64_t qx, int64_t qy, int64_t qz) const {
   for (int a = 0; a < 3; ++a)
     if (q[a] < 0 || q[a] >= 2 * nc_[a] * kVoxel) return Leaf{};
   const int64_t i = qx >> (kDepth + 1), j = qy >> (kDepth + 1), k = qz >> (kDepth + 1);
+  const int lv = voxel_level_[vindex(i, j, k)];
+  if (lv > kDepth) return coarse_leaf(i, j, k, lv);
   Leaf l{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth};
-  if (!voxel_split_[vindex(i, j, k)]) return l;
+  if (lv == kDepth) return l;
   for (int level = kDepth - 1; level >= 0; --level) {
     l = Leaf{int32_t(((qx >> 1) >> level) << level), int32_t(((qy >> 1) >> level) << level),
              int32_t(((qz >> 1) >> level) << level), level};
@@ -348,13 +418,17 @@ bool LeafSet::needs_split(const Leaf& l) const {
 void LeafSet::split(const Leaf& l, std::vector<Leaf>& touched) {
   if (is_split(l)) return;
   if (l.level == 0) throw internal_error("split below the finest lattice level");
-  if (split_list_.size() >= max_splits_)
+  if (l.level > kDepth) {
+    set_level(l, uint8_t(l.level - 1));
+  } else if (split_list_.size() >= max_splits_) {
     throw input_error("topology subdivision needs more than " + std::to_string(max_splits_) +
                       " sub-voxel cells: the surfaces are thinner than the field's detail (an interval"
                       " too narrow, or noise); widen the interval, smooth the volume, or raise --max-splits");
-  if (l.level == kDepth) voxel_split_[vindex(l.x / kVoxel, l.y / kVoxel, l.z / kVoxel)] = 1;
-  else split_sub_.insert(leaf_key(l), 1);
-  split_list_.push_back(l);
+  } else {
+    if (l.level == kDepth) voxel_level_[vindex(l.x / kVoxel, l.y / kVoxel, l.z / kVoxel)] = kSplitVoxel;
+    else split_sub_.insert(leaf_key(l), 1);
+    split_list_.push_back(l);
+  }
   const int32_t s = l.size(), h = s / 2;
   for (int c = 0; c < 8; ++c)
     touched.push_back(Leaf{l.x + ((c & 1) ? h : 0), l.y + ((c & 2) ? h : 0), l.z + ((c & 4) ? h : 0), l.level - 1});

@@ -1,6 +1,10 @@
-// The leaf cells of the (padded) voxel grid after topology subdivision (paper §4.1 Fig. 5, §5):
-// every voxel cell is a leaf unless it was split; split cells are kept in a hash set so a point is
-// located by a flag test plus a few probes. Leaves are 2:1 balanced across faces and edges.
+// The leaf cells of the (padded) voxel grid after leaf selection and topology subdivision (paper
+// §4.1 Fig. 5, §5, §6). Leaves sit at any level: coarse leaves above the voxel (merged octree
+// cells, aligned on the volume's cells: a level-m leaf covers volume cells [a·2^m, (a+1)·2^m) per
+// axis, so its lattice corner is (a·2^m + 1)·kVoxel), voxel cells, and sub-voxel cells below them.
+// Every voxel cell of the extended grid stores the level of the leaf that holds it (or "split"),
+// so a point is located by one byte read, plus a few hash probes below the voxel. Leaves are 2:1
+// balanced across faces and edges.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -35,8 +39,13 @@ class LeafSet {
   // At most max_splits split cells (0: kSplitsPerVoxel per voxel cell, at least kMinSplitBudget),
   // else an input Error: a field whose subdivision explodes (thin interval shells over noise) gets
   // a clear refusal in seconds instead of minutes of work and tens of millions of tets.
-  LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits = 0);
+  // `coarse`: the leaf level (≥ kDepth) of every extended voxel cell from leaf selection
+  // (leaf_selection.hpp), 2:1 balanced here before the subdivision; null: every voxel cell a leaf.
+  LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits = 0,
+          const std::vector<uint8_t>* coarse = nullptr);
   static constexpr size_t kSplitsPerVoxel = 2, kMinSplitBudget = 200000;
+  // voxel_level() of a voxel cell split below the voxel.
+  static constexpr uint8_t kSplitVoxel = kDepth - 1;
 
   const FieldSampler& sampler() const { return s_; }
   int64_t cells(int a) const { return nc_[a]; }
@@ -45,7 +54,15 @@ class LeafSet {
   // an invalid Leaf outside the grid.
   Leaf locate(int64_t qx, int64_t qy, int64_t qz) const;
   bool is_split(const Leaf& l) const;
-  bool voxel_split(int64_t i, int64_t j, int64_t k) const { return voxel_split_[vindex(i, j, k)] != 0; }
+  bool voxel_split(int64_t i, int64_t j, int64_t k) const { return voxel_level_[vindex(i, j, k)] < kDepth; }
+  // The level of the leaf holding voxel cell (i, j, k): kDepth for a voxel leaf, above for a coarse
+  // leaf, kSplitVoxel when the cell is split.
+  uint8_t voxel_level(int64_t i, int64_t j, int64_t k) const { return voxel_level_[vindex(i, j, k)]; }
+  bool has_coarse() const { return coarse_leaves_ > 0; }
+  size_t coarse_leaves() const { return coarse_leaves_; }
+  // The coarse leaf (level above kDepth) holding voxel cell (i, j, k) at level `level`.
+  Leaf coarse_leaf(int64_t i, int64_t j, int64_t k, int level) const;
+  // Sub-voxel splits (what the budget counts).
   size_t split_count() const { return split_list_.size(); }
   const std::vector<Leaf>& splits() const { return split_list_; }
   size_t tie_breaks() const { return tie_breaks_; }
@@ -62,15 +79,23 @@ class LeafSet {
   // In-corner count of a leaf: 8 interior, 0 empty, else boundary.
   int in_corners(const Leaf& l) const;
 
-  // All leaves in the canonical order: voxel cells z, y, x; split cells by depth-first child order.
+  // All leaves in the canonical order: voxel cells z, y, x (a coarse leaf at its lowest voxel
+  // cell); split cells by depth-first child order.
   template <class F>
   void for_each_leaf(F&& f) const;
   template <class F>
   void for_each_leaf_in_voxel(int64_t i, int64_t j, int64_t k, F&& f) const;
+  // The leaves that voxel cell (i, j, k) starts in the canonical order: its own (or its split
+  // cells), the coarse leaf whose lowest voxel cell it is, or none.
+  template <class F>
+  void for_each_leaf_at_voxel(int64_t i, int64_t j, int64_t k, F&& f) const;
 
  private:
   size_t vindex(int64_t i, int64_t j, int64_t k) const { return size_t(i + nc_[0] * (j + nc_[1] * k)); }
   void split(const Leaf& l, std::vector<Leaf>& touched);
+  void set_level(const Leaf& l, uint8_t level);  // every voxel cell of coarse or voxel leaf l
+  void balance_coarse();
+  bool coarse_unbalanced(const Leaf& l) const;
   void tie_break(const Leaf& finest, std::vector<Leaf>& touched);
   static constexpr size_t kMaxTieBreaks = 1000000;  // a bound, not a budget: the rounds terminate
   size_t tie_breaks_ = 0;
@@ -81,7 +106,8 @@ class LeafSet {
 
   const FieldSampler& s_;
   int64_t nc_[3];
-  std::vector<uint8_t> voxel_split_;
+  std::vector<uint8_t> voxel_level_;
+  size_t coarse_leaves_ = 0;
   HashMap64 split_sub_;      // keys of split cells below the voxel level
   std::vector<Leaf> split_list_;
 };
@@ -103,10 +129,18 @@ void LeafSet::for_each_leaf_in_voxel(int64_t i, int64_t j, int64_t k, F&& f) con
 }
 
 template <class F>
+void LeafSet::for_each_leaf_at_voxel(int64_t i, int64_t j, int64_t k, F&& f) const {
+  const int lv = voxel_level_[vindex(i, j, k)];
+  if (lv <= kDepth) return for_each_leaf_in_voxel(i, j, k, f);
+  const int64_t mask = (int64_t(1) << (lv - kDepth)) - 1;
+  if (((i - 1) & mask) == 0 && ((j - 1) & mask) == 0 && ((k - 1) & mask) == 0) f(coarse_leaf(i, j, k, lv));
+}
+
+template <class F>
 void LeafSet::for_each_leaf(F&& f) const {
   for (int64_t k = 0; k < nc_[2]; ++k)
     for (int64_t j = 0; j < nc_[1]; ++j)
-      for (int64_t i = 0; i < nc_[0]; ++i) for_each_leaf_in_voxel(i, j, k, f);
+      for (int64_t i = 0; i < nc_[0]; ++i) for_each_leaf_at_voxel(i, j, k, f);
 }
 
 }  // namespace ivmesh
