@@ -1,6 +1,11 @@
 #include "mesh_options.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
 #include "core/error.hpp"
+#include "io/volume_reader.hpp"
 
 namespace ivmesh::cli {
 
@@ -15,8 +20,42 @@ std::vector<OptionSpec> mesh_option_specs() {
       {"radius", true, "outer sphere radius, physical units (default: just inside the volume)"},
       {"no-topology", false, "skip the topology subdivision of ambiguous cells (paper §5)"},
       {"max-splits", true, "most cells the subdivision may split (default 2 per voxel, at least 200000)"},
+      {"tol", true, "adaptive error tolerance, voxels, of the --error measure (default 0.1; 0: uniform)"},
+      {"error", true, "eq5|qef: the paper's Eq. 5 or the QEF residual distance (default qef)"},
+      {"max-size", true, "largest cell edge, voxels (default: no limit)"},
+      {"min-size", true, "no boundary leaf smaller than this, voxels, where the topology allows"},
+      {"refine", true, "X0,Y0,Z0,X1,Y1,Z1[:S] physical box meshed at most S voxels fine (default 1); repeatable"},
+      {"size-field", true, "volume on the same grid: the largest cell edge, voxels, at each sample"},
   };
 }
+
+namespace {
+
+void parse_selection(const Args& args, MeshParams& p) {
+  SelectionParams& s = p.selection;
+  p.tol_explicit = args.has("tol");
+  s.tol = args.get_double("tol", s.tol, 0, 1e6);
+  s.error = args.get_choice("error", "qef", {"eq5", "qef"}) == "eq5" ? ErrorMeasure::eq5 : ErrorMeasure::qef;
+  s.max_size = args.get_double("max-size", 0, 1, 1e6);
+  s.min_size = args.get_double("min-size", 0, 1, 1e6);
+  for (const std::string& r : args.get_all("refine")) {
+    const size_t colon = r.find(':');
+    const std::vector<double> v = parse_number_list(r.substr(0, colon), "--refine", 6);
+    MeshParams::PhysicalBox b;
+    for (int a = 0; a < 3; ++a) b.lo[a] = std::min(v[a], v[a + 3]), b.hi[a] = std::max(v[a], v[a + 3]);
+    if (colon != std::string::npos) b.size = parse_double(r.substr(colon + 1), "--refine size");
+    if (!(b.size >= 1)) throw usage_error("--refine: the size after ':' must be at least 1 voxel");
+    p.refine.push_back(b);
+  }
+  if (args.has("size-field")) {
+    auto f = std::make_shared<Volume>(read_volume(args.get("size-field")));
+    for (float x : f->data)
+      if (!(x > 0) || !std::isfinite(x)) throw input_error("--size-field: every value must be a positive size in voxels");
+    p.size_field = std::move(f);
+  }
+}
+
+}  // namespace
 
 MeshParams mesh_params_from(const Args& args, const std::string& command, std::optional<double> default_iso) {
   MeshParams p;
@@ -47,6 +86,7 @@ MeshParams mesh_params_from(const Args& args, const std::string& command, std::o
   }
   p.topology_subdivision = !args.has("no-topology");
   if (args.has("max-splits")) p.max_splits = size_t(args.get_double("max-splits", 0, 1, 1e15));
+  parse_selection(args, p);
   return p;
 }
 

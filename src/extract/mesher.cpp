@@ -1,6 +1,7 @@
 #include "extract/mesher.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 
 #include "core/error.hpp"
@@ -30,10 +31,55 @@ void validate_params(const MeshParams& p) {
   const bool surface_elem = p.element == ElementType::tri || p.element == ElementType::quad;
   if (p.region.mode == MeshMode::surface && !surface_elem)
     throw usage_error("--mode surface makes surface elements: use --element tri or quad, not " + to_string(p.element));
+  const SelectionParams& s = p.selection;
+  if (!(s.tol >= 0) || !std::isfinite(s.tol)) throw usage_error("--tol must be a finite number >= 0 (voxels)");
+  if (p.element == ElementType::hex && ((p.tol_explicit && s.tol > 0) || s.sized() || !p.refine.empty() || p.size_field))
+    throw usage_error("adaptive hexahedral meshes are not supported yet: --element hex takes no --tol or size option");
+  if (s.max_size > 0 && s.min_size > s.max_size) throw usage_error("--min-size must not exceed --max-size");
+}
+
+// Whether the mesh is adaptive (leaf selection runs): tets and surfaces with a tolerance or a size
+// limit.
+static bool is_adaptive(const MeshParams& p) {
+  return p.element != ElementType::hex &&
+         (p.selection.tol > 0 || p.selection.sized() || !p.refine.empty() || p.size_field);
+}
+
+static Mat3 inverse3(const Mat3& m) {
+  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                     m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  Mat3 r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {  // cofactor of m[j][i] over det
+      const int a = (j + 1) % 3, b = (j + 2) % 3, c = (i + 1) % 3, d = (i + 2) % 3;
+      r[i][j] = (m[a][c] * m[b][d] - m[a][d] * m[b][c]) / det;
+    }
+  return r;
+}
+
+// A physical box as the index-space box that bounds its 8 corners.
+static RefineBox to_index_box(const MeshParams::PhysicalBox& b, const Volume& v) {
+  RefineBox r;
+  r.size = b.size;
+  r.lo = Vec3(1e300, 1e300, 1e300), r.hi = Vec3(-1e300, -1e300, -1e300);
+  const Mat3 inv = inverse3(v.direction);
+  for (int c = 0; c < 8; ++c) {
+    const double p[3] = {(c & 1) ? b.hi[0] : b.lo[0], (c & 2) ? b.hi[1] : b.lo[1], (c & 4) ? b.hi[2] : b.lo[2]};
+    for (int a = 0; a < 3; ++a) {
+      double t = 0;
+      for (int q = 0; q < 3; ++q) t += inv[a][q] * (p[q] - v.origin[q]);
+      t /= v.spacing[a];
+      r.lo[a] = std::min(r.lo[a], t), r.hi[a] = std::max(r.hi[a], t);
+    }
+  }
+  return r;
 }
 
 MeshResult mesh_volume(const Volume& volume, MeshParams params) {
   validate_params(params);
+  for (const auto& b : params.refine) params.selection.refine.push_back(to_index_box(b, volume));
+  params.selection.size_field = params.size_field.get();
   params.region = validate_region(params.region, volume);
   MeshResult r;
   using clock = std::chrono::steady_clock;
@@ -57,12 +103,22 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
   BackendChoice backend;
   backend.requested = params.backend;
   backend.device = params.device;
-  const CellMinimizers minimizers = regular_minimizers(volume, params.region, backend);
+  r.adaptive = is_adaptive(params);
+  RegionOctree octree = region_octree(volume, params.region, r.adaptive, backend);
+  const CellMinimizers minimizers = level0_minimizers(volume, octree);
   r.backend = backend_name(backend.used);
   r.device = backend.device_name;
   r.backend_note = backend.note;
   r.device_ms = backend.device_ms;
   lap("octree");
+  LeafSelection selection;
+  if (r.adaptive && octree.ran) {
+    selection = select_leaves(sampler, std::move(octree.octree), params.selection, octree.out1_surface);
+    for (size_t m = 1; m < selection.chosen.size(); ++m)
+      if (selection.chosen[m]) r.counters["selected_level" + std::to_string(m)] = double(selection.chosen[m]);
+    lap("select");
+  }
+  r.adaptive = r.adaptive && octree.ran;
   const bool hex = params.element == ElementType::hex;
   if (hex && params.topology_subdivision) {
     // Hexes skip the topology subdivision; their boundary is manifold when the in-set is
@@ -72,11 +128,16 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     r.counters["well_composed_rounds"] = double(wc.rounds);
     lap("well_composed");
   }
-  const LeafSet leaves(sampler, params.topology_subdivision && !hex, params.max_splits);
+  const LeafSet leaves(sampler, params.topology_subdivision && !hex, params.max_splits,
+                       r.adaptive ? &selection.levels : nullptr);
   r.counters["split_cells"] = double(leaves.split_count());
   r.counters["tie_breaks"] = double(leaves.tie_breaks());
+  r.counters["coarse_leaves"] = double(leaves.coarse_leaves());
   lap("subdivide");
-  DualContext ctx(leaves, r.mesh, &minimizers);
+  DualContext ctx(leaves, r.mesh, &minimizers, r.adaptive ? &selection.minimizers : nullptr);
+  // Coarse leaves reach past the fixed z-slabs of the parallel walk: one sequential slab for now.
+  ExtractOptions xo;
+  if (leaves.has_coarse()) xo.threads = 1, xo.slab_layers = int(leaves.cells(2));
   if (hex) {
     const HexStats hs = hexahedralize(ctx);
     r.counters["hexes"] = double(hs.hexes);
@@ -94,7 +155,7 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     r.counters["hex_group_pulls"] = double(us.group_pulls);
     lap("untangle");
   } else if (params.element == ElementType::tet) {
-    const TetStats ts = tetrahedralize(ctx);
+    const TetStats ts = tetrahedralize(ctx, xo);
     r.counters["sign_change_edges"] = double(ts.sign_change_edges);
     r.counters["interior_edge_tets"] = double(ts.interior_edges);
     r.counters["interior_faces"] = double(ts.interior_faces);
@@ -112,7 +173,7 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     SurfaceRequest req;
     req.quads = params.element == ElementType::quad;
     if (params.region.mode == MeshMode::surface) req.keep_tag[3] = req.keep_tag[4] = false;
-    extract_surface(ctx, req);
+    extract_surface(ctx, req, xo);
     lap("extract");
   }
   if (r.mesh.num_tets() + r.mesh.num_hexes() + r.mesh.num_tris() + r.mesh.num_quads() == 0)

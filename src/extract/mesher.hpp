@@ -2,13 +2,17 @@
 // two-surface subdivision, balance) → extraction (tets, hexes or surface) → untangle. The mesh comes
 // back in voxel index space; apply_physical_transform maps it when writing.
 #pragma once
+#include <array>
 #include <map>
+#include <memory>
+#include <vector>
 #include <string>
 
 #include "core/mesh.hpp"
 #include "core/volume.hpp"
 #include "core/region.hpp"
 #include "octree/backend.hpp"
+#include "octree/leaf_selection.hpp"
 
 namespace ivmesh {
 
@@ -19,6 +23,25 @@ struct MeshParams {
   ElementType element = ElementType::tet;
   bool topology_subdivision = true;  // paper §5 (and the two-surface rule of §4.1)
   size_t max_splits = 0;             // split-cell budget (0: LeafSet's default)
+  // Adaptive leaf selection (paper §6; octree/leaf_selection.hpp): tolerance in voxels and size
+  // limits. Tets and surfaces are adaptive by default; tol 0 and no size limit give the uniform
+  // mesh. Hexes stay uniform: an explicit tol or size limit with them is a usage Error.
+  SelectionParams selection = default_selection();
+  bool tol_explicit = false;  // --tol was given
+  // --refine boxes in physical coordinates (x0 y0 z0 x1 y1 z1, largest edge in voxels) and the
+  // --size-field volume; mesh_volume maps them into `selection`.
+  struct PhysicalBox {
+    std::array<double, 3> lo, hi;
+    double size = 1;
+  };
+  std::vector<PhysicalBox> refine;
+  std::shared_ptr<const Volume> size_field;
+  static SelectionParams default_selection() {
+    SelectionParams s;
+    s.tol = kDefaultTol;
+    return s;
+  }
+  static constexpr double kDefaultTol = 0.1;
   // Where the voxel cells' QEF minimisers are computed (regular_minimizers.hpp); the mesh is the
   // same on every backend.
   Backend backend = Backend::cpu;
@@ -32,6 +55,7 @@ struct MeshResult {
   std::map<std::string, double> counters;  // split cells, case-table counts, untangle figures
   std::string backend = "cpu", device = "cpu", backend_note;  // used, its device, auto's fallback reason
   std::map<std::string, double> device_ms;                    // device time per kernel (Vulkan)
+  bool adaptive = false;
 };
 
 // Throws usage Error for an impossible parameter combination.

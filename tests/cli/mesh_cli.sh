@@ -115,6 +115,13 @@ expect_usage() {  # $1 what, $2 text the message must hold (or ""), then ivmesh 
   ls "$tmp" | grep -q '^bad\.vtu\.' && fail "$what: a temporary output file was left behind"
   return 0
 }
+expect_usage "negative --tol" "tol" mesh "$tmp/ph.nrrd" --iso 0 --tol -1 --out "$tmp/bad.vtu"
+expect_usage "NaN --tol" "tol" mesh "$tmp/ph.nrrd" --iso 0 --tol nan --out "$tmp/bad.vtu"
+expect_usage "non-numeric --tol" "tol" mesh "$tmp/ph.nrrd" --iso 0 --tol fine --out "$tmp/bad.vtu"
+expect_usage "--tol with hexes" "adaptive hexahedral" mesh "$tmp/ph.nrrd" --iso 0 --element hex --tol 0.5 --out "$tmp/bad.vtu"
+expect_usage "--max-size with hexes" "adaptive hexahedral" mesh "$tmp/ph.nrrd" --iso 0 --element hex --max-size 4 --out "$tmp/bad.vtu"
+expect_usage "bad --refine box" "refine" mesh "$tmp/ph.nrrd" --iso 0 --refine 1,2,3 --out "$tmp/bad.vtu"
+expect_usage "--error unknown" "error" mesh "$tmp/ph.nrrd" --iso 0 --error rms --out "$tmp/bad.vtu"
 expect_usage "iso above the data range" "no surface" mesh "$tmp/ph.nrrd" --iso 1000 --out "$tmp/bad.vtu"
 expect_usage "iso below the data range" "no surface" mesh "$tmp/ph.nrrd" --iso -1000 --out "$tmp/bad.vtu"
 expect_usage "surface iso outside the range" "no surface" mesh "$tmp/ph.nrrd" --mode surface --iso 1000 --out "$tmp/bad.vtu"

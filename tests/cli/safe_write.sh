@@ -53,11 +53,11 @@ if [ "$(id -u)" -eq 0 ] && mount -t tmpfs -o size=1m tmpfs "$tmp/mnt" 2>/dev/nul
   [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q '^ivmesh: ' "$tmp/err" || fail "phantom on a full disk: expected one 'ivmesh: ' line"
   cmp -s "$mnt/p.nrrd" "$tmp/small.nrrd" || fail "the earlier file changed after a failed write"
   echo "ok: disk full: $(cat "$tmp/err")"
-  # A mesh too large for the remaining space, over an earlier mesh.
+  # A mesh too large for the remaining space (the uniform one), over an earlier mesh.
   "$IVMESH" phantom --size 33 --out "$tmp/p33.nrrd" >/dev/null
   printf 'earlier' >"$mnt/m.vtu"
   rc=0
-  "$IVMESH" mesh "$tmp/p33.nrrd" --iso 0 --out "$mnt/m.vtu" --base64 --quiet 2>"$tmp/err" || rc=$?
+  "$IVMESH" mesh "$tmp/p33.nrrd" --iso 0 --tol 0 --out "$mnt/m.vtu" --base64 --quiet 2>"$tmp/err" || rc=$?
   [ "$rc" -eq 3 ] || { cat "$tmp/err" >&2; fail "mesh on a full disk: exit $rc, expected 3"; }
   [ "$(cat "$mnt/m.vtu")" = earlier ] || fail "the earlier m.vtu changed after a failed write"
   left=$(find "$mnt" -name '.*.tmp.*' | wc -l)

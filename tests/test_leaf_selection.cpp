@@ -1,0 +1,199 @@
+// Adaptive meshing (paper §6; octree/leaf_selection.hpp, LeafSet's coarse leaves): leaves chosen
+// by the error tolerance and the size limits give valid meshes with the uniform mesh's topology,
+// far fewer tets, and the boundary near the isosurface.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "check/checker.hpp"
+#include "core/error.hpp"
+#include "core/mesh.hpp"
+#include "extract/mesher.hpp"
+#include "mesh_validity.hpp"
+#include "synth/analytic.hpp"
+#include "synth/phantom.hpp"
+
+using namespace ivmesh;
+
+namespace {
+
+struct Run {
+  MeshResult result;
+  nlohmann::json check;
+};
+
+Run run(const Volume& v, double iso, double tol, MeshParams p = {}, std::optional<double> iso2 = {}) {
+  p.region.iso1 = iso;
+  if (iso2) p.region.mode = MeshMode::interval, p.region.iso2 = *iso2;
+  p.selection.tol = tol;
+  Run r{mesh_volume(v, p), {}};
+  Mesh m = r.result.mesh;
+  apply_physical_transform(m, v);
+  CheckOptions o;
+  o.volume = &v;
+  o.iso1 = iso;
+  if (iso2) o.iso2 = *iso2;
+  r.check = check_mesh(m, o);
+  return r;
+}
+
+size_t tets(const Run& r) { return r.result.mesh.num_tets(); }
+double iso_max(const Run& r) { return r.check["iso_distance_vox"]["max"].get<double>(); }
+
+// Longest tet edge, in index units, over the tets whose centroid satisfies `where`.
+template <class F>
+double longest_edge(const Mesh& m, F where) {
+  double best = 0;
+  for (size_t t = 0; t < m.num_tets(); ++t) {
+    Vec3 p[4], c(0, 0, 0);
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t v = m.tets[4 * t + size_t(k)];
+      p[k] = Vec3(m.x[v], m.y[v], m.z[v]);
+      c = c + 0.25 * p[k];
+    }
+    if (!where(c)) continue;
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) best = std::max(best, norm(p[a] - p[b]));
+  }
+  return best;
+}
+
+void same_topology(const Run& a, const Run& uniform) {
+  check_valid_mesh(a.check);
+  REQUIRE(a.check["valid"] == true);
+  CHECK(a.check["hanging_nodes"] == 0);
+  CHECK(genus_list(a.check) == genus_list(uniform.check));
+}
+
+}  // namespace
+
+TEST_CASE("adaptive phantom 129^3, default settings: valid, uniform topology, 10x fewer tets, coarse inside",
+          "[selection]") {
+  const Volume v = make_phantom(129);
+  const Run uniform = run(v, 0.0, 0.0);
+  const Run a = run(v, 0.0, MeshParams::kDefaultTol);
+  INFO("tets uniform " << tets(uniform) << " adaptive " << tets(a) << ", iso max " << iso_max(a));
+  same_topology(a, uniform);
+  CHECK(genus_list(a.check) == std::vector<int>{0, 1});
+  CHECK(iso_max(a) <= 0.5);
+  CHECK(a.check["iso_distance_vox"]["mean"].get<double>() <= 0.05);
+  CHECK(tets(a) * 10 <= tets(uniform));
+  CHECK(longest_edge(a.result.mesh, [](Vec3) { return true; }) >= 8.0);
+  // Deterministic: a second run gives the same arrays.
+  const MeshResult again = mesh_volume(v, [] {
+    MeshParams p;
+    return p;
+  }());
+  CHECK(again.mesh.tets == a.result.mesh.tets);
+  CHECK(again.mesh.x == a.result.mesh.x);
+  CHECK(again.mesh.tris == a.result.mesh.tris);
+}
+
+TEST_CASE("adaptive sphere, torus and genus-3: topology kept, tets non-increasing in tol, boundary near",
+          "[selection]") {
+  const std::vector<AnalyticCase> cases = {make_sphere(97, 30.3), make_torus(97, 28, 10), make_genus3(97)};
+  for (const AnalyticCase& c : cases) {
+    const Run uniform = run(c.volume, c.iso, 0.0);
+    size_t last = tets(uniform);
+    for (double tol : {0.1, 0.5, 2.0}) {
+      const Run a = run(c.volume, c.iso, tol);
+      INFO(c.name << " tol " << tol << ": " << tets(a) << " tets (uniform " << tets(uniform) << "), iso max "
+                  << iso_max(a));
+      same_topology(a, uniform);
+      CHECK(genus_list(a.check) == c.genus);
+      CHECK(tets(a) <= last);
+      // Minimisers are within tol of the surface to first order; untangling can pull a vertex of
+      // a big cell toward its centre (torus at tol 0.5: 0.97), which the quality stage's
+      // projection onto F = α is to take back.
+      if (tol <= 0.1) CHECK(iso_max(a) <= 0.3);
+      if (tol <= 0.5) CHECK(iso_max(a) <= 1.0);
+      last = tets(a);
+    }
+    CHECK(last * 4 < tets(uniform));
+  }
+}
+
+TEST_CASE("adaptive interval shell: valid, both surfaces tagged, same topology", "[selection]") {
+  const AnalyticCase c = make_shell(65, 12.2, 24.6);
+  const Run uniform = run(c.volume, c.iso, 0.0, {}, c.iso2);
+  const Run a = run(c.volume, c.iso, 0.5, {}, c.iso2);
+  INFO("tets uniform " << tets(uniform) << " adaptive " << tets(a));
+  same_topology(a, uniform);
+  std::vector<int> tags;
+  for (const auto& comp : a.check["boundary"]["components"]) tags.push_back(comp["tag"].get<int>());
+  std::sort(tags.begin(), tags.end());
+  CHECK(tags == std::vector<int>{1, 2});
+  CHECK(tets(a) * 3 < tets(uniform));
+}
+
+TEST_CASE("adaptive size options: --max-size bounds the edges, --refine is fine inside its box only, a size "
+          "field grades the mesh", "[selection]") {
+  const AnalyticCase c = make_sphere(65, 28.3);
+  const Run coarse = run(c.volume, c.iso, 2.0);
+  const double free_edge = longest_edge(coarse.result.mesh, [](Vec3) { return true; });
+  INFO("longest edge without limits " << free_edge);
+  REQUIRE(free_edge > 12);
+
+  MeshParams p;
+  p.selection.max_size = 4;
+  const Run capped = run(c.volume, c.iso, 2.0, p);
+  check_valid_mesh(capped.check);
+  // A tet's edges join points of one cell or of two neighbouring cells of size ≤ 4.
+  CHECK(longest_edge(capped.result.mesh, [](Vec3) { return true; }) <= 4 * std::sqrt(6.0) + 1e-9);
+  CHECK(tets(capped) > tets(coarse));
+
+  MeshParams q;
+  q.refine.push_back({{20, 20, 20}, {44, 44, 44}, 1.0});  // physical = index here (spacing 1, origin 0)
+  const Run refined = run(c.volume, c.iso, 2.0, q);
+  same_topology(refined, coarse);
+  auto inside = [](Vec3 x) { return x.x > 22 && x.x < 42 && x.y > 22 && x.y < 42 && x.z > 22 && x.z < 42; };
+  CHECK(longest_edge(refined.result.mesh, inside) <= std::sqrt(6.0) + 1e-9);
+  CHECK(longest_edge(refined.result.mesh, [&](Vec3 x) { return !inside(x) && x.x > 48; }) > 4);
+
+  MeshParams f;
+  auto field = std::make_shared<Volume>(c.volume);
+  for (int64_t k = 0; k < 65; ++k)
+    for (int64_t j = 0; j < 65; ++j)
+      for (int64_t i = 0; i < 65; ++i) field->data[size_t(i + 65 * (j + 65 * k))] = i < 32 ? 2.0f : 16.0f;
+  f.size_field = field;
+  const Run graded = run(c.volume, c.iso, 2.0, f);
+  same_topology(graded, coarse);
+  CHECK(longest_edge(graded.result.mesh, [](Vec3 x) { return x.x < 30; }) <= 2 * std::sqrt(6.0) + 1e-9);
+  CHECK(longest_edge(graded.result.mesh, [](Vec3 x) { return x.x > 34; }) > 8);
+}
+
+TEST_CASE("adaptive: hexes refuse a tolerance or size option; a bad tolerance is a usage error", "[selection]") {
+  const Volume v = make_phantom(17);
+  MeshParams p;
+  p.element = ElementType::hex;
+  p.region.iso1 = 0;
+  CHECK_NOTHROW(mesh_volume(v, p));  // the default tolerance leaves hexes uniform
+  p.tol_explicit = true;
+  p.selection.tol = 0.5;
+  CHECK_THROWS_AS(mesh_volume(v, p), Error);
+  p.selection.tol = 0;
+  p.selection.max_size = 4;
+  CHECK_THROWS_AS(mesh_volume(v, p), Error);
+  MeshParams t;
+  t.selection.tol = -1;
+  CHECK_THROWS_AS(mesh_volume(v, t), Error);
+  t.selection.tol = std::nan("");
+  CHECK_THROWS_AS(mesh_volume(v, t), Error);
+}
+
+TEST_CASE("adaptive surface mode: crack-free closed tri and quad contours", "[selection]") {
+  const AnalyticCase c = make_torus(65, 20, 7);
+  for (ElementType e : {ElementType::tri, ElementType::quad}) {
+    MeshParams p;
+    p.region.mode = MeshMode::surface;
+    p.element = e;
+    const Run a = run(c.volume, c.iso, 0.5, p);
+    INFO(a.check.dump().substr(0, 2000));
+    REQUIRE(a.check["valid"] == true);
+    CHECK(a.check["unused_vertices"] == 0);
+    CHECK(a.check["boundary"]["closed"] == true);
+    CHECK(a.check["boundary"]["manifold"] == true);
+    CHECK(genus_list(a.check) == std::vector<int>{1});
+  }
+}
