@@ -23,6 +23,14 @@ void fill_none(std::vector<uint32_t>& v, size_t n) {
   v.resize(n, ~0u);
 }
 
+// Vertex identities for the global-id merge: lattice points (samples included) by their point key,
+// leaves' minimisers by their leaf key with the top bit set (pack21 uses 63 bits).
+constexpr uint64_t kLeafIdentity = uint64_t(1) << 63;
+uint64_t leaf_identity(const Leaf& l) { return leaf_key(l) | kLeafIdentity; }
+LPoint sample_point(int64_t i, int64_t j, int64_t k) {
+  return {int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel)};
+}
+
 }  // namespace
 
 DualContext::DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers* pre, const LevelMinimizers* coarse)
@@ -79,19 +87,24 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers
           own_irregular_[cell >> 6] |= uint64_t(1) << (cell & 63);
         }
   }
-  if (L_.has_coarse()) mark_beside_coarse();
+  global_ids_ = L_.has_coarse();
+  if (global_ids_) mark_beside_coarse();
   mask_ = own_mask_.data();
   irregular_ = own_irregular_.data();
+  beside_coarse_ = global_ids_ ? own_beside_coarse_.data() : nullptr;
 }
 
 // Voxel leaves with a coarse leaf among their 26 neighbours take the general path (their rings
-// hold bigger leaves); so do the cells inside coarse leaves, which the walk reaches through them.
+// hold bigger leaves). A bigger neighbour puts no point on a leaf's boundary, so their kinds and
+// minimisers stay those of plain voxel cells.
 void DualContext::mark_beside_coarse() {
+  own_beside_coarse_.assign(own_irregular_.size(), 0);
   parallel_slabs(size_t(nc_[2]), thread_count(), [&](int, size_t kb, size_t ke) {
     for (int64_t k = int64_t(kb); k < int64_t(ke); ++k)
       for (int64_t j = 0; j < nc_[1]; ++j)
         for (int64_t i = 0; i < nc_[0]; ++i) {
-          bool beside = L_.voxel_level(i, j, k) > kDepth;
+          if (L_.voxel_level(i, j, k) > kDepth) continue;  // the walk reaches it through its leaf
+          bool beside = false;
           for (int64_t dk = -1; dk <= 1 && !beside; ++dk)
             for (int64_t dj = -1; dj <= 1 && !beside; ++dj)
               for (int64_t di = -1; di <= 1 && !beside; ++di) {
@@ -102,15 +115,17 @@ void DualContext::mark_beside_coarse() {
           if (beside) {
             const size_t cell = cell_index(i, j, k);
             // Slabs of z own whole 64-bit words only where a layer is a multiple of 64 cells.
-            __atomic_fetch_or(&own_irregular_[cell >> 6], uint64_t(1) << (cell & 63), __ATOMIC_RELAXED);
+            __atomic_fetch_or(&own_beside_coarse_[cell >> 6], uint64_t(1) << (cell & 63), __ATOMIC_RELAXED);
           }
         }
   });
 }
 
 DualContext::DualContext(const DualContext& whole, SlabWorker)
-    : L_(whole.L_), mesh_(nullptr), whole_(false), pre_(whole.pre_), coarse_(whole.coarse_), cell_size_(&own_cell_size_),
-      nc01_(whole.nc01_), ns01_(whole.ns01_), mask_(whole.mask_), irregular_(whole.irregular_) {
+    : L_(whole.L_), mesh_(nullptr), whole_(false), global_ids_(whole.global_ids_), pre_(whole.pre_),
+      coarse_(whole.coarse_), cell_size_(&own_cell_size_),
+      nc01_(whole.nc01_), ns01_(whole.ns01_), mask_(whole.mask_), irregular_(whole.irregular_),
+      beside_coarse_(whole.beside_coarse_) {
   for (int a = 0; a < 3; ++a) nc_[a] = whole.nc_[a], ns_[a] = whole.ns_[a];
 }
 
@@ -151,8 +166,10 @@ void DualContext::copy_edge_layers(std::vector<uint64_t>& out, int64_t sample_la
 
 void DualContext::end_slab() {
   SlabVertices& out = *slab_;
-  copy_edge_layers(out.edge_ids[0], slab_k0_, slab_k0_ - 1);
-  copy_edge_layers(out.edge_ids[1], slab_k1_, slab_k1_ - 1);
+  if (!global_ids_) {
+    copy_edge_layers(out.edge_ids[0], slab_k0_, slab_k0_ - 1);
+    copy_edge_layers(out.edge_ids[1], slab_k1_, slab_k1_ - 1);
+  }
   for (uint32_t s : touched_samples_) sample_ids_[s] = ~0u;
   for (uint32_t c : touched_cells_) cell_ids_[c] = ~0u;
   touched_samples_.clear();
@@ -174,6 +191,7 @@ void SlabVertices::clear() {
   edge_ids[0].clear(), edge_ids[1].clear();
   lattice_ids = HashMap64(), leaf_ids = HashMap64();
   split_key.clear(), split_local.clear(), split_is_leaf.clear();
+  identity.clear();
   global.clear();
 }
 
@@ -182,7 +200,27 @@ void DualContext::reserve_vertices(size_t n) {
   reserve_huge(*cell_size_, cell_size_->size() + n);
 }
 
+// Coarse leaves reach past the slab below (up to their own size), so each vertex is looked up by
+// its identity among all committed ones: the first slab that uses a vertex numbers it, in its
+// first-use order, which is again the numbering of one sequential walk.
+void DualContext::commit_slab_global(SlabVertices& cur) {
+  Mesh& m = *mesh_;
+  const size_t n = cur.mesh.num_vertices();
+  if (cur.identity.size() != n) throw internal_error("slab extraction: a vertex without identity");
+  cur.global.resize(n);
+  size_t g = m.num_vertices();
+  for (size_t v = 0; v < n; ++v) {
+    const auto [id, fresh] = global_map_.insert(cur.identity[v], uint32_t(g));
+    cur.global[v] = id;
+    if (!fresh) continue;
+    if (++g >= size_t(~0u)) throw resource_error("mesh too large: more than 2^32 - 1 vertices");
+    m.x.push_back(cur.mesh.x[v]), m.y.push_back(cur.mesh.y[v]), m.z.push_back(cur.mesh.z[v]);
+    cell_size_->push_back(cur.cell_size[v]);
+  }
+}
+
 void DualContext::commit_slab(SlabVertices& cur, const SlabVertices* below) {
+  if (global_ids_) return commit_slab_global(cur);
   // (local id, local id in the slab below) of the vertices both use, by local id.
   std::vector<std::pair<uint32_t, uint32_t>> shared;
   if (below) {
@@ -222,6 +260,16 @@ uint32_t DualContext::sample_vertex_slow(size_t index) {
     set_range(0, nc_[2]);
     return sample_vertex_at(index);
   }
+  if (global_ids_ && slab_) {  // beyond the slab's dense layers (a coarse leaf's reach): by key
+    const int64_t k = int64_t(index / ns01_), j = int64_t(index % ns01_) / ns_[0], i = int64_t(index % ns01_) % ns_[0];
+    const uint64_t key = point_key(sample_point(i, j, k));
+    const uint32_t found = lattice_ids_.find(key);
+    if (found != ~0u) return found;
+    const Vec3 x(double(i - 1), double(j - 1), double(k - 1));
+    const uint32_t id = add_vertex(x, false, x, 0, key);
+    lattice_ids_.insert(key, id);
+    return id;
+  }
   throw internal_error("extraction reached sample layer " + std::to_string(index / ns01_) + " outside its slab");
 }
 
@@ -230,21 +278,40 @@ uint32_t DualContext::cell_minimizer_slow(size_t index) {
     set_range(0, nc_[2]);
     return cell_minimizer_at(index);
   }
+  if (global_ids_ && slab_) {  // beyond the slab's dense layers: by key
+    const uint64_t key = leaf_key(voxel_leaf(index));
+    const uint32_t found = leaf_ids_.find(key);
+    if (found != ~0u) return found;
+    const uint32_t id = make_cell_minimizer(index);
+    leaf_ids_.insert(key, id);
+    return id;
+  }
   throw internal_error("extraction reached cell layer " + std::to_string(index / nc01_) + " outside its slab");
 }
 
 uint32_t DualContext::new_sample(size_t index, size_t slot) {
   const int64_t k = int64_t(index / ns01_), j = int64_t(index % ns01_) / ns_[0], i = int64_t(index % ns01_) % ns_[0];
   const Vec3 x(double(i - 1), double(j - 1), double(k - 1));
-  const uint32_t id = add_vertex(x, false, x);
+  const uint32_t id = add_vertex(x, false, x, 0, point_key(sample_point(i, j, k)));
   sample_ids_[slot] = id;
   if (slab_) touched_samples_.push_back(uint32_t(slot));
   return id;
 }
 
-uint32_t DualContext::new_cell_minimizer(size_t index, size_t slot) {
+Leaf DualContext::voxel_leaf(size_t index) const {
   const int64_t k = int64_t(index / nc01_), j = int64_t(index % nc01_) / nc_[0], i = int64_t(index % nc01_) % nc_[0];
-  const Leaf l{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth};
+  return Leaf{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth};
+}
+
+uint32_t DualContext::new_cell_minimizer(size_t index, size_t slot) {
+  const uint32_t id = make_cell_minimizer(index);
+  cell_ids_[slot] = id;
+  if (slab_) touched_cells_.push_back(uint32_t(slot));
+  return id;
+}
+
+uint32_t DualContext::make_cell_minimizer(size_t index) {
+  const Leaf l = voxel_leaf(index);
   uint32_t id;
   // The backend's minimiser where the cell has the corners it saw and no midpoints on its edges
   // (then its QEF data are the same 12 edges): the same on every backend and on both paths.
@@ -252,7 +319,7 @@ uint32_t DualContext::new_cell_minimizer(size_t index, size_t slot) {
   const bool same = p >= 0 && pre_->mask[size_t(p)] == mask(index);
   auto precomputed = [&] {
     const Vec3 x(pre_->x[size_t(p)], pre_->y[size_t(p)], pre_->z[size_t(p)]);
-    return add_vertex(x, true, lattice_to_index(l.corner()) + Vec3(0.5, 0.5, 0.5), 1.0);
+    return add_vertex(x, true, lattice_to_index(l.corner()) + Vec3(0.5, 0.5, 0.5), 1.0, leaf_identity(l));
   };
   if (regular(index)) {
     id = same ? precomputed() : solve_minimizer(l, nullptr);
@@ -260,8 +327,6 @@ uint32_t DualContext::new_cell_minimizer(size_t index, size_t slot) {
     const LeafBoundary B = L_.boundary(l);
     id = same && B.npoints == 8 ? precomputed() : solve_minimizer(l, &B);
   }
-  cell_ids_[slot] = id;
-  if (slab_) touched_cells_.push_back(uint32_t(slot));
   return id;
 }
 
@@ -295,8 +360,9 @@ LeafKind DualContext::kind(const Leaf& l) const {
   return k;
 }
 
-uint32_t DualContext::add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size) {
+uint32_t DualContext::add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size, uint64_t identity) {
   (void)movable, (void)anchor;  // both follow from the cell size (see cell_sizes)
+  if (global_ids_ && slab_) slab_->identity.push_back(identity);
   const uint32_t id = mesh_->add_vertex(p.x, p.y, p.z);
   cell_size_->push_back(float(cell_size));
   return id;
@@ -307,10 +373,10 @@ uint32_t DualContext::lattice_vertex(const LPoint& p) {
   const uint64_t key = point_key(p);
   const uint32_t found = lattice_ids_.find(key);
   if (found != ~0u) return found;
-  if (slab_ && (p.z < (slab_k0_ - 1) * kVoxel || p.z > (slab_k1_ + 1) * kVoxel))
+  if (slab_ && !global_ids_ && (p.z < (slab_k0_ - 1) * kVoxel || p.z > (slab_k1_ + 1) * kVoxel))
     throw internal_error("extraction reached a lattice point outside its slab");
   const Vec3 x = lattice_to_index(p);
-  const uint32_t id = add_vertex(x, false, x);
+  const uint32_t id = add_vertex(x, false, x, 0, key);
   lattice_ids_.insert(key, id);
   if (slab_) slab_->split_key.push_back(key), slab_->split_local.push_back(id), slab_->split_is_leaf.push_back(0);
   return id;
@@ -321,14 +387,15 @@ uint32_t DualContext::minimizer(const Leaf& l) {
   const uint64_t key = leaf_key(l);
   const uint32_t found = leaf_ids_.find(key);
   if (found != ~0u) return found;
-  if (slab_ && ((l.z >> kDepth) < slab_k0_ - 1 || (l.z >> kDepth) > slab_k1_))
+  if (slab_ && !global_ids_ && ((l.z >> kDepth) < slab_k0_ - 1 || (l.z >> kDepth) > slab_k1_))
     throw internal_error("extraction reached a leaf outside its slab");
   uint32_t id;
   Vec3 x;
   // A coarse leaf takes its octree cell's minimiser: the QEF of all its voxel edges' Hermite data.
   if (l.level > kDepth && coarse_ && coarse_->find(l, x)) {
     const double size = double(l.size()) / kVoxel;
-    id = add_vertex(x, true, lattice_to_index(l.corner()) + Vec3(0.5 * size, 0.5 * size, 0.5 * size), size);
+    id = add_vertex(x, true, lattice_to_index(l.corner()) + Vec3(0.5 * size, 0.5 * size, 0.5 * size), size,
+                    leaf_identity(l));
   } else {
     const LeafBoundary B = L_.boundary(l);
     id = solve_minimizer(l, &B);
@@ -403,7 +470,7 @@ uint32_t DualContext::solve_minimizer(const Leaf& l, const LeafBoundary* generic
   const double eps = 1e-4 * size;
   for (int a = 0; a < 3; ++a) x[a] = std::clamp(x[a], eps, size - eps);
   const Vec3 centre = corner + Vec3(0.5 * size, 0.5 * size, 0.5 * size);
-  return add_vertex(corner + x, true, centre, size);
+  return add_vertex(corner + x, true, centre, size, leaf_identity(l));
 }
 
 bool DualContext::five_tet(const Leaf& l) {

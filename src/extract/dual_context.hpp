@@ -41,6 +41,7 @@ struct SlabVertices {
   std::vector<uint64_t> split_key;    // sub-voxel points and leaves in creation order ...
   std::vector<uint32_t> split_local;  // ... their local ids ...
   std::vector<uint8_t> split_is_leaf;  // ... and which table they are in
+  std::vector<uint64_t> identity;     // with coarse leaves: every vertex's identity, by local id
   std::vector<uint32_t> global;       // local → global id (commit_slab)
 
   // Empties every array but keeps its memory, for the next slab.
@@ -74,7 +75,8 @@ class DualContext {
   // being the slab committed before (nullptr for the first): a vertex the slab shares with it
   // takes the id given there, the others take the next ids in local (first-use) order, which is
   // the numbering of one sequential walk. Slabs other than the first and last must be at least
-  // 3 layers thick; then only adjacent slabs share vertices.
+  // 3 layers thick; then only adjacent slabs share vertices. With coarse leaves every vertex is
+  // matched by identity against all committed slabs instead.
   void commit_slab(SlabVertices& cur, const SlabVertices* below);
 
   const LeafSet& leaves() const { return L_; }
@@ -83,10 +85,15 @@ class DualContext {
 
   LeafKind kind(const Leaf& l) const;
   // Voxel cells of the extended grid: in-corner mask (bit c = corner dx | dy<<1 | dz<<2), and
-  // whether no split cell lies in its 3×3×3 neighbourhood (then the uniform fast path applies).
+  // whether no split cell lies in its 3×3×3 neighbourhood (then no smaller leaf puts points on its
+  // boundary).
   size_t cell_index(int64_t i, int64_t j, int64_t k) const { return size_t(i + nc_[0] * (j + nc_[1] * k)); }
   uint8_t mask(size_t cell) const { return mask_[cell]; }
   bool regular(size_t cell) const { return ((irregular_[cell >> 6] >> (cell & 63)) & 1) == 0; }
+  // Regular and no coarse leaf among its 26 neighbours: the walk's uniform fast path applies.
+  bool fast_path(size_t cell) const {
+    return regular(cell) && (!beside_coarse_ || ((beside_coarse_[cell >> 6] >> (cell & 63)) & 1) == 0);
+  }
   int64_t cells(int a) const { return nc_[a]; }
   // Vertex of the extended sample (i, j, k) (dense table).
   uint32_t sample_vertex(int64_t i, int64_t j, int64_t k) { return sample_vertex_at(size_t(i + ns_[0] * j) + ns01_ * size_t(k)); }
@@ -130,9 +137,12 @@ class DualContext {
 
  private:
   // `movable` and `anchor` are implied by cell_size (see cell_sizes) and not stored.
-  uint32_t add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size = 0);
+  uint32_t add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size, uint64_t identity);
   uint32_t new_sample(size_t index, size_t slot);
   uint32_t new_cell_minimizer(size_t index, size_t slot);
+  uint32_t make_cell_minimizer(size_t index);
+  Leaf voxel_leaf(size_t cell_index) const;
+  void commit_slab_global(SlabVertices& cur);
   uint32_t sample_vertex_slow(size_t index);
   uint32_t cell_minimizer_slow(size_t index);
   void set_range(int64_t k0, int64_t k1);
@@ -146,6 +156,10 @@ class DualContext {
   const LeafSet& L_;
   Mesh* mesh_;
   const bool whole_;
+  // With coarse leaves (which reach past the adjacent slab) slabs are merged by vertex identity
+  // through global_map_ (identity → global id) instead of the shared dense layers.
+  bool global_ids_ = false;
+  HashMap64 global_map_;
   SlabVertices* slab_ = nullptr;
   const CellMinimizers* pre_ = nullptr;
   const LevelMinimizers* coarse_ = nullptr;
@@ -159,6 +173,8 @@ class DualContext {
   std::vector<uint64_t> own_irregular_;  // bit per cell: set where the fast path does not apply
   const uint8_t* mask_;
   const uint64_t* irregular_;
+  std::vector<uint64_t> own_beside_coarse_;  // bit per cell: a coarse leaf among its 26 neighbours
+  const uint64_t* beside_coarse_ = nullptr;
   // Dense id tables over sample layers sk0_ .. sk0_ + s_layers_ − 1 and cell layers ck0_ .. .
   int64_t sk0_ = 0, ck0_ = 0, slab_k0_ = 0, slab_k1_ = 0;
   size_t s_layers_ = 0, c_layers_ = 0;

@@ -135,9 +135,7 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
   r.counters["coarse_leaves"] = double(leaves.coarse_leaves());
   lap("subdivide");
   DualContext ctx(leaves, r.mesh, &minimizers, r.adaptive ? &selection.minimizers : nullptr);
-  // Coarse leaves reach past the fixed z-slabs of the parallel walk: one sequential slab for now.
-  ExtractOptions xo;
-  if (leaves.has_coarse()) xo.threads = 1, xo.slab_layers = int(leaves.cells(2));
+  const ExtractOptions xo;
   if (hex) {
     const HexStats hs = hexahedralize(ctx);
     r.counters["hexes"] = double(hs.hexes);

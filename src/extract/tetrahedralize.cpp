@@ -421,7 +421,7 @@ static void walk(DualContext& ctx, E& e, bool surface, int64_t k0, int64_t k1) {
     for (int64_t j = 0; j < ctx.cells(1); ++j)
       for (int64_t i = 0; i < ctx.cells(0); ++i) {
         const size_t c = ctx.cell_index(i, j, k);
-        if (L.voxel_level(i, j, k) != kDepth || !ctx.regular(c)) {
+        if (L.voxel_level(i, j, k) != kDepth || !ctx.fast_path(c)) {
           L.for_each_leaf_at_voxel(i, j, k, [&](const Leaf& l) {
             const LeafKind kd = ctx.kind(l);
             if (kd == LeafKind::empty || (surface && kd != LeafKind::boundary)) return;
@@ -492,7 +492,13 @@ TetStats run_slabs(DualContext& whole, const SurfaceRequest* surface, const Extr
   parallel_tasks(S, threads, [&](int, size_t s) {
     const size_t c0 = per_layer * size_t(int64_t(s) * t), c1 = per_layer * size_t(std::min(nz, int64_t(s + 1) * t));
     size_t a = 0, b = 0;
+    const LeafSet& L = whole.leaves();
+    const bool coarse = L.has_coarse();
     for (size_t c = c0; c < c1; ++c) {
+      // Cells inside coarse leaves make few elements (an underestimate only costs a regrowth).
+      if (coarse && L.voxel_level(int64_t(c % size_t(whole.cells(0))), int64_t(c / size_t(whole.cells(0))) % whole.cells(1),
+                                  int64_t(c / per_layer)) > kDepth)
+        continue;
       const uint8_t m = whole.mask(c);
       a += m == 255;
       b += m != 0 && m != 255;

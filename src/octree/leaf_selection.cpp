@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -17,6 +16,9 @@ namespace {
 constexpr uint8_t kBlocked = 0x80;      // in a per-cell state mask: the cell may not merge
 constexpr uint8_t kStates = 0x1F;       // bits 1 << PointState
 constexpr uint8_t kSafe1 = 1, kSafe2 = 2, kErrOk = 4;  // octree flags per cell
+
+// One state bit set (no kBlocked): every sample of the cell has that state.
+inline bool single_state(uint8_t states) { return states != 0 && (states & (states - 1)) == 0; }
 
 // Whether the dual contour of a cube with these in-corners is one disk: no face with four
 // crossing edges, and the crossing edges connected through the faces (Ju's collapse test on 8
@@ -113,7 +115,7 @@ uint8_t Selector::level0(int64_t i, int64_t j, int64_t k) const {
     states |= uint8_t(1u << st);
     in |= unsigned(st == st_in) << c;
   }
-  if (std::popcount(unsigned(states)) == 1) return states;
+  if (single_state(states)) return states;
   const uint8_t outs = states & uint8_t(~(1u << st_in));
   const bool one_surface = outs == (1u << st_out1) || outs == (1u << st_out2);
   return one_surface && manifold_table()[in] ? states : uint8_t(states | kBlocked);
@@ -177,7 +179,7 @@ uint8_t Selector::merge(int m, int64_t a, int64_t b, int64_t c) const {
   uint8_t states = 0;
   for (int q = 0; q < 8; ++q) states |= child[g.at(2 * a + (q & 1), 2 * b + ((q >> 1) & 1), 2 * c + ((q >> 2) & 1))];
   if (states & kBlocked) return kBlocked;
-  const bool uniform = std::popcount(unsigned(states)) == 1;
+  const bool uniform = single_state(states);
   if (uniform && !(states & (1u << st_in))) return states;  // empty: no elements, no limit
   if (double(s) > size_limit(m, a, b, c)) return uint8_t(states | kBlocked);
   if (uniform) return states;

@@ -13,7 +13,7 @@ inline int local_slot(int u, int v, int w) { return u + 3 * (v + 3 * w); }
 
 }  // namespace
 
-LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits, const std::vector<uint8_t>* coarse)
+LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits, std::vector<uint8_t>* coarse)
     : s_(sampler) {
   for (int a = 0; a < 3; ++a) {
     nc_[a] = s_.ext(a) - 1;
@@ -23,7 +23,7 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits,
   const size_t nvox = size_t(nc_[0] * nc_[1] * nc_[2]);
   if (coarse) {
     if (coarse->size() != nvox) throw internal_error("leaf set: the coarse levels do not match the grid");
-    voxel_level_ = *coarse;
+    voxel_level_ = std::move(*coarse);
     balance_coarse();
   } else {
     voxel_level_.assign(nvox, uint8_t(kDepth));
@@ -165,7 +165,10 @@ bool LeafSet::coarse_unbalanced(const Leaf& l) const {
       const int64_t c[3] = {0, j, k};
       int outside = 0;
       for (int a = 1; a < 3; ++a) outside += c[a] < lo[a] || c[a] >= lo[a] + n;
-      for (int64_t i = std::max<int64_t>(i0 - 1, 0); i <= std::min(i0 + n, nc_[0] - 1); ++i) {
+      // Rows through the leaf touch it only at their two ends.
+      const int64_t step = outside == 0 ? n + 1 : 1;
+      for (int64_t i = i0 - 1; i <= i0 + n; i += step) {
+        if (i < 0 || i >= nc_[0]) continue;
         const int out = outside + (i < i0 || i >= i0 + n);
         if (out == 0 || out == 3) continue;
         if (voxel_level_[vindex(i, j, k)] + 1 < l.level) return true;
@@ -174,25 +177,27 @@ bool LeafSet::coarse_unbalanced(const Leaf& l) const {
   return false;
 }
 
-// 2:1 balance of the selected levels: coarse leaves from the finest up are split while a leaf more
-// than one level finer touches them (split() keeps the balance of what it makes); repeated until
-// nothing changes, which gives the unique coarsest balanced refinement.
+// 2:1 balance of the selected levels: a coarse leaf is split while a leaf more than one level finer
+// touches it, worked through a list that starts with every coarse leaf and takes in each leaf a
+// split makes (split() keeps the balance of the neighbours it touches). Only required splits are
+// made, so the result is the unique coarsest balanced refinement, whatever the order.
 void LeafSet::balance_coarse() {
-  std::vector<Leaf> touched;
-  for (bool changed = true; changed;) {
-    changed = false;
-    std::vector<Leaf> coarse;
-    for_each_leaf([&](const Leaf& l) {
-      if (l.level > kDepth + 1) coarse.push_back(l);
-    });
-    std::stable_sort(coarse.begin(), coarse.end(), [](const Leaf& a, const Leaf& b) { return a.level < b.level; });
-    for (const Leaf& l : coarse)
-      if (!is_split(l) && locate(2 * int64_t(l.x) + 1, 2 * int64_t(l.y) + 1, 2 * int64_t(l.z) + 1) == l &&
-          coarse_unbalanced(l)) {
-        split(l, touched);
-        changed = true;
-      }
-    touched.clear();
+  std::vector<Leaf> work, touched, made;
+  for_each_leaf([&](const Leaf& l) {
+    if (l.level > kDepth + 1) work.push_back(l);
+  });
+  while (!work.empty()) {
+    const Leaf l = work.back();
+    work.pop_back();
+    if (is_split(l) || locate(2 * int64_t(l.x) + 1, 2 * int64_t(l.y) + 1, 2 * int64_t(l.z) + 1) != l) continue;
+    if (!coarse_unbalanced(l)) continue;
+    made_ = &made;
+    split(l, touched);
+    made_ = nullptr;
+    // New leaves only: a neighbour left whole is no coarser than l, so balanced with l's children.
+    for (const Leaf& t : made)
+      if (t.level > kDepth + 1) work.push_back(t);
+    touched.clear(), made.clear();
   }
   coarse_leaves_ = 0;
   for_each_leaf([&](const Leaf& l) { coarse_leaves_ += l.level > kDepth; });
@@ -430,8 +435,11 @@ void LeafSet::split(const Leaf& l, std::vector<Leaf>& touched) {
     split_list_.push_back(l);
   }
   const int32_t s = l.size(), h = s / 2;
-  for (int c = 0; c < 8; ++c)
-    touched.push_back(Leaf{l.x + ((c & 1) ? h : 0), l.y + ((c & 2) ? h : 0), l.z + ((c & 4) ? h : 0), l.level - 1});
+  for (int c = 0; c < 8; ++c) {
+    const Leaf child{l.x + ((c & 1) ? h : 0), l.y + ((c & 2) ? h : 0), l.z + ((c & 4) ? h : 0), l.level - 1};
+    touched.push_back(child);
+    if (made_) made_->push_back(child);
+  }
   // 2:1 balance across faces and edges: a neighbour more than one level coarser than the children
   // is split too (recursively).
   const int64_t cx = 2 * int64_t(l.x) + s, cy = 2 * int64_t(l.y) + s, cz = 2 * int64_t(l.z) + s;

@@ -40,9 +40,10 @@ class LeafSet {
   // else an input Error: a field whose subdivision explodes (thin interval shells over noise) gets
   // a clear refusal in seconds instead of minutes of work and tens of millions of tets.
   // `coarse`: the leaf level (≥ kDepth) of every extended voxel cell from leaf selection
-  // (leaf_selection.hpp), 2:1 balanced here before the subdivision; null: every voxel cell a leaf.
+  // (leaf_selection.hpp; moved from), 2:1 balanced here before the subdivision; null: every voxel
+  // cell a leaf.
   LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits = 0,
-          const std::vector<uint8_t>* coarse = nullptr);
+          std::vector<uint8_t>* coarse = nullptr);
   static constexpr size_t kSplitsPerVoxel = 2, kMinSplitBudget = 200000;
   // voxel_level() of a voxel cell split below the voxel.
   static constexpr uint8_t kSplitVoxel = kDepth - 1;
@@ -107,6 +108,7 @@ class LeafSet {
   const FieldSampler& s_;
   int64_t nc_[3];
   std::vector<uint8_t> voxel_level_;
+  std::vector<Leaf>* made_ = nullptr;  // while balancing: where split() lists the leaves it makes
   size_t coarse_leaves_ = 0;
   HashMap64 split_sub_;      // keys of split cells below the voxel level
   std::vector<Leaf> split_list_;

@@ -38,6 +38,10 @@ same surf.off "$tmp/ph.nrrd" --iso 0 --mode surface
 same interval.mesh "$tmp/ph.nrrd" --mode interval --iso -1.5 --iso2 1.5
 same aniso.vtu "$tmp/aniso.nrrd" --iso 0.3
 same below.vtu "$tmp/ph.nrrd" --iso 0 --below
+# (the lines above are adaptive at the default tolerance; the uniform and a coarse one too)
+same uniform.vtu "$tmp/ph.nrrd" --iso 0 --tol 0
+same coarse.vtu "$tmp/ph.nrrd" --iso 0 --tol 2 --error eq5
+same exterior.vtu "$tmp/ph.nrrd" --iso 0 --mode exterior --tol 1
 "$IVMESH" mesh "$tmp/ph.nrrd" --iso 0 --backend vulkan --out "$tmp/r.vtu" --report "$tmp/r.json" --quiet --no-check ||
   fail "report run"
 "$PY" - "$tmp/r.json" <<'PYCODE' || fail "mesh report: backend block"
@@ -50,6 +54,8 @@ PYCODE
 # --- compare: agreement, JSON, bad input. ---
 "$IVMESH" compare "$tmp/ph.nrrd" --iso 0 > "$tmp/cmp.txt" || fail "compare exited $? ($(tail -1 "$tmp/cmp.txt"))"
 grep -q "all agree" "$tmp/cmp.txt" || fail "compare: no 'all agree'"
+"$IVMESH" compare "$tmp/ph.nrrd" --iso 0 --tol 0.5 > "$tmp/cmp.txt" || fail "compare --tol 0.5 exited $? ($(tail -1 "$tmp/cmp.txt"))"
+grep -q "mesh *identical" "$tmp/cmp.txt" || fail "compare --tol 0.5: meshes not identical"
 "$IVMESH" compare "$tmp/ph.nrrd" --mode interval --iso -1.5 --iso2 1.5 --json > "$tmp/cmp.json" || fail "compare interval exited $?"
 "$PY" - "$tmp/cmp.json" <<'PYCODE' || fail "compare JSON"
 import json, sys
