@@ -1,17 +1,18 @@
 #include "extract/hex_untangle.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <limits>
 
 #include "core/field.hpp"
 #include "quality/metrics.hpp"
+#include "quality/project.hpp"
+#include "quality/star.hpp"
+#include "quality/star_search.hpp"
 
 namespace ivmesh {
 namespace {
-
-Vec3 vpos(const Mesh& m, uint32_t v) { return {m.x[v], m.y[v], m.z[v]}; }
-void set_pos(Mesh& m, uint32_t v, Vec3 p) { m.x[v] = p.x, m.y[v] = p.y, m.z[v] = p.z; }
 
 // A star (the hexes around one vertex) judged by how many of its hexes are bad, then by its worst
 // hex up to the target, then by how far the vertex is from its surface (or raw place).
@@ -71,18 +72,8 @@ HexUntangleStats untangle_hexes(Mesh& m, const std::vector<Vec3>& anchor, const 
   st.bad_before = bad.size();
   st.min_quality_after = st.min_quality_before;
   if (bad.empty()) return st;
-  // Vertex → hexes (CSR).
-  std::vector<uint32_t> start(nv + 1, 0), list(8 * nh);
-  for (uint32_t v : m.hexes) ++start[v + 1];
-  for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-  {
-    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (size_t h = 0; h < nh; ++h)
-      for (int k = 0; k < 8; ++k) list[fill[m.hexes[8 * h + size_t(k)]]++] = uint32_t(h);
-  }
+  const Stars stars = build_stars(nv, m.hexes, 8);
   std::vector<Vec3> raw(nv);
-  for (size_t v = 0; v < nv; ++v) raw[v] = vpos(m, uint32_t(v));
-
   for (size_t v = 0; v < nv; ++v) raw[v] = vpos(m, uint32_t(v));
   auto has_surface = [&](uint32_t v) { return surface && surface->volume && v < surface->iso.size() && !std::isnan(surface->iso[v]); };
   // Distance of p to v's surface (checker's measure), plus a little of the distance to the raw
@@ -100,45 +91,31 @@ HexUntangleStats untangle_hexes(Mesh& m, const std::vector<Vec3>& anchor, const 
     return std::abs(p.x - anchor[v].x) <= h && std::abs(p.y - anchor[v].y) <= h && std::abs(p.z - anchor[v].z) <= h;
   };
   auto project = [&](uint32_t v, Vec3& p) {
-    for (int it = 0; it < 4; ++it) {
-      const double f = trilinear_value(*surface->volume, p) - surface->iso[v];
-      const Vec3 g = interpolant_gradient_index(*surface->volume, p);
-      const double g2 = norm2(g);
-      if (!(g2 > 1e-30)) return false;
-      p = p - (f / g2) * g;
-    }
-    return inside_cell(v, p);
+    return newton_to_iso(*surface->volume, surface->iso[v], p) && inside_cell(v, p);
   };
   auto star = [&](uint32_t v) {
     Score s;
-    for (uint32_t i = start[v]; i < start[v + 1]; ++i) {
-      const double q = q_of(list[i]);
+    for (const uint32_t* i = stars.begin(v); i != stars.end(v); ++i) {
+      const double q = q_of(*i);
       s.bad += q <= kHexMinQuality;
       s.worst = std::min(s.worst, q);
     }
     s.dist = distance(v, vpos(m, v));
     return s;
   };
+  auto vert = [&](size_t h, int k) { return m.hexes[8 * h + size_t(k)]; };
+  auto movable = [&](uint32_t v) { return cell_size[v] > 0; };
+  auto is_bad = [&](size_t h) { return q_of(h) <= kHexMinQuality; };
   auto movable_of = [&](const std::vector<size_t>& hexes) {
     std::vector<uint32_t> verts;
-    for (size_t h : hexes)
-      for (int k = 0; k < 8; ++k) {
-        const uint32_t v = m.hexes[8 * h + size_t(k)];
-        if (cell_size[v] > 0) verts.push_back(v);
-      }
-    std::sort(verts.begin(), verts.end());
-    verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+    for (uint32_t v : vertices_of(hexes, 8, vert))
+      if (movable(v)) verts.push_back(v);
     return verts;
   };
   auto bad_around = [&](const std::vector<uint32_t>& verts) {
-    std::vector<size_t> around;
-    for (uint32_t v : verts)
-      for (uint32_t i = start[v]; i < start[v + 1]; ++i) around.push_back(list[i]);
-    std::sort(around.begin(), around.end());
-    around.erase(std::unique(around.begin(), around.end()), around.end());
     std::vector<size_t> out;
-    for (size_t h : around)
-      if (q_of(h) <= kHexMinQuality) out.push_back(h);
+    for (size_t h : items_around(stars, verts))
+      if (is_bad(h)) out.push_back(h);
     return out;
   };
 
@@ -147,86 +124,30 @@ HexUntangleStats untangle_hexes(Mesh& m, const std::vector<Vec3>& anchor, const 
     const std::vector<uint32_t> verts = movable_of(bad);
     if (verts.empty()) break;
     for (uint32_t v : verts) {
-      Vec3 best = vpos(m, v);
-      Score best_s = star(v);
+      BestPosition bp(m, v, star);
       const bool surf = has_surface(v);
       auto consider = [&](Vec3 p) {
-        set_pos(m, v, p);
-        const Score s = star(v);
-        if (s.better_than(best_s)) best_s = s, best = p;
-        if (surf && project(v, p)) {
-          set_pos(m, v, p);
-          const Score sp = star(v);
-          if (sp.better_than(best_s)) best_s = sp, best = p;
-        }
+        bp.consider(p);
+        if (surf && project(v, p)) bp.consider(p);
       };
       // Good enough: no bad hex, the target reached, on the surface (or at the raw place).
-      auto done = [&] { return best_s.bad == 0 && best_s.worst >= kHexTargetQuality && best_s.dist <= 1e-3; };
+      auto done = [&] { return bp.score.bad == 0 && bp.score.worst >= kHexTargetQuality && bp.score.dist <= 1e-3; };
       const Vec3 a = anchor[v];
       consider(raw[v]);
       for (int t = 7; t >= 0 && !done(); --t) consider(a + (double(t) / 8.0) * (raw[v] - a));
       // A coarse 3×3×3 search over the cell around its centre, then finer ones around the best.
       const double h = cell_size[v];
-      for (const double step : {0.3 * h, 0.1 * h, 0.03 * h}) {
-        const Vec3 c = step > 0.2 * h ? a : best;
-        for (int i = -1; i <= 1 && !done(); ++i)
-          for (int j = -1; j <= 1 && !done(); ++j)
-            for (int k = -1; k <= 1 && !done(); ++k) {
-              const Vec3 p = c + Vec3(step * i, step * j, step * k);
-              if ((i || j || k) && inside_cell(v, p)) consider(p);
-            }
-      }
-      set_pos(m, v, best);
+      for (const double step : {0.3 * h, 0.1 * h, 0.03 * h})
+        grid_candidates(step > 0.2 * h ? a : bp.best, step, 1, a, 0.45 * h, consider, done);
+      set_pos(m, v, bp.best);
     }
     bad = bad_around(verts);
   }
 
   // 2. Joint pulls toward the cell centres.
-  for (size_t b : std::vector<size_t>(bad)) {
-    if (q_of(b) > kHexMinQuality) continue;
-    std::vector<uint32_t> group = movable_of({b});
-    while (!group.empty()) {
-      std::vector<size_t> around;
-      for (uint32_t v : group)
-        for (uint32_t i = start[v]; i < start[v + 1]; ++i) around.push_back(list[i]);
-      std::sort(around.begin(), around.end());
-      around.erase(std::unique(around.begin(), around.end()), around.end());
-      std::vector<Vec3> keep;
-      for (uint32_t v : group) keep.push_back(vpos(m, v));
-      auto set_lambda = [&](double lambda) {
-        for (size_t g = 0; g < group.size(); ++g)
-          set_pos(m, group[g], anchor[group[g]] + lambda * (keep[g] - anchor[group[g]]));
-      };
-      bool fixed = false;
-      for (const double lambda : {0.9, 0.75, 0.5, 0.25, 0.1, 0.0}) {
-        set_lambda(lambda);
-        bool ok = true;
-        for (size_t u : around) ok = ok && q_of(u) > kHexMinQuality;
-        if (ok) {
-          fixed = true;
-          break;
-        }
-      }
-      if (fixed) {
-        ++st.group_pulls;
-        break;
-      }
-      // Even at the centres some hex around the group is bad: one of its corners outside the
-      // group is off-centre. Add those corners and try again from where the group was.
-      std::vector<uint32_t> more = group;
-      for (size_t u : around)
-        if (q_of(u) <= kHexMinQuality)
-          for (int k = 0; k < 8; ++k) {
-            const uint32_t w = m.hexes[8 * u + size_t(k)];
-            if (cell_size[w] > 0) more.push_back(w);
-          }
-      set_lambda(1.0);
-      std::sort(more.begin(), more.end());
-      more.erase(std::unique(more.begin(), more.end()), more.end());
-      if (more.size() == group.size()) break;  // cannot happen (every hex is a cube at λ = 0)
-      group = std::move(more);
-    }
-  }
+  for (size_t b : std::vector<size_t>(bad))
+    if (is_bad(b) && !pull_toward_anchors(m, stars, anchor, movable_of({b}), 8, vert, movable, is_bad, INT_MAX).empty())
+      ++st.group_pulls;
 
   // 3. Polish: moved vertices step back toward their raw place, or onto their surface, as far as
   // their hexes stay good.

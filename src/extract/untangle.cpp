@@ -5,11 +5,11 @@
 
 #include "core/parallel.hpp"
 #include "extract/dual_context.hpp"
+#include "quality/star.hpp"
+#include "quality/star_search.hpp"
 
 namespace ivmesh {
 namespace {
-
-Vec3 vpos(const Mesh& m, uint32_t v) { return {m.x[v], m.y[v], m.z[v]}; }
 
 // A tet with Joe-Liu below 1e-6 counts as bad (the checker's zero-volume bound is far below); the
 // comparison is on the cube.
@@ -29,21 +29,14 @@ struct Items {
   size_t nt = 0;
   std::vector<uint32_t> pair_tris;   // 2 per pair (triangle indices)
   std::vector<uint32_t> pair_verts;  // 4 per pair: the triangle, then the other's far vertex
-  std::vector<uint32_t> start, list;  // the stars (build_stars)
+  Stars stars;                       // each vertex's items (build_stars)
 
   // Finds the pairs: boundary edges shared by exactly two stored triangles (through each vertex's
   // triangles: small fresh memory, unlike a hash of all edges).
   // only_folded: keep just the pairs folded now (a cheap first look).
   Items(const Mesh& mesh, bool only_folded) : m(mesh), nt(mesh.num_tets()) {
-    const size_t ntri = m.num_tris(), nv = m.num_vertices();
-    std::vector<uint32_t> tstart(nv + 1, 0), tlist(3 * ntri);
-    for (uint32_t v : m.tris) ++tstart[v + 1];
-    for (size_t v = 0; v < nv; ++v) tstart[v + 1] += tstart[v];
-    {
-      std::vector<uint32_t> fill(tstart.begin(), tstart.end() - 1);
-      for (size_t t = 0; t < ntri; ++t)
-        for (int k = 0; k < 3; ++k) tlist[fill[m.tris[3 * t + k]]++] = uint32_t(t);
-    }
+    const size_t ntri = m.num_tris();
+    const Stars tri_stars = ivmesh::build_stars(m.num_vertices(), m.tris, 3);
     auto has = [&](uint32_t t, uint32_t v) {
       const uint32_t* c = &m.tris[3 * t];
       return c[0] == v || c[1] == v || c[2] == v;
@@ -52,10 +45,8 @@ struct Items {
       for (int e = 0; e < 3; ++e) {
         const uint32_t a = m.tris[3 * t + e], b = m.tris[3 * t + (e + 1) % 3];
         uint32_t other = ~0u, count = 0;
-        for (uint32_t i = tstart[a]; i < tstart[a + 1]; ++i) {
-          const uint32_t u = tlist[i];
-          if (u != t && has(u, b)) other = u, ++count;
-        }
+        for (const uint32_t* u = tri_stars.begin(a); u != tri_stars.end(a); ++u)
+          if (*u != t && has(*u, b)) other = *u, ++count;
         if (count != 1 || other < t) continue;  // each pair once, from its lower triangle
         const uint32_t* tb = &m.tris[3 * other];
         uint32_t opp = tb[0];
@@ -71,15 +62,7 @@ struct Items {
   }
   // Each vertex's items (only needed when something is bad: big and fresh memory).
   void build_stars() {
-    const size_t nv = m.num_vertices(), ni = size();
-    start.assign(nv + 1, 0);
-    for (size_t i = 0; i < ni; ++i)
-      for (int k = 0; k < 4; ++k) ++start[vert(i, k) + 1];
-    for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-    list.resize(start[nv]);
-    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (size_t i = 0; i < ni; ++i)
-      for (int k = 0; k < 4; ++k) list[fill[vert(i, k)]++] = uint32_t(i);
+    stars = ivmesh::build_stars(m.num_vertices(), size(), 4, [this](size_t i, int k) { return vert(i, k); });
   }
   size_t size() const { return nt + pair_verts.size() / 4; }
   bool is_tet(size_t i) const { return i < nt; }
@@ -151,7 +134,7 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
     size_t bad;
     bool acceptable;
     double worst, dist2, deficit;
-    bool operator>(const Score& o) const {
+    bool better_than(const Score& o) const {
       if (bad != o.bad) return bad < o.bad;
       if (acceptable != o.acceptable) return acceptable;
       if (acceptable) return dist2 < o.dist2;
@@ -164,8 +147,8 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
   for (size_t v = 0; v < nv; ++v) home[v] = vpos(m, uint32_t(v));
   auto star_quality = [&](uint32_t v) {
     Score s{0, false, 1e300, norm2(vpos(m, v) - home[v]), 0.0, by_deficit};
-    for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) {
-      const double q = items.quality(items.list[i]);
+    for (const uint32_t* i = items.stars.begin(v); i != items.stars.end(v); ++i) {
+      const double q = items.quality(*i);
       s.bad += q <= kMinQuality;
       if (q <= kMinQuality) s.deficit += kMinQuality - q;
       s.worst = std::min(s.worst, q);
@@ -178,35 +161,19 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
   // around the best so far (a sliver between minimisers on a shared feature line needs a small,
   // exact move).
   auto search = [&](uint32_t v, Score& best_q) {
-    const Vec3 keep = vpos(m, v);
-    Vec3 best = keep;
-    best_q = star_quality(v);
-    auto consider = [&](Vec3 p) {
-      m.x[v] = p.x, m.y[v] = p.y, m.z[v] = p.z;
-      const Score q = star_quality(v);
-      if (q > best_q) best_q = q, best = p;
-    };
-    for (int i = 1; i <= 10; ++i) consider(keep + (0.1 * i) * (anchor[v] - keep));
-    if (best_q.bad == 0 && best_q.acceptable) {  // the segment already repairs it: no search
-      m.x[v] = keep.x, m.y[v] = keep.y, m.z[v] = keep.z;
-      return best;
-    }
+    BestPosition bp(m, v, star_quality);
+    auto consider = [&](Vec3 p) { bp.consider(p); };
+    for (int i = 1; i <= 10; ++i) consider(bp.start + (0.1 * i) * (anchor[v] - bp.start));
+    const bool repaired = bp.score.bad == 0 && bp.score.acceptable;  // by the segment: no grids
     const double r = reach[v];
-    for (const double step : {r * (4.0 / 9.0), r * (0.8 / 9.0)}) {
-      const Vec3 c = step > r * 0.2 ? anchor[v] : best;
-      for (int a = -2; a <= 2; ++a)
-        for (int b = -2; b <= 2; ++b)
-          for (int d = -2; d <= 2; ++d) {
-            const Vec3 p = c + Vec3(step * a, step * b, step * d);
-            if ((a || b || d) && std::abs(p.x - anchor[v].x) <= r && std::abs(p.y - anchor[v].y) <= r &&
-                std::abs(p.z - anchor[v].z) <= r)
-              consider(p);
-          }
-    }
-    m.x[v] = keep.x, m.y[v] = keep.y, m.z[v] = keep.z;
-    return best;
+    for (const double step : {r * (4.0 / 9.0), r * (0.8 / 9.0)})
+      if (!repaired) grid_candidates(step > r * 0.2 ? anchor[v] : bp.best, step, 2, anchor[v], r, consider, [] { return false; });
+    bp.restore();
+    best_q = bp.score;
+    return bp.best;
   };
   std::vector<uint8_t> moved(nv, 0);
+  auto vert = [&](size_t i, int k) { return items.vert(i, k); };
   // One repair: rounds of one-vertex moves, then the joint pull of what is left.
   auto repair = [&] {
     for (int round = 0; round < 32 && !bad.empty(); ++round) {
@@ -232,21 +199,17 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
             const double gain_bad = double(before.bad) - double(q.bad), gain = before.deficit - q.deficit;
             if (gain_bad > pick_gain_bad || (gain_bad == pick_gain_bad && gain > pick_gain))
               pick = v, pick_at = at, pick_gain_bad = gain_bad, pick_gain = gain;
-          } else if (pick == ~0u || q > pick_q) {
+          } else if (pick == ~0u || q.better_than(pick_q)) {
             pick = v, pick_at = at, pick_q = q;
           }
         }
         if (pick == ~0u) continue;
         if (!(pick_at == vpos(m, pick))) moved[pick] = 1;
-        m.x[pick] = pick_at.x, m.y[pick] = pick_at.y, m.z[pick] = pick_at.z;
+        set_pos(m, pick, pick_at);
         verts.push_back(pick);
       }
       if (verts.empty()) break;
-      std::vector<size_t> next;
-      for (uint32_t v : verts)
-        for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) next.push_back(items.list[i]);
-      std::sort(next.begin(), next.end());
-      next.erase(std::unique(next.begin(), next.end()), next.end());
+      const std::vector<size_t> next = items_around(items.stars, verts);
       bad.clear();
       for (size_t t : next)
         if (items.bad(t)) bad.push_back(t);
@@ -256,49 +219,14 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
     // with the largest λ that leaves no bad item around the group. Near λ = 0 the vertices sit at
     // their cell centres, where the dual tets are positive except at some 2:1 transitions; a failing
     // group grows by the vertices of the items it spoils.
+    auto movable = [&](uint32_t v) { return reach[v] > 0; };
+    auto is_bad = [&](size_t i) { return items.bad(i); };
     for (size_t t : bad) {
       if (!items.bad(t)) continue;
       std::vector<uint32_t> group;
       for (int k = 0; k < 4; ++k)
-        if (reach[items.vert(t, k)] > 0) group.push_back(items.vert(t, k));
-      for (int grow = 0; grow < 4 && !group.empty(); ++grow) {
-        std::vector<size_t> around;
-        for (uint32_t v : group)
-          for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) around.push_back(items.list[i]);
-        std::sort(around.begin(), around.end());
-        around.erase(std::unique(around.begin(), around.end()), around.end());
-        std::vector<Vec3> keep;
-        for (uint32_t v : group) keep.push_back(vpos(m, v));
-        auto set_lambda = [&](double lambda) {
-          for (size_t g = 0; g < group.size(); ++g) {
-            const Vec3 p = anchor[group[g]] + lambda * (keep[g] - anchor[group[g]]);
-            m.x[group[g]] = p.x, m.y[group[g]] = p.y, m.z[group[g]] = p.z;
-          }
-        };
-        bool fixed = false;
-        for (const double lambda : {0.9, 0.75, 0.5, 0.25, 0.1, 0.0}) {
-          set_lambda(lambda);
-          bool ok = true;
-          for (size_t u : around) ok = ok && !items.bad(u);
-          if (ok) {
-            fixed = true;
-            for (uint32_t v : group) moved[v] = 1;
-            break;
-          }
-        }
-        if (fixed) break;
-        set_lambda(0.0);  // find what the group spoils even at its anchors, add those vertices
-        std::vector<uint32_t> more = group;
-        for (size_t u : around)
-          if (items.bad(u))
-            for (int k = 0; k < 4; ++k)
-              if (reach[items.vert(u, k)] > 0) more.push_back(items.vert(u, k));
-        set_lambda(1.0);
-        std::sort(more.begin(), more.end());
-        more.erase(std::unique(more.begin(), more.end()), more.end());
-        if (more.size() == group.size()) break;
-        group = std::move(more);
-      }
+        if (movable(items.vert(t, k))) group.push_back(items.vert(t, k));
+      for (uint32_t v : pull_toward_anchors(m, items.stars, anchor, group, 4, vert, movable, is_bad, 4)) moved[v] = 1;
     }
   };
   // A full look (an item with no movable vertex drops out of the rounds' list, and a move may
@@ -319,8 +247,8 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
   auto mobilise = [&](uint32_t v) {
     if (reach[v] > 0 || on_boundary[v]) return;
     double shortest = 1e300;
-    for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i) {
-      const size_t u = items.list[i];
+    for (const uint32_t* i = items.stars.begin(v); i != items.stars.end(v); ++i) {
+      const size_t u = *i;
       if (!items.is_tet(u)) continue;
       for (int j = 0; j < 4; ++j)
         if (items.vert(u, j) != v) shortest = std::min(shortest, norm(vpos(m, items.vert(u, j)) - vpos(m, v)));
@@ -344,14 +272,7 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
     std::vector<uint32_t> region;
     for (size_t t : bad)
       for (int k = 0; k < 4; ++k) region.push_back(items.vert(t, k));
-    for (int ring = 0; ring < 2; ++ring) {
-      const size_t n = region.size();
-      for (size_t r = 0; r < n; ++r)
-        for (uint32_t i = items.start[region[r]]; i < items.start[region[r] + 1]; ++i)
-          for (int k = 0; k < 4; ++k) region.push_back(items.vert(items.list[i], k));
-      std::sort(region.begin(), region.end());
-      region.erase(std::unique(region.begin(), region.end()), region.end());
-    }
+    for (int ring = 0; ring < 2; ++ring) region = vertices_of(items_around(items.stars, region), 4, vert);
     bool changed = false;
     for (uint32_t v : region) {
       mobilise(v);
@@ -360,15 +281,12 @@ UntangleStats untangle(Mesh& m, const std::vector<float>& cell_size_f) {
       Score q;
       const Vec3 at = search(v, q);
       if (at == vpos(m, v)) continue;
-      m.x[v] = at.x, m.y[v] = at.y, m.z[v] = at.z;
+      set_pos(m, v, at);
       moved[v] = 1, changed = true;
     }
     bad.clear();
-    for (uint32_t v : region)
-      for (uint32_t i = items.start[v]; i < items.start[v + 1]; ++i)
-        if (items.bad(items.list[i])) bad.push_back(items.list[i]);
-    std::sort(bad.begin(), bad.end());
-    bad.erase(std::unique(bad.begin(), bad.end()), bad.end());
+    for (size_t i : items_around(items.stars, region))
+      if (items.bad(i)) bad.push_back(i);
     if (!changed) break;
   }
   // What is left (the sweeps looked only around themselves); bad tets that are merely flat do not

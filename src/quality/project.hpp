@@ -1,0 +1,13 @@
+// Projection onto an isosurface F = α of the trilinear interpolant (paper §7: boundary vertices
+// are put back on the surface by Newton steps). Index space.
+#pragma once
+#include "core/vec3.hpp"
+#include "core/volume.hpp"
+
+namespace ivmesh {
+
+// `steps` Newton steps p ← p − (F(p) − iso) ∇F / |∇F|² along the interpolant's gradient. False
+// (p then partly moved) where the gradient vanishes.
+bool newton_to_iso(const Volume& volume, double iso, Vec3& p, int steps = 4);
+
+}  // namespace ivmesh
