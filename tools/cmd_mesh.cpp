@@ -32,6 +32,31 @@ std::string fmt(const nlohmann::json& v, const char* f = "%.4g") {
   return b;
 }
 
+// Before → after (measured), the tets below 5/10/15°, and where the worst one is.
+void print_quality_change(const nlohmann::json& before, const nlohmann::json& after) {
+  if (before.is_null() || after.is_null()) return;
+  auto range = [](const nlohmann::json& q) {
+    return fmt(q["dihedral_deg"]["min"], "%.2f") + ".." + fmt(q["dihedral_deg"]["max"], "%.2f");
+  };
+  std::printf("  improve   dihedral %s -> %s deg; Joe-Liu min %s -> %s; edge ratio max %s -> %s\n",
+              range(before).c_str(), range(after).c_str(), fmt(before["joe_liu"]["min"]).c_str(),
+              fmt(after["joe_liu"]["min"]).c_str(), fmt(before["edge_ratio"]["max"]).c_str(),
+              fmt(after["edge_ratio"]["max"]).c_str());
+  if (after.contains("tets_below_deg")) {
+    const auto& b = before["tets_below_deg"];
+    const auto& a = after["tets_below_deg"];
+    std::printf("            tets below 5/10/15 deg: %s/%s/%s -> %s/%s/%s\n", b["5"].dump().c_str(),
+                b["10"].dump().c_str(), b["15"].dump().c_str(), a["5"].dump().c_str(), a["10"].dump().c_str(),
+                a["15"].dump().c_str());
+  }
+  if (!after["worst"].empty()) {
+    const auto& w = after["worst"][0];
+    const auto& c = w["centroid"];
+    std::printf("            worst element %s at (%s, %s, %s)\n", w["element"].dump().c_str(), fmt(c[0]).c_str(),
+                fmt(c[1]).c_str(), fmt(c[2]).c_str());
+  }
+}
+
 }  // namespace
 
 int cmd_mesh(const std::vector<std::string>& argv) {
@@ -110,12 +135,9 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   if (!r.backend_note.empty()) report["backend"]["note"] = r.backend_note;
   for (auto& [k, v] : r.device_ms) report["backend"]["device_ms"][k] = v;
   report["counters"] = report["extraction"];  // the same figures under the name scripts look for
-  if (!check.is_null()) {
-    // No quality improvement stage yet: the mesh written is the extracted one.
-    report["quality_before"] = check["quality"];
-    report["quality_after"] = check["quality"];
-    report["check"] = check;
-  }
+  if (!r.quality_before.is_null()) report["quality_before"] = r.quality_before;
+  if (!r.quality_after.is_null()) report["quality_after"] = r.quality_after;
+  if (!check.is_null()) report["check"] = check;
   if (args.has("report")) {
     AtomicFile f(args.get("report"), false);
     f.stream() << report.dump(2) << "\n";
@@ -148,6 +170,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
         std::printf("  fidelity  boundary to isosurface: max %s, mean %s voxels\n",
                     fmt(check["iso_distance_vox"]["max"]).c_str(), fmt(check["iso_distance_vox"]["mean"]).c_str());
     }
+    print_quality_change(r.quality_before, r.quality_after);
     double total = 0;
     std::string stages;
     for (auto& [k, v] : report["timings_ms"].items()) {

@@ -13,6 +13,7 @@
 #include "extract/well_composed.hpp"
 #include "octree/leaf_set.hpp"
 #include "octree/sampler.hpp"
+#include "quality/summary.hpp"
 
 namespace ivmesh {
 
@@ -114,6 +115,11 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     if (params.region.mode == MeshMode::surface) req.keep_tag[3] = req.keep_tag[4] = false;
     extract_surface(ctx, req);
     lap("extract");
+  }
+  if (r.mesh.has_volume_elements()) {
+    r.quality_before = quality_summary(r.mesh, volume);
+    r.quality_after = quality_summary(r.mesh, volume);
+    lap("quality");
   }
   if (r.mesh.num_tets() + r.mesh.num_hexes() + r.mesh.num_tris() + r.mesh.num_quads() == 0)
     throw usage_error("nothing to mesh: no cell of the volume lies in the " + to_string(params.region.mode) +

@@ -3,6 +3,7 @@
 // back in voxel index space; apply_physical_transform maps it when writing.
 #pragma once
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/mesh.hpp"
@@ -32,6 +33,9 @@ struct MeshResult {
   std::map<std::string, double> counters;  // split cells, case-table counts, untangle figures
   std::string backend = "cpu", device = "cpu", backend_note;  // used, its device, auto's fallback reason
   std::map<std::string, double> device_ms;                    // device time per kernel (Vulkan)
+  // quality/summary.hpp, physical space: the mesh before improvement (after untangle) and as
+  // returned; null for surface meshes.
+  nlohmann::json quality_before, quality_after;
 };
 
 // Throws usage Error for an impossible parameter combination.

@@ -33,6 +33,16 @@ assert len(j["timings_ms"]) >= 3, j["timings_ms"]
 for q in ("quality_before", "quality_after"):
     for m in ("edge_ratio", "joe_liu", "dihedral_deg", "radius_ratio", "scaled_jacobian"):
         assert m in j[q], (q, m)
+    b = j[q]["tets_below_deg"]
+    assert 0 <= b["5"] <= b["10"] <= b["15"] <= j["counts"]["tets"], b
+    w = j[q]["worst"]
+    assert 0 < len(w) <= 10 and w[0]["min_dihedral_deg"] == j[q]["dihedral_deg"]["min"], w[:1]
+    assert all(a["min_dihedral_deg"] <= b["min_dihedral_deg"] for a, b in zip(w, w[1:])), w
+    assert all(-0.5 <= x <= 32.5 for e in w for x in e["centroid"]), w
+# quality_after is the written mesh's, as the checker measures it
+for m in ("joe_liu", "dihedral_deg", "edge_ratio"):
+    for s in ("min", "max"):
+        assert abs(j["quality_after"][m][s] - j["check"]["quality"][m][s]) < 1e-9, (m, s)
 c = j["check"]
 for k in ("valid", "counts", "inverted", "zero_volume", "nonconforming_faces", "duplicate_elements",
           "unused_vertices", "hanging_nodes", "boundary", "volume", "quality", "iso_distance_vox"):
