@@ -112,9 +112,11 @@ std::vector<std::array<double, 12>> tet_set(const Mesh& m) {
 
 TEST_CASE("the uniform fast path makes the same tets as the general path", "[extract]") {
   const Volume v = make_phantom(41);
-  const MeshResult fast = mesh(v, MeshMode::interior, 0.0);
+  MeshParams p;  // the extraction alone: improvement visits vertices by number, which differs
+  p.improve = false;
+  const MeshResult fast = mesh_volume(v, p);
   ::setenv("IVMESH_NO_FAST_PATH", "1", 1);
-  const MeshResult general = mesh(v, MeshMode::interior, 0.0);
+  const MeshResult general = mesh_volume(v, p);
   ::unsetenv("IVMESH_NO_FAST_PATH");
   REQUIRE(fast.mesh.num_tets() == general.mesh.num_tets());
   CHECK(tet_set(fast.mesh) == tet_set(general.mesh));

@@ -15,6 +15,7 @@ std::vector<OptionSpec> mesh_option_specs() {
       {"radius", true, "outer sphere radius, physical units (default: just inside the volume)"},
       {"no-topology", false, "skip the topology subdivision of ambiguous cells (paper §5)"},
       {"max-splits", true, "most cells the subdivision may split (default 2 per voxel, at least 200000)"},
+      {"no-improve", false, "tets: skip the quality improvement (the raw, untangled mesh)"},
   };
 }
 
@@ -46,6 +47,9 @@ MeshParams mesh_params_from(const Args& args, const std::string& command, std::o
       throw usage_error(command + ": --radius is only for --mode exterior --outer sphere");
   }
   p.topology_subdivision = !args.has("no-topology");
+  p.improve = !args.has("no-improve");
+  if (args.has("no-improve") && p.element != ElementType::tet)
+    throw usage_error(command + ": --no-improve is only for --element tet (hexes and surfaces have no improvement stage)");
   if (args.has("max-splits")) p.max_splits = size_t(args.get_double("max-splits", 0, 1, 1e15));
   return p;
 }

@@ -1,5 +1,5 @@
 // The region and element options of `mesh` and `compare` (--mode --iso --iso2 --below --element
-// --outer --radius --no-topology --max-splits) of `mesh`, `compare` and `bench`, parsed into
+// --outer --radius --no-topology --max-splits --no-improve) of `mesh`, `compare` and `bench`, parsed into
 // MeshParams with one set of messages.
 #pragma once
 #include <optional>

@@ -13,6 +13,7 @@
 #include "extract/well_composed.hpp"
 #include "octree/leaf_set.hpp"
 #include "octree/sampler.hpp"
+#include "quality/improve.hpp"
 #include "quality/summary.hpp"
 
 namespace ivmesh {
@@ -32,6 +33,27 @@ void validate_params(const MeshParams& p) {
   if (p.region.mode == MeshMode::surface && !surface_elem)
     throw usage_error("--mode surface makes surface elements: use --element tri or quad, not " + to_string(p.element));
 }
+
+namespace {
+
+void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region) {
+  ImproveOptions o;
+  o.iso1 = region.iso1;
+  o.iso2 = region.mode == MeshMode::interval ? region.iso2 : region.iso1;
+  const ImproveStats is = improve_tets(r.mesh, volume, o);
+  r.counters["improve_projected"] = double(is.projected);
+  r.counters["improve_smoothed"] = double(is.smoothed);
+  r.counters["improve_passes"] = double(is.passes);
+  r.counters["improve_budget_spent"] = double(is.budget_spent);
+  r.counters["improve_evaluations"] = double(is.evaluations);
+  r.counters["improve_fixed_features"] = double(is.fixed_features);
+  r.counters["improve_bad_before"] = double(is.bad_before);
+  r.counters["improve_bad_after"] = double(is.bad_after);
+  r.counters["improve_worst_before"] = is.worst_before;
+  r.counters["improve_worst_after"] = is.worst_after;
+}
+
+}  // namespace
 
 MeshResult mesh_volume(const Volume& volume, MeshParams params) {
   validate_params(params);
@@ -118,8 +140,13 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
   }
   if (r.mesh.has_volume_elements()) {
     r.quality_before = quality_summary(r.mesh, volume);
+    lap("quality_before");
+    if (params.improve && params.element == ElementType::tet) {
+      improve_stage(r, volume, params.region);
+      lap("improve");
+    }
     r.quality_after = quality_summary(r.mesh, volume);
-    lap("quality");
+    lap("quality_after");
   }
   if (r.mesh.num_tets() + r.mesh.num_hexes() + r.mesh.num_tris() + r.mesh.num_quads() == 0)
     throw usage_error("nothing to mesh: no cell of the volume lies in the " + to_string(params.region.mode) +

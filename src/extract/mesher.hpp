@@ -1,6 +1,6 @@
 // The meshing pipeline (DESIGN §1 data flow): region → field sampler → leaf set (topology and
-// two-surface subdivision, balance) → extraction (tets, hexes or surface) → untangle. The mesh comes
-// back in voxel index space; apply_physical_transform maps it when writing.
+// two-surface subdivision, balance) → extraction (tets, hexes or surface) → untangle → improve
+// (tets). The mesh comes back in voxel index space; apply_physical_transform maps it when writing.
 #pragma once
 #include <map>
 #include <nlohmann/json.hpp>
@@ -24,6 +24,7 @@ struct MeshParams {
   // same on every backend.
   Backend backend = Backend::cpu;
   int device = -1;  // explicit Vulkan device index; −1: IVMESH_DEVICE, else by type
+  bool improve = true;  // tets: the quality stage after untangle (quality/improve.hpp)
 };
 
 struct MeshResult {

@@ -111,6 +111,20 @@ assert c["counts"]["hexes"] > 0 and c["counts"]["tets"] == 0
 assert (sys.argv[2] == "0") == c["valid"], "exit code does not follow check.valid"
 PYCODE
 
+# --- Improvement: on by default for tets; --no-improve writes the raw mesh, measured the same
+# before and after, with a worse worst dihedral than the default's. ---
+"$IVMESH" mesh "$tmp/ph.nrrd" --iso 0 --no-improve --out "$tmp/raw.vtu" --report "$tmp/raw.json" --quiet || fail "--no-improve run"
+cmp -s "$tmp/raw.vtu" "$tmp/ph.vtu" && fail "--no-improve wrote the same file as the default"
+"$PY" - "$tmp/raw.json" "$tmp/ph.json" <<'PYCODE' || fail "--no-improve against the default"
+import json, sys
+raw, imp = (json.load(open(f)) for f in sys.argv[1:3])
+assert "improve" not in raw["timings_ms"] and "improve" in imp["timings_ms"], (raw["timings_ms"], imp["timings_ms"])
+assert raw["quality_before"] == raw["quality_after"], "no improvement, yet before and after differ"
+assert imp["quality_before"]["dihedral_deg"] == raw["quality_after"]["dihedral_deg"], "before is not the raw mesh"
+assert imp["quality_after"]["dihedral_deg"]["min"] > raw["quality_after"]["dihedral_deg"]["min"] + 1, (imp["quality_after"], raw["quality_after"])
+assert imp["check"]["boundary"]["components"] == raw["check"]["boundary"]["components"]
+PYCODE
+
 # --- Bad parameters: exit 2, one line "ivmesh: ..." naming the fault, no output file. ---
 expect_usage() {  # $1 what, $2 text the message must hold (or ""), then ivmesh arguments
   local what=$1 needle=$2
@@ -137,6 +151,7 @@ expect_usage "interval without --iso2" "iso2" mesh "$tmp/ph.nrrd" --mode interva
 expect_usage "--iso2 outside interval mode" "iso2" mesh "$tmp/ph.nrrd" --iso 0 --iso2 1 --out "$tmp/bad.vtu"
 expect_usage "no --iso" "iso" mesh "$tmp/ph.nrrd" --out "$tmp/bad.vtu"
 expect_usage "non-numeric --iso" "iso" mesh "$tmp/ph.nrrd" --iso abc --out "$tmp/bad.vtu"
+expect_usage "--no-improve for hexes" "no-improve" mesh "$tmp/ph.nrrd" --iso 0 --element hex --no-improve --out "$tmp/bad.vtu"
 expect_usage "unknown mode" "mode" mesh "$tmp/ph.nrrd" --mode sideways --iso 0 --out "$tmp/bad.vtu"
 expect_usage "unknown element" "element" mesh "$tmp/ph.nrrd" --iso 0 --element prism --out "$tmp/bad.vtu"
 expect_usage "no --out" "out" mesh "$tmp/ph.nrrd" --iso 0

@@ -1,0 +1,41 @@
+// Tet mesh improvement (paper §7, DESIGN §4 "Quality"), after untangle, in voxel index space:
+//  1. boundary vertices off their isosurface go onto it (Newton steps on the trilinear interpolant)
+//     where their star stays as good as it was, or at least kTargetQuality;
+//  2. passes over the vertices of the tets below kTargetQuality (quality/objective.hpp): smart
+//     Laplacian (the neighbours' centroid), then ascent on the star's worst tets (the sum of their
+//     normalised gradients, a halving line search). A move is kept only if the star's worst quality
+//     strictly improves and no boundary face flips, so nothing inverts. Boundary vertices move
+//     within their surface (projected back onto F = α) or cap plane; features, the outer boundary
+//     and where tags meet stay (quality/vertex_roles.hpp).
+// Each pass takes the vertices of the bad tets worst first (by their worst tet, ties by index),
+// one at a time, until the passes end or a work budget (tet evaluations, a fixed multiple of the
+// tet count) is spent: where many tets are bad (real images) the worst get the work. Nothing
+// depends on timing or threads, so the output is the same for any thread count.
+#pragma once
+#include <cstddef>
+
+#include "core/mesh.hpp"
+#include "core/volume.hpp"
+
+namespace ivmesh {
+
+inline constexpr double kTargetQuality = 0.3;  // a 16.5° dihedral angle, or Joe-Liu 0.3
+
+struct ImproveOptions {
+  double iso1 = 0, iso2 = 0;  // the isovalues of tags 1 and 2
+};
+
+struct ImproveStats {
+  size_t projected = 0;      // boundary vertices put onto their isosurface
+  size_t smoothed = 0;       // vertex moves kept by smoothing (all passes)
+  size_t passes = 0;
+  bool budget_spent = false; // the work budget ran out before the passes did
+  size_t evaluations = 0;    // tet evaluations of the sequential steps
+  size_t fixed_features = 0; // boundary vertices kept for a sharp feature
+  size_t bad_before = 0, bad_after = 0;  // tets below kTargetQuality
+  double worst_before = 0, worst_after = 0;  // lowest objective
+};
+
+ImproveStats improve_tets(Mesh& index_mesh, const Volume& volume, const ImproveOptions& options);
+
+}  // namespace ivmesh

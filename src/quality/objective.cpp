@@ -1,0 +1,45 @@
+#include "quality/objective.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "quality/star.hpp"
+
+namespace ivmesh {
+namespace {
+
+constexpr double kRegularSine = 0.94280904158206336;  // sin(acos(1/3)) = 2√2/3
+
+}  // namespace
+
+Frame::Frame(const Volume& vol) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m[r][c] = vol.direction[size_t(r)][size_t(c)] * vol.spacing[size_t(c)];
+  sign = vol.transform_determinant() < 0 ? -1.0 : 1.0;
+}
+
+double tet_objective(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+  a = f.apply(a), b = f.apply(b), c = f.apply(c), d = f.apply(d);
+  const Vec3 ab = b - a, ac = c - a, ad = d - a, bc = c - b, bd = d - b, cd = d - c;
+  const double v6 = f.sign * dot(cross(ab, ac), ad);
+  // Twice the face areas, face i opposite vertex i; the edge (i, j) lies on the faces k, l ≠ i, j,
+  // and its dihedral sine is v6 · |e| / (|n_k| |n_l|).
+  const double n0 = norm(cross(bc, bd)), n1 = norm(cross(ac, ad)), n2 = norm(cross(ab, ad)), n3 = norm(cross(ab, ac));
+  const double l[6] = {norm2(ab), norm2(ac), norm2(ad), norm2(bc), norm2(bd), norm2(cd)};
+  const double s[6] = {std::sqrt(l[0]) / (n2 * n3), std::sqrt(l[1]) / (n1 * n3), std::sqrt(l[2]) / (n1 * n2),
+                       std::sqrt(l[3]) / (n0 * n3), std::sqrt(l[4]) / (n0 * n2), std::sqrt(l[5]) / (n0 * n1)};
+  const double sum = l[0] + l[1] + l[2] + l[3] + l[4] + l[5];
+  if (!(n0 * n1 * n2 * n3 > 0) || !(sum > 0)) return v6 > 0 ? 0.0 : std::min(v6, 0.0);
+  const double min_sine = v6 * *std::min_element(s, s + 6) / kRegularSine;
+  if (v6 <= 0) return std::max(-1.0, min_sine);
+  // Joe-Liu 12 (3V)^{2/3} / Σl² (3V = v6/2), its cube root taken only when it is the smaller.
+  const double jl_cubed = 1728.0 * 0.25 * v6 * v6 / (sum * sum * sum);
+  return min_sine * min_sine * min_sine <= jl_cubed ? min_sine : std::cbrt(jl_cubed);
+}
+
+double tet_objective(const Frame& f, const Mesh& m, size_t t) {
+  const uint32_t* q = &m.tets[4 * t];
+  return tet_objective(f, vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]));
+}
+
+}  // namespace ivmesh

@@ -1,0 +1,31 @@
+// The quality that improvement maximises, per tet, in physical space: the smaller of its minimum
+// dihedral sine (normalised to 1 for the regular tet: penalises angles near 0° and near 180° alike,
+// the slivers and caps that make stiffness matrices ill-conditioned) and its Joe-Liu quality (which
+// also penalises needles). Signed: ≤ 0 for a flat or inverted tet (index-space orientation).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+#include "core/mesh.hpp"
+#include "core/vec3.hpp"
+#include "core/volume.hpp"
+
+namespace ivmesh {
+
+// Index space → physical space without the origin (shapes only); mirrored maps keep the sign.
+struct Frame {
+  double m[3][3];
+  double sign;  // of det: a mirror flips orientation, undone here
+  explicit Frame(const Volume& vol);
+  Vec3 apply(Vec3 p) const {
+    return {m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z, m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z,
+            m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z};
+  }
+};
+
+// The quality of the tet with index-space corners a..d (see above).
+double tet_objective(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d);
+// The same for tet t of the mesh.
+double tet_objective(const Frame& f, const Mesh& m, size_t t);
+
+}  // namespace ivmesh

@@ -1,0 +1,27 @@
+// How each vertex may move during improvement (paper §7): interior vertices anywhere; boundary
+// vertices within their surface (tag 1 on F = α1, tag 2 on F = α2) or their cap plane (tag 4, on
+// the image extent); the rest stay: the outer boundary (tag 3), where tags meet, and sharp features
+// (a boundary edge whose two faces meet at less than kFeatureDeg, in physical space, as a QEF corner
+// or sharp edge makes them), and the ring of boundary vertices around those.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/mesh.hpp"
+#include "core/volume.hpp"
+
+namespace ivmesh {
+
+inline constexpr double kFeatureDeg = 150;
+
+enum class Role : uint8_t { interior, surface1, surface2, plane, fixed };
+
+struct VertexRoles {
+  std::vector<Role> role;
+  std::vector<uint8_t> plane_axis;  // for Role::plane: the axis whose coordinate stays
+  size_t features = 0;              // boundary vertices kept for a sharp feature
+};
+
+VertexRoles vertex_roles(const Mesh& index_mesh, const Volume& volume);
+
+}  // namespace ivmesh
