@@ -114,6 +114,17 @@ TEST_CASE("adaptive sphere, torus and genus-3: topology kept, tets non-increasin
   }
 }
 
+TEST_CASE("volume: the uniform mesh within 1% of the sphere and the torus, the default adaptive one within 2%",
+          "[selection]") {
+  for (const AnalyticCase& c : {make_sphere(65, 0.3 * 64), make_torus(65, 0.25 * 64, 0.1 * 64)}) {
+    const double uniform = run(c.volume, c.iso, 0.0).check["volume"].get<double>();
+    const double adaptive = run(c.volume, c.iso, MeshParams::kDefaultTol).check["volume"].get<double>();
+    INFO(c.name << ": exact " << c.volume_exact << " uniform " << uniform << " adaptive " << adaptive);
+    CHECK(std::abs(uniform - c.volume_exact) < 0.01 * c.volume_exact);
+    CHECK(std::abs(adaptive - c.volume_exact) < 0.02 * c.volume_exact);
+  }
+}
+
 TEST_CASE("adaptive interval shell: valid, both surfaces tagged, same topology", "[selection]") {
   const AnalyticCase c = make_shell(65, 12.2, 24.6);
   const Run uniform = run(c.volume, c.iso, 0.0, {}, c.iso2);

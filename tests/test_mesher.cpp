@@ -298,12 +298,14 @@ void check_case(const AnalyticCase& c, double vol_tol, bool smooth = true) {
 // ---------------------------------------------------------------------------------------------
 // Topology and geometry on smooth analytic fields.
 
-TEST_CASE("mesher: sphere 65^3 valid, genus 0, iso distance < 0.25, volume within 1%", "[mesher]") {
-  check_case(make_sphere(65, 0.3 * 64), 0.01);
+// The default mesh is adaptive (tol 0.25 voxel): its chords lose up to 2% of a 19-voxel sphere;
+// test_leaf_selection.cpp holds the uniform mesh (tol 0) to 1%.
+TEST_CASE("mesher: sphere 65^3 valid, genus 0, iso distance < 0.25, volume within 2%", "[mesher]") {
+  check_case(make_sphere(65, 0.3 * 64), 0.02);
 }
 
-TEST_CASE("mesher: torus 65^3 valid, genus 1, iso distance < 0.25, volume within 1%", "[mesher]") {
-  check_case(make_torus(65, 0.25 * 64, 0.1 * 64), 0.01);
+TEST_CASE("mesher: torus 65^3 valid, genus 1, iso distance < 0.25, volume within 2%", "[mesher]") {
+  check_case(make_torus(65, 0.25 * 64, 0.1 * 64), 0.02);
 }
 
 TEST_CASE("mesher: genus-3 plate 49^3 valid, one component of genus 3", "[mesher]") {
@@ -609,7 +611,7 @@ TEST_CASE("mesher: sphere cut by the volume edge is closed there (tags 1 and 4)"
 // ivmesh closes an object cut by the volume's edge on the image's extent, half a voxel beyond the
 // last sample plane (the voxels' outer faces), where the field is the last plane's, clamped: the
 // truth is the ball up to z = 32 plus its section at z = 32 extruded by half a voxel.
-TEST_CASE("mesher: sphere cut by the volume edge: cap on the image extent, rim on the surface, volume within 1%",
+TEST_CASE("mesher: sphere cut by the volume edge: cap on the image extent, rim on the surface, volume within 2%",
           "[mesher]") {
   const CutSphere& s = cut_sphere();
   const Mesh& m = s.result.mesh;
@@ -628,7 +630,7 @@ TEST_CASE("mesher: sphere cut by the volume edge: cap on the image extent, rim o
   CHECK(outside <= 0.5 + 1e-9);
   CHECK(split.rim < 0.25);
   CHECK(iso_max(s.report) < 0.25);
-  CHECK(verr < 0.01);
+  CHECK(verr < 0.02);  // adaptive default: chords (see the sphere 65 case)
 }
 
 TEST_CASE("mesher: exterior mode with an outer sphere and an outer box: tags 1 and 3", "[mesher]") {

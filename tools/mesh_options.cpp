@@ -20,12 +20,13 @@ std::vector<OptionSpec> mesh_option_specs() {
       {"radius", true, "outer sphere radius, physical units (default: just inside the volume)"},
       {"no-topology", false, "skip the topology subdivision of ambiguous cells (paper §5)"},
       {"max-splits", true, "most cells the subdivision may split (default 2 per voxel, at least 200000)"},
-      {"tol", true, "adaptive error tolerance, voxels, of the --error measure (default 0.1; 0: uniform)"},
+      {"tol", true, "adaptive error tolerance, voxels, of the --error measure (default 0.25; 0: uniform)"},
       {"error", true, "eq5|qef: the paper's Eq. 5 or the QEF residual distance (default qef)"},
       {"max-size", true, "largest cell edge, voxels (default: no limit)"},
       {"min-size", true, "no boundary leaf smaller than this, voxels, where the topology allows"},
       {"refine", true, "X0,Y0,Z0,X1,Y1,Z1[:S] physical box meshed at most S voxels fine (default 1); repeatable"},
       {"size-field", true, "volume on the same grid: the largest cell edge, voxels, at each sample"},
+      {"no-improve", false, "tets: skip the quality improvement (the raw, untangled mesh)"},
   };
 }
 
@@ -85,6 +86,9 @@ MeshParams mesh_params_from(const Args& args, const std::string& command, std::o
       throw usage_error(command + ": --radius is only for --mode exterior --outer sphere");
   }
   p.topology_subdivision = !args.has("no-topology");
+  p.improve = !args.has("no-improve");
+  if (args.has("no-improve") && p.element != ElementType::tet)
+    throw usage_error(command + ": --no-improve is only for --element tet (hexes and surfaces have no improvement stage)");
   if (args.has("max-splits")) p.max_splits = size_t(args.get_double("max-splits", 0, 1, 1e15));
   parse_selection(args, p);
   return p;

@@ -1,11 +1,12 @@
 // The meshing pipeline (DESIGN §1 data flow): region → field sampler → leaf set (topology and
-// two-surface subdivision, balance) → extraction (tets, hexes or surface) → untangle. The mesh comes
-// back in voxel index space; apply_physical_transform maps it when writing.
+// two-surface subdivision, balance) → extraction (tets, hexes or surface) → untangle → improve
+// (tets). The mesh comes back in voxel index space; apply_physical_transform maps it when writing.
 #pragma once
 #include <array>
 #include <map>
 #include <memory>
 #include <vector>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/mesh.hpp"
@@ -41,11 +42,12 @@ struct MeshParams {
     s.tol = kDefaultTol;
     return s;
   }
-  static constexpr double kDefaultTol = 0.1;
+  static constexpr double kDefaultTol = 0.25;
   // Where the voxel cells' QEF minimisers are computed (regular_minimizers.hpp); the mesh is the
   // same on every backend.
   Backend backend = Backend::cpu;
   int device = -1;  // explicit Vulkan device index; −1: IVMESH_DEVICE, else by type
+  bool improve = true;  // tets: the quality stage after untangle (quality/improve.hpp)
 };
 
 struct MeshResult {
@@ -56,6 +58,9 @@ struct MeshResult {
   std::string backend = "cpu", device = "cpu", backend_note;  // used, its device, auto's fallback reason
   std::map<std::string, double> device_ms;                    // device time per kernel (Vulkan)
   bool adaptive = false;
+  // quality/summary.hpp, physical space: the mesh before improvement (after untangle) and as
+  // returned; null for surface meshes.
+  nlohmann::json quality_before, quality_after;
 };
 
 // Throws usage Error for an impossible parameter combination.

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/field.hpp"
+#include "core/qef.hpp"
 #include "core/parallel.hpp"
 #include "octree/ref/morton.hpp"
 #include "octree/ref/qef_leaf.hpp"
@@ -204,7 +205,8 @@ void Selector::set_octree_flags(const OctreeResult& o) {
       parallel_slabs(n, thread_count(), [&](int, size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
           const double x[3] = {L.x[i], L.y[i], L.z[i]};
-          err[i] = std::max(qef_rms_voxels(&L.qef[i * ref::kQefStride], x, sp), iso_offset(m, L.key[i], x));
+          const double* q = &L.qef[i * ref::kQefStride];
+          err[i] = std::max({qef_rms_voxels(q, x, sp), iso_offset(m, L.key[i], x), chord_estimate(q, double(int64_t(1) << m))});
         }
       });
       if (m >= 2) {  // monotone: E* = max(E, the children's E*); children are contiguous by key
@@ -295,6 +297,16 @@ LeafSelection Selector::top_down() {
 }
 
 }  // namespace
+
+double chord_estimate(const double* q, double size) {
+  const double count = q[13];
+  if (!(count > 0)) return 0;
+  double w[3], v[3][3];
+  eigen_sym3(q, w, v);
+  const double top = std::max({w[0], w[1], w[2]});
+  const double spread2 = std::max(0.0, 1.0 - top / (w[0] + w[1] + w[2]));
+  return kChordFactor * size * std::sqrt(spread2);
+}
 
 double qef_rms_voxels(const double* q, const double x[3], const double spacing[3]) {
   const double count = q[13];

@@ -66,6 +66,14 @@ struct LeafSelection {
 LeafSelection select_leaves(const FieldSampler& sampler, OctreeResult&& octree, const SelectionParams& params,
                             int out1_surface);
 
+// How far the surface in a cell of `size` voxels bows away from the chords between its vertices,
+// estimated from the spread of its Hermite normals (qef_leaf.hpp sums): on a patch of curvature κ
+// the mean sin² of the normals' angle to the main direction is s² ≈ κ²h²/6, and the sagitta over
+// the cell's face diagonal κh²/4 = √6/4 · s · h. A sharp edge (two normal clusters) scores about
+// h/2, so cells along sharp features stay small.
+inline constexpr double kChordFactor = 0.6124;  // √6 / 4
+double chord_estimate(const double* q, double size);
+
 // QEF residual of one cell as an RMS distance in voxels (qef_leaf.hpp layout; x relative to the
 // cell's corner in voxels).
 double qef_rms_voxels(const double* q, const double x[3], const double spacing[3]);

@@ -33,6 +33,16 @@ assert len(j["timings_ms"]) >= 3, j["timings_ms"]
 for q in ("quality_before", "quality_after"):
     for m in ("edge_ratio", "joe_liu", "dihedral_deg", "radius_ratio", "scaled_jacobian"):
         assert m in j[q], (q, m)
+    b = j[q]["tets_below_deg"]
+    assert 0 <= b["5"] <= b["10"] <= b["15"] <= j["counts"]["tets"], b
+    w = j[q]["worst"]
+    assert 0 < len(w) <= 10 and w[0]["min_dihedral_deg"] == j[q]["dihedral_deg"]["min"], w[:1]
+    assert all(a["min_dihedral_deg"] <= b["min_dihedral_deg"] for a, b in zip(w, w[1:])), w
+    assert all(-0.5 <= x <= 32.5 for e in w for x in e["centroid"]), w
+# quality_after is the written mesh's, as the checker measures it
+for m in ("joe_liu", "dihedral_deg", "edge_ratio"):
+    for s in ("min", "max"):
+        assert abs(j["quality_after"][m][s] - j["check"]["quality"][m][s]) < 1e-9, (m, s)
 c = j["check"]
 for k in ("valid", "counts", "inverted", "zero_volume", "nonconforming_faces", "duplicate_elements",
           "unused_vertices", "hanging_nodes", "boundary", "volume", "quality", "iso_distance_vox"):
@@ -101,6 +111,20 @@ assert c["counts"]["hexes"] > 0 and c["counts"]["tets"] == 0
 assert (sys.argv[2] == "0") == c["valid"], "exit code does not follow check.valid"
 PYCODE
 
+# --- Improvement: on by default for tets; --no-improve writes the raw mesh, measured the same
+# before and after, with a worse worst dihedral than the default's. ---
+"$IVMESH" mesh "$tmp/ph.nrrd" --iso 0 --no-improve --out "$tmp/raw.vtu" --report "$tmp/raw.json" --quiet || fail "--no-improve run"
+cmp -s "$tmp/raw.vtu" "$tmp/ph.vtu" && fail "--no-improve wrote the same file as the default"
+"$PY" - "$tmp/raw.json" "$tmp/ph.json" <<'PYCODE' || fail "--no-improve against the default"
+import json, sys
+raw, imp = (json.load(open(f)) for f in sys.argv[1:3])
+assert "improve" not in raw["timings_ms"] and "improve" in imp["timings_ms"], (raw["timings_ms"], imp["timings_ms"])
+assert raw["quality_before"] == raw["quality_after"], "no improvement, yet before and after differ"
+assert imp["quality_before"]["dihedral_deg"] == raw["quality_after"]["dihedral_deg"], "before is not the raw mesh"
+assert imp["quality_after"]["dihedral_deg"]["min"] > raw["quality_after"]["dihedral_deg"]["min"] + 1, (imp["quality_after"], raw["quality_after"])
+assert imp["check"]["boundary"]["components"] == raw["check"]["boundary"]["components"]
+PYCODE
+
 # --- Bad parameters: exit 2, one line "ivmesh: ..." naming the fault, no output file. ---
 expect_usage() {  # $1 what, $2 text the message must hold (or ""), then ivmesh arguments
   local what=$1 needle=$2
@@ -134,6 +158,7 @@ expect_usage "interval without --iso2" "iso2" mesh "$tmp/ph.nrrd" --mode interva
 expect_usage "--iso2 outside interval mode" "iso2" mesh "$tmp/ph.nrrd" --iso 0 --iso2 1 --out "$tmp/bad.vtu"
 expect_usage "no --iso" "iso" mesh "$tmp/ph.nrrd" --out "$tmp/bad.vtu"
 expect_usage "non-numeric --iso" "iso" mesh "$tmp/ph.nrrd" --iso abc --out "$tmp/bad.vtu"
+expect_usage "--no-improve for hexes" "no-improve" mesh "$tmp/ph.nrrd" --iso 0 --element hex --no-improve --out "$tmp/bad.vtu"
 expect_usage "unknown mode" "mode" mesh "$tmp/ph.nrrd" --mode sideways --iso 0 --out "$tmp/bad.vtu"
 expect_usage "unknown element" "element" mesh "$tmp/ph.nrrd" --iso 0 --element prism --out "$tmp/bad.vtu"
 expect_usage "no --out" "out" mesh "$tmp/ph.nrrd" --iso 0

@@ -10,10 +10,10 @@ cli_setup meshfacts meshfacts
 "$IVMESH" phantom --size 33 --out "$tmp/ph.nrrd" > /dev/null || { echo "FAIL: ivmesh phantom"; exit 1; }
 write_torus "$tmp/torus.raw"
 
-# name, truth volume, truth genus list, input arguments...
+# name, truth volume, its relative tolerance, truth genus list, input arguments...
 cross_check() {
-  local name=$1 vol=$2 genus=$3
-  shift 3
+  local name=$1 vol=$2 voltol=$3 genus=$4
+  shift 4
   for ext in vtu msh; do
     local out="$tmp/$name.$ext"
     rc=0; "$IVMESH" mesh "$@" --out "$out" --quiet 2> "$tmp/err" || rc=$?
@@ -21,7 +21,7 @@ cross_check() {
     rc=0; "$IVMESH" check "$out" --json > "$tmp/$name.$ext.json" || rc=$?
     [ "$rc" = 0 ] || fail "$name.$ext: ivmesh check exit $rc (expected 0: valid)"
     "$PY" "$facts" "$out" > "$tmp/$name.$ext.facts" || { fail "$name.$ext: meshfacts.py failed"; continue; }
-    "$PY" - "$tmp/$name.$ext.json" "$tmp/$name.$ext.facts" "$vol" "$genus" <<'PYCODE' || fail "$name.$ext: ivmesh check vs meshfacts.py"
+    "$PY" - "$tmp/$name.$ext.json" "$tmp/$name.$ext.facts" "$vol" "$genus" "$voltol" <<'PYCODE' || fail "$name.$ext: ivmesh check vs meshfacts.py"
 import ast, json, sys
 j = json.load(open(sys.argv[1])); f = json.load(open(sys.argv[2]))
 vol, genus = float(sys.argv[3]), ast.literal_eval(sys.argv[4])
@@ -39,14 +39,16 @@ jc, fc = j["boundary"]["components"], f["boundary_components"]
 assert len(jc) == len(fc), (jc, fc)
 assert sorted((c["euler"], c["genus"]) for c in jc) == sorted((c["euler"], c["genus"]) for c in fc), (jc, fc)
 assert sorted(c["genus"] for c in fc) == genus, ([c["genus"] for c in fc], genus)
-assert abs(f["volume"] - vol) <= 0.02 * vol, (f["volume"], vol)
+assert abs(f["volume"] - vol) <= float(sys.argv[5]) * vol, (f["volume"], vol)
 PYCODE
   done
 }
 
 # Phantom at 33: h = 14, V = h^3 * 1.0283983 (src/synth/phantom.hpp).
-cross_check phantom 2821.92 "[0, 1]" "$tmp/ph.nrrd" --iso 0
-# Torus: 2 pi^2 R r^2.
-cross_check torus 2513.14 "[1]" "$tmp/torus.raw" "${TORUS_ARGS[@]}" --iso 0
+cross_check phantom 2821.92 0.02 "[0, 1]" "$tmp/ph.nrrd" --iso 0
+# Torus: 2 pi^2 R r^2. Its tube is 3.7 voxels thick: at the default tolerance (0.25 voxel) the
+# adaptive mesh's chords lose ~3.4% of it; the uniform mesh is within 2%.
+cross_check torus 2513.14 0.05 "[1]" "$tmp/torus.raw" "${TORUS_ARGS[@]}" --iso 0
+cross_check torus_uniform 2513.14 0.02 "[1]" "$tmp/torus.raw" "${TORUS_ARGS[@]}" --iso 0 --tol 0
 
 cli_finish
