@@ -208,3 +208,26 @@ TEST_CASE("adaptive surface mode: crack-free closed tri and quad contours", "[se
     CHECK(genus_list(a.check) == std::vector<int>{1});
   }
 }
+
+TEST_CASE("several tolerances from one octree equal separate runs, and only the first builds the octree",
+          "[selection]") {
+  const AnalyticCase c = make_torus(65, 20, 7);
+  MeshParams p;
+  p.region.iso1 = c.iso;
+  const std::vector<double> tols = {0, 0.5, 2};
+  const std::vector<MeshResult> all = mesh_volume_tolerances(c.volume, p, tols);
+  REQUIRE(all.size() == 3);
+  for (size_t i = 0; i < tols.size(); ++i) {
+    MeshParams q = p;
+    q.selection.tol = tols[i];
+    const MeshResult one = mesh_volume(c.volume, q);
+    INFO("tol " << tols[i]);
+    CHECK(one.mesh.tets == all[i].mesh.tets);
+    CHECK(one.mesh.x == all[i].mesh.x);
+    CHECK(one.mesh.tri_tag == all[i].mesh.tri_tag);
+    CHECK(all[i].timings_ms.count("octree") == (i == 0 ? 1u : 0u));
+    CHECK(all[i].adaptive == (tols[i] > 0));
+  }
+  CHECK(all[2].mesh.num_tets() < all[1].mesh.num_tets());
+  CHECK(all[1].mesh.num_tets() < all[0].mesh.num_tets());
+}

@@ -1,6 +1,7 @@
 // ivmesh mesh INPUT --mode M --iso A [--iso2 B] --element E --out FILE [--report R.json]:
 // reads the volume, meshes it (src/extract), maps it to physical space, checks it with the
 // independent checker and writes it atomically. Prints a one-screen summary.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -59,13 +60,131 @@ void print_quality_change(const nlohmann::json& before, const nlohmann::json& af
 
 }  // namespace
 
+namespace {
+
+void print_summary(const std::string& input, const std::string& out, const Volume& volume, const nlohmann::json& report,
+                   const nlohmann::json& check, const MeshResult& r) {
+  const auto& c = report["counts"];
+  std::printf("ivmesh mesh: %s -> %s\n", input.c_str(), out.c_str());
+  std::printf("  input     %lld x %lld x %lld, %s\n", (long long)volume.dims[0], (long long)volume.dims[1],
+              (long long)volume.dims[2], volume.sample_type.c_str());
+  std::printf("  mesh      %zu vertices, %zu tets, %zu hexes, %zu triangles, %zu quads%s\n",
+              c["vertices"].get<size_t>(), c["tets"].get<size_t>(), c["hexes"].get<size_t>(),
+              c["triangles"].get<size_t>(), c["quads"].get<size_t>(),
+              r.adaptive ? (" (adaptive, tol " + fmt(report["parameters"]["tol"]) + " voxel)").c_str() : "");
+  if (!check.is_null()) {
+    const auto& q = check["quality"];
+    const auto& comps = check["boundary"]["components"];
+    std::printf("  check     %s; %zu boundary component(s), genus", check["valid"].get<bool>() ? "valid" : "INVALID",
+                comps.size());
+    for (size_t i = 0; i < comps.size() && i < 8; ++i) std::printf(" %s", comps[i]["genus"].dump().c_str());
+    if (comps.size() > 8) std::printf(" ...");
+    if (!check["valid"].get<bool>()) std::printf("; problems %s", check["problems"].dump().c_str());
+    std::printf("\n  quality   Joe-Liu min %s mean %s; dihedral %s..%s deg; edge ratio max %s\n",
+                fmt(q["joe_liu"]["min"]).c_str(), fmt(q["joe_liu"]["mean"]).c_str(),
+                fmt(q["dihedral_deg"]["min"], "%.1f").c_str(), fmt(q["dihedral_deg"]["max"], "%.1f").c_str(),
+                fmt(q["edge_ratio"]["max"]).c_str());
+    if (check.contains("iso_distance_vox"))
+      std::printf("  fidelity  boundary to isosurface: max %s, mean %s voxels\n",
+                  fmt(check["iso_distance_vox"]["max"]).c_str(), fmt(check["iso_distance_vox"]["mean"]).c_str());
+  }
+  print_quality_change(r.quality_before, r.quality_after);
+  double total = 0;
+  std::string stages;
+  for (auto& [k, v] : report["timings_ms"].items()) {
+    total += v.get<double>();
+    stages += " " + k + " " + fmt(v, "%.0f");
+  }
+  std::printf("  time      %.0f ms (%s ms)\n", total, stages.c_str() + 1);
+}
+
+nlohmann::json parameters_json(const MeshParams& p, const std::string& out) {
+  nlohmann::json j = {{"mode", to_string(p.region.mode)}, {"iso", p.region.iso1},
+                      {"element", to_string(p.element)}, {"below", p.region.below},
+                      {"topology_subdivision", p.topology_subdivision}, {"output", out},
+                      {"tol", p.selection.tol}, {"tol_unit", "voxel"}, {"error", to_string(p.selection.error)}};
+  if (p.region.mode == MeshMode::interval) j["iso2"] = p.region.iso2;
+  if (p.region.mode == MeshMode::exterior) j["outer"] = p.region.outer == OuterKind::box ? "box" : "sphere";
+  if (p.selection.max_size > 0) j["max_size_voxels"] = p.selection.max_size;
+  if (p.selection.min_size > 0) j["min_size_voxels"] = p.selection.min_size;
+  for (const auto& b : p.refine)
+    j["refine"].push_back({{"lo", b.lo}, {"hi", b.hi}, {"size_voxels", b.size}, {"box_unit", "physical"}});
+  if (p.size_field) j["size_field"] = "given (voxels)";
+  return j;
+}
+
+// Transform, check, write and report one mesh; the exit code (1: the checker failed it).
+int finish(const Args& args, const std::string& input, const Volume& volume, const MeshParams& p, MeshResult& r,
+           const std::string& out, const std::string& report_path, double read_ms) {
+  nlohmann::json report;
+  report["timings_ms"]["read"] = read_ms;
+  for (auto& [k, v] : r.timings_ms) report["timings_ms"][k] = v;
+  auto t0 = std::chrono::steady_clock::now();
+  apply_physical_transform(r.mesh, volume);
+  report["timings_ms"]["transform"] = ms_since(t0);
+  nlohmann::json check;
+  if (!args.has("no-check")) {
+    t0 = std::chrono::steady_clock::now();
+    CheckOptions co;
+    co.volume = &volume;
+    co.iso1 = p.region.iso1;
+    if (p.region.mode == MeshMode::interval) co.iso2 = p.region.iso2;
+    check = check_mesh(r.mesh, co);
+    report["timings_ms"]["check"] = ms_since(t0);
+  }
+  t0 = std::chrono::steady_clock::now();
+  MeshWriteOptions wo;
+  wo.vtu_base64 = args.has("base64");
+  write_mesh(out, r.mesh, wo);
+  report["timings_ms"]["write"] = ms_since(t0);
+
+  report["input"] = {{"file", input}, {"dims", volume.dims}, {"spacing", volume.spacing},
+                     {"origin", volume.origin}, {"type", volume.sample_type}};
+  report["parameters"] = parameters_json(p, out);
+  report["parameters"]["adaptive"] = r.adaptive;
+  report["counts"] = {{"vertices", r.mesh.num_vertices()}, {"tets", r.mesh.num_tets()},
+                      {"hexes", r.mesh.num_hexes()}, {"triangles", r.mesh.num_tris()},
+                      {"quads", r.mesh.num_quads()}};
+  for (auto& [k, v] : r.counters) report["extraction"][k] = v;
+  report["backend"] = {{"requested", backend_name(p.backend)}, {"used", r.backend}, {"device", r.device}};
+  if (!r.backend_note.empty()) report["backend"]["note"] = r.backend_note;
+  for (auto& [k, v] : r.device_ms) report["backend"]["device_ms"][k] = v;
+  report["counters"] = report["extraction"];  // the same figures under the name scripts look for
+  if (!r.quality_before.is_null()) report["quality_before"] = r.quality_before;
+  if (!r.quality_after.is_null()) report["quality_after"] = r.quality_after;
+  if (!check.is_null()) report["check"] = check;
+  if (!report_path.empty()) {
+    AtomicFile f(report_path, false);
+    f.stream() << report.dump(2) << "\n";
+    f.commit();
+  }
+  // auto falling back says why only when it was asked for by name (it is the default).
+  if (!r.backend_note.empty() && args.has("backend") && !args.has("quiet"))
+    std::fprintf(stderr, "ivmesh: %s\n", r.backend_note.c_str());
+  if (!args.has("quiet")) print_summary(input, out, volume, report, check, r);
+  if (!check.is_null() && !check["valid"].get<bool>()) {
+    std::fprintf(stderr, "ivmesh: warning: the mesh written to %s failed the checker (see --report)\n", out.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+// `path` with "{tol}" replaced by the tolerance as given on the command line.
+std::string with_tol(const std::string& path, const std::string& tol) {
+  std::string s = path;
+  for (size_t at; (at = s.find("{tol}")) != std::string::npos;) s.replace(at, 5, tol);
+  return s;
+}
+
+}  // namespace
+
 int cmd_mesh(const std::vector<std::string>& argv) {
   auto spec = volume_option_specs();
   const auto region_specs = mesh_option_specs();
   spec.insert(spec.end(), region_specs.begin(), region_specs.end());
   const std::vector<OptionSpec> own = {
-      {"out", true, "output mesh: .vtu .msh .mesh .inp .off .stl .ply .obj"},
-      {"report", true, "write a JSON report (parameters, counts, timings, quality, check)"},
+      {"out", true, "output mesh: .vtu .msh .mesh .inp .off .stl .ply .obj ({tol}: the tolerance, for --tol a,b,c)"},
+      {"report", true, "write a JSON report (parameters, counts, timings, quality, check; {tol} as in --out)"},
       {"base64", false, "VTU: inline base64 instead of appended raw data"},
       {"no-check", false, "skip the checker (no check in the report)"},
       {"quiet", false, "print nothing on success"},
@@ -90,100 +209,29 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   const std::string ext = out.substr(out.find_last_of('.') + 1);
   if (!surface_elem && (ext == "off" || ext == "stl" || ext == "ply" || ext == "obj"))
     throw usage_error("mesh: --out " + out + " is a surface format; volume elements need .vtu .msh .mesh or .inp");
-  validate_params(p);
+  const std::vector<std::string> tol_text = tol_list_from(args);
+  std::vector<double> tols;
+  for (const std::string& t : tol_text) tols.push_back(parse_double(t, "--tol"));
+  if (tols.size() > 1 && (out.find("{tol}") == std::string::npos ||
+                          (args.has("report") && args.get("report").find("{tol}") == std::string::npos)))
+    throw usage_error("mesh: several tolerances need {tol} in --out (and --report), e.g. --out mesh_{tol}.vtu");
+  for (double t : tols) {
+    p.selection.tol = t;
+    validate_params(p);
+  }
 
-  nlohmann::json report;
   auto t0 = std::chrono::steady_clock::now();
   const Volume volume = read_volume(input, volume_options_from(args));
-  report["timings_ms"]["read"] = ms_since(t0);
-
-  MeshResult r = mesh_volume(volume, p);
-  for (auto& [k, v] : r.timings_ms) report["timings_ms"][k] = v;
-  t0 = std::chrono::steady_clock::now();
-  apply_physical_transform(r.mesh, volume);
-  report["timings_ms"]["transform"] = ms_since(t0);
-
-  nlohmann::json check;
-  if (!args.has("no-check")) {
-    t0 = std::chrono::steady_clock::now();
-    CheckOptions co;
-    co.volume = &volume;
-    co.iso1 = p.region.iso1;
-    if (p.region.mode == MeshMode::interval) co.iso2 = p.region.iso2;
-    check = check_mesh(r.mesh, co);
-    report["timings_ms"]["check"] = ms_since(t0);
+  const double read_ms = ms_since(t0);
+  std::vector<MeshResult> results = mesh_volume_tolerances(volume, p, tols);
+  int rc = 0;
+  for (size_t i = 0; i < results.size(); ++i) {
+    p.selection.tol = tols[i];
+    const std::string report = args.has("report") ? with_tol(args.get("report"), tol_text[i]) : "";
+    rc = std::max(rc, finish(args, input, volume, p, results[i], with_tol(out, tol_text[i]), report, i == 0 ? read_ms : 0));
+    results[i] = MeshResult{};  // written: free it before the next
   }
-  t0 = std::chrono::steady_clock::now();
-  MeshWriteOptions wo;
-  wo.vtu_base64 = args.has("base64");
-  write_mesh(out, r.mesh, wo);
-  report["timings_ms"]["write"] = ms_since(t0);
-
-  report["input"] = {{"file", input}, {"dims", volume.dims}, {"spacing", volume.spacing},
-                     {"origin", volume.origin}, {"type", volume.sample_type}};
-  report["parameters"] = {{"mode", to_string(p.region.mode)}, {"iso", p.region.iso1},
-                          {"element", to_string(p.element)}, {"below", p.region.below},
-                          {"topology_subdivision", p.topology_subdivision}, {"output", out}};
-  if (p.region.mode == MeshMode::interval) report["parameters"]["iso2"] = p.region.iso2;
-  if (p.region.mode == MeshMode::exterior)
-    report["parameters"]["outer"] = p.region.outer == OuterKind::box ? "box" : "sphere";
-  report["counts"] = {{"vertices", r.mesh.num_vertices()}, {"tets", r.mesh.num_tets()},
-                      {"hexes", r.mesh.num_hexes()}, {"triangles", r.mesh.num_tris()},
-                      {"quads", r.mesh.num_quads()}};
-  for (auto& [k, v] : r.counters) report["extraction"][k] = v;
-  report["backend"] = {{"requested", backend_name(p.backend)}, {"used", r.backend}, {"device", r.device}};
-  if (!r.backend_note.empty()) report["backend"]["note"] = r.backend_note;
-  for (auto& [k, v] : r.device_ms) report["backend"]["device_ms"][k] = v;
-  report["counters"] = report["extraction"];  // the same figures under the name scripts look for
-  if (!r.quality_before.is_null()) report["quality_before"] = r.quality_before;
-  if (!r.quality_after.is_null()) report["quality_after"] = r.quality_after;
-  if (!check.is_null()) report["check"] = check;
-  if (args.has("report")) {
-    AtomicFile f(args.get("report"), false);
-    f.stream() << report.dump(2) << "\n";
-    f.commit();
-  }
-  // auto falling back says why only when it was asked for by name (it is the default).
-  if (!r.backend_note.empty() && args.has("backend") && !args.has("quiet"))
-    std::fprintf(stderr, "ivmesh: %s\n", r.backend_note.c_str());
-  if (!args.has("quiet")) {
-    const auto& c = report["counts"];
-    std::printf("ivmesh mesh: %s -> %s\n", input.c_str(), out.c_str());
-    std::printf("  input     %lld x %lld x %lld, %s\n", (long long)volume.dims[0], (long long)volume.dims[1],
-                (long long)volume.dims[2], volume.sample_type.c_str());
-    std::printf("  mesh      %zu vertices, %zu tets, %zu hexes, %zu triangles, %zu quads\n",
-                c["vertices"].get<size_t>(), c["tets"].get<size_t>(), c["hexes"].get<size_t>(),
-                c["triangles"].get<size_t>(), c["quads"].get<size_t>());
-    if (!check.is_null()) {
-      const auto& q = check["quality"];
-      const auto& comps = check["boundary"]["components"];
-      std::printf("  check     %s; %zu boundary component(s), genus", check["valid"].get<bool>() ? "valid" : "INVALID",
-                  comps.size());
-      for (size_t i = 0; i < comps.size() && i < 8; ++i) std::printf(" %s", comps[i]["genus"].dump().c_str());
-      if (comps.size() > 8) std::printf(" ...");
-      if (!check["valid"].get<bool>()) std::printf("; problems %s", check["problems"].dump().c_str());
-      std::printf("\n  quality   Joe-Liu min %s mean %s; dihedral %s..%s deg; edge ratio max %s\n",
-                  fmt(q["joe_liu"]["min"]).c_str(), fmt(q["joe_liu"]["mean"]).c_str(),
-                  fmt(q["dihedral_deg"]["min"], "%.1f").c_str(), fmt(q["dihedral_deg"]["max"], "%.1f").c_str(),
-                  fmt(q["edge_ratio"]["max"]).c_str());
-      if (check.contains("iso_distance_vox"))
-        std::printf("  fidelity  boundary to isosurface: max %s, mean %s voxels\n",
-                    fmt(check["iso_distance_vox"]["max"]).c_str(), fmt(check["iso_distance_vox"]["mean"]).c_str());
-    }
-    print_quality_change(r.quality_before, r.quality_after);
-    double total = 0;
-    std::string stages;
-    for (auto& [k, v] : report["timings_ms"].items()) {
-      total += v.get<double>();
-      stages += " " + k + " " + fmt(v, "%.0f");
-    }
-    std::printf("  time      %.0f ms (%s ms)\n", total, stages.c_str() + 1);
-  }
-  if (!check.is_null() && !check["valid"].get<bool>()) {
-    std::fprintf(stderr, "ivmesh: warning: the mesh written to %s failed the checker (see --report)\n", out.c_str());
-    return 1;
-  }
-  return 0;
+  return rc;
 }
 
 }  // namespace ivmesh::cli

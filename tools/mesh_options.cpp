@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "io/volume_reader.hpp"
@@ -20,7 +22,7 @@ std::vector<OptionSpec> mesh_option_specs() {
       {"radius", true, "outer sphere radius, physical units (default: just inside the volume)"},
       {"no-topology", false, "skip the topology subdivision of ambiguous cells (paper §5)"},
       {"max-splits", true, "most cells the subdivision may split (default 2 per voxel, at least 200000)"},
-      {"tol", true, "adaptive error tolerance, voxels, of the --error measure (default 0.25; 0: uniform)"},
+      {"tol", true, "adaptive error tolerance, voxels, of the --error measure (default 0.25; 0: uniform); mesh: a list a,b,c makes one mesh each from one octree"},
       {"error", true, "eq5|qef: the paper's Eq. 5 or the QEF residual distance (default qef)"},
       {"max-size", true, "largest cell edge, voxels (default: no limit)"},
       {"min-size", true, "no boundary leaf smaller than this, voxels, where the topology allows"},
@@ -30,12 +32,31 @@ std::vector<OptionSpec> mesh_option_specs() {
   };
 }
 
+std::vector<std::string> tol_list_from(const Args& args) {
+  if (!args.has("tol")) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", MeshParams::kDefaultTol);
+    return {b};
+  }
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream in(args.get("tol"));
+  while (std::getline(in, item, ',')) out.push_back(item);
+  if (out.empty() || args.get("tol").back() == ',') throw usage_error("--tol: expected T or a list T1,T2,... of voxels");
+  return out;
+}
+
 namespace {
 
 void parse_selection(const Args& args, MeshParams& p) {
   SelectionParams& s = p.selection;
   p.tol_explicit = args.has("tol");
-  s.tol = args.get_double("tol", s.tol, 0, 1e6);
+  const std::vector<std::string> tols = tol_list_from(args);
+  s.tol = parse_double(tols[0], "--tol");
+  for (const std::string& t : tols) {
+    const double v = parse_double(t, "--tol");
+    if (v < 0) throw usage_error("--tol: " + t + " is negative; give a tolerance >= 0 in voxels (0: uniform)");
+  }
   s.error = args.get_choice("error", "qef", {"eq5", "qef"}) == "eq5" ? ErrorMeasure::eq5 : ErrorMeasure::qef;
   s.max_size = args.get_double("max-size", 0, 1, 1e6);
   s.min_size = args.get_double("min-size", 0, 1, 1e6);

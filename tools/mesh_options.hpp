@@ -13,6 +13,8 @@ namespace ivmesh::cli {
 std::vector<OptionSpec> mesh_option_specs();
 // Throws usage Error for a missing or contradictory option; `command` names the subcommand.
 // default_iso: the isovalue when --iso is not given (bench's phantom); without it --iso is required.
+// The --tol values as given (one, or a comma list; the default when absent). Not validated.
+std::vector<std::string> tol_list_from(const Args& args);
 MeshParams mesh_params_from(const Args& args, const std::string& command, std::optional<double> default_iso = {});
 
 }  // namespace ivmesh::cli

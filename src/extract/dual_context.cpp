@@ -351,6 +351,10 @@ LeafKind DualContext::kind(const Leaf& l) const {
       kind_memo_.insert(key, uint32_t(LeafKind::boundary));
       return LeafKind::boundary;
     }
+    // A coarse leaf with agreeing corners is uniform (leaf selection merged all its samples'
+    // states), and the points finer neighbours put on its boundary are samples of it (2:1
+    // balance): only a tie-break override can make one differ.
+    if (l.level > kDepth && sampler().override_points().empty()) return n == 8 ? LeafKind::interior : LeafKind::empty;
   }
   const LeafBoundary B = L_.boundary(l);
   bool any_in = false, any_out = false;

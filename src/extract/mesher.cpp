@@ -99,49 +99,90 @@ void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region
 
 }  // namespace
 
-MeshResult mesh_volume(const Volume& volume, MeshParams params) {
-  validate_params(params);
-  for (const auto& b : params.refine) params.selection.refine.push_back(to_index_box(b, volume));
-  params.selection.size_field = params.size_field.get();
-  params.region = validate_region(params.region, volume);
-  MeshResult r;
+namespace {
+
+// Wall and process CPU time per stage, into a MeshResult.
+class StageClock {
+ public:
+  explicit StageClock(MeshResult& r) : r_(&r), t0_(clock::now()), c0_(cpu_now()) {}
+  void retarget(MeshResult& r) { r_ = &r; }
+  void lap(const char* name) {
+    const auto t1 = clock::now();
+    const double c1 = cpu_now();
+    r_->timings_ms[name] = std::chrono::duration<double, std::milli>(t1 - t0_).count();
+    r_->cpu_ms[name] = c1 - c0_;
+    t0_ = t1;
+    c0_ = c1;
+  }
+
+ private:
   using clock = std::chrono::steady_clock;
-  auto cpu_now = [] {
+  static double cpu_now() {
     timespec ts{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-  };
-  auto t0 = clock::now();
-  double c0 = cpu_now();
-  auto lap = [&](const char* name) {
-    const auto t1 = clock::now();
-    const double c1 = cpu_now();
-    r.timings_ms[name] = std::chrono::duration<double, std::milli>(t1 - t0).count();
-    r.cpu_ms[name] = c1 - c0;
-    t0 = t1;
-    c0 = c1;
-  };
-  const FieldSampler sampler(volume, params.region);
-  lap("classify");
+  }
+  MeshResult* r_;
+  clock::time_point t0_;
+  double c0_;
+};
+
+// What every tolerance shares: the octree (all levels when any mesh is adaptive) and level 0's
+// minimisers, with the backend that computed them.
+struct OctreeStage {
+  RegionOctree octree;
+  CellMinimizers minimizers;
   BackendChoice backend;
-  backend.requested = params.backend;
-  backend.device = params.device;
-  r.adaptive = is_adaptive(params);
-  RegionOctree octree = region_octree(volume, params.region, r.adaptive, backend);
-  const CellMinimizers minimizers = level0_minimizers(volume, octree);
-  r.backend = backend_name(backend.used);
-  r.device = backend.device_name;
-  r.backend_note = backend.note;
-  r.device_ms = backend.device_ms;
-  lap("octree");
+};
+
+void hex_stage(MeshResult& r, DualContext& ctx, const Volume& volume, const RegionSpec& region, StageClock& clk) {
+  const HexStats hs = hexahedralize(ctx);
+  r.counters["hexes"] = double(hs.hexes);
+  clk.lap("extract");
+  const HexSurface surf = hex_vertex_surfaces(r.mesh, volume, region.iso1, region.iso2);
+  const std::vector<double> sizes(ctx.cell_sizes().begin(), ctx.cell_sizes().end());
+  const HexUntangleStats us = untangle_hexes(r.mesh, cell_anchors(r.mesh, ctx.cell_sizes()), sizes, &surf);
+  r.counters["inverted_raw"] = double(us.inverted_before);
+  r.counters["inverted_after_untangle"] = double(us.inverted_after);
+  r.counters["hex_bad_raw"] = double(us.bad_before);
+  r.counters["hex_bad_after_untangle"] = double(us.bad_after);
+  r.counters["hex_min_scaled_jacobian_raw"] = us.min_quality_before;
+  r.counters["hex_min_scaled_jacobian"] = us.min_quality_after;
+  r.counters["untangled_vertices"] = double(us.vertices_moved);
+  r.counters["hex_group_pulls"] = double(us.group_pulls);
+  clk.lap("untangle");
+}
+
+void tet_stage(MeshResult& r, DualContext& ctx, StageClock& clk) {
+  const TetStats ts = tetrahedralize(ctx);
+  r.counters["sign_change_edges"] = double(ts.sign_change_edges);
+  r.counters["interior_edge_tets"] = double(ts.interior_edges);
+  r.counters["interior_faces"] = double(ts.interior_faces);
+  r.counters["five_tet_cells"] = double(ts.five_tet_leaves);
+  r.counters["steiner_cells"] = double(ts.steiner_leaves);
+  clk.lap("extract");
+  const UntangleStats us = untangle(r.mesh, ctx.cell_sizes());
+  r.counters["inverted_raw"] = double(us.inverted_before);
+  r.counters["inverted_after_untangle"] = double(us.inverted_after);
+  r.counters["untangled_vertices"] = double(us.vertices_moved);
+  r.counters["folds_raw"] = double(us.folds_before);
+  r.counters["folds_after_untangle"] = double(us.folds_after);
+  clk.lap("untangle");
+}
+
+// One mesh from the shared octree: states, leaf selection at `tol`, subdivision, extraction,
+// untangling and improvement.
+void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const OctreeStage& o, StageClock& clk) {
+  const FieldSampler sampler(volume, params.region);
+  clk.lap("classify");
+  r.adaptive = is_adaptive(params) && o.octree.ran;
   LeafSelection selection;
-  if (r.adaptive && octree.ran) {
-    selection = select_leaves(sampler, std::move(octree.octree), params.selection, octree.out1_surface);
+  if (r.adaptive) {
+    selection = select_leaves(sampler, o.octree.octree, params.selection, o.octree.out1_surface);
     for (size_t m = 1; m < selection.chosen.size(); ++m)
       if (selection.chosen[m]) r.counters["selected_level" + std::to_string(m)] = double(selection.chosen[m]);
-    lap("select");
+    clk.lap("select");
   }
-  r.adaptive = r.adaptive && octree.ran;
   const bool hex = params.element == ElementType::hex;
   if (hex && params.topology_subdivision) {
     // Hexes skip the topology subdivision; their boundary is manifold when the in-set is
@@ -149,68 +190,78 @@ MeshResult mesh_volume(const Volume& volume, MeshParams params) {
     const WellComposedStats wc = make_well_composed(sampler);
     r.counters["well_composed_flips"] = double(wc.flipped);
     r.counters["well_composed_rounds"] = double(wc.rounds);
-    lap("well_composed");
+    clk.lap("well_composed");
   }
   const LeafSet leaves(sampler, params.topology_subdivision && !hex, params.max_splits,
                        r.adaptive ? &selection.levels : nullptr);
   r.counters["split_cells"] = double(leaves.split_count());
   r.counters["tie_breaks"] = double(leaves.tie_breaks());
   r.counters["coarse_leaves"] = double(leaves.coarse_leaves());
-  lap("subdivide");
-  DualContext ctx(leaves, r.mesh, &minimizers, r.adaptive ? &selection.minimizers : nullptr);
-  const ExtractOptions xo;
+  clk.lap("subdivide");
+  DualContext ctx(leaves, r.mesh, &o.minimizers, r.adaptive ? &selection.minimizers : nullptr);
   if (hex) {
-    const HexStats hs = hexahedralize(ctx);
-    r.counters["hexes"] = double(hs.hexes);
-    lap("extract");
-    const HexSurface surf = hex_vertex_surfaces(r.mesh, volume, params.region.iso1, params.region.iso2);
-    const std::vector<double> sizes(ctx.cell_sizes().begin(), ctx.cell_sizes().end());
-    const HexUntangleStats us = untangle_hexes(r.mesh, cell_anchors(r.mesh, ctx.cell_sizes()), sizes, &surf);
-    r.counters["inverted_raw"] = double(us.inverted_before);
-    r.counters["inverted_after_untangle"] = double(us.inverted_after);
-    r.counters["hex_bad_raw"] = double(us.bad_before);
-    r.counters["hex_bad_after_untangle"] = double(us.bad_after);
-    r.counters["hex_min_scaled_jacobian_raw"] = us.min_quality_before;
-    r.counters["hex_min_scaled_jacobian"] = us.min_quality_after;
-    r.counters["untangled_vertices"] = double(us.vertices_moved);
-    r.counters["hex_group_pulls"] = double(us.group_pulls);
-    lap("untangle");
+    hex_stage(r, ctx, volume, params.region, clk);
   } else if (params.element == ElementType::tet) {
-    const TetStats ts = tetrahedralize(ctx, xo);
-    r.counters["sign_change_edges"] = double(ts.sign_change_edges);
-    r.counters["interior_edge_tets"] = double(ts.interior_edges);
-    r.counters["interior_faces"] = double(ts.interior_faces);
-    r.counters["five_tet_cells"] = double(ts.five_tet_leaves);
-    r.counters["steiner_cells"] = double(ts.steiner_leaves);
-    lap("extract");
-    const UntangleStats us = untangle(r.mesh, ctx.cell_sizes());
-    r.counters["inverted_raw"] = double(us.inverted_before);
-    r.counters["inverted_after_untangle"] = double(us.inverted_after);
-    r.counters["untangled_vertices"] = double(us.vertices_moved);
-    r.counters["folds_raw"] = double(us.folds_before);
-    r.counters["folds_after_untangle"] = double(us.folds_after);
-    lap("untangle");
+    tet_stage(r, ctx, clk);
   } else {
     SurfaceRequest req;
     req.quads = params.element == ElementType::quad;
     if (params.region.mode == MeshMode::surface) req.keep_tag[3] = req.keep_tag[4] = false;
-    extract_surface(ctx, req, xo);
-    lap("extract");
+    extract_surface(ctx, req);
+    clk.lap("extract");
   }
   if (r.mesh.has_volume_elements()) {
     r.quality_before = quality_summary(r.mesh, volume);
-    lap("quality_before");
+    clk.lap("quality_before");
     if (params.improve && params.element == ElementType::tet) {
       improve_stage(r, volume, params.region);
-      lap("improve");
+      clk.lap("improve");
     }
     r.quality_after = quality_summary(r.mesh, volume);
-    lap("quality_after");
+    clk.lap("quality_after");
   }
   if (r.mesh.num_tets() + r.mesh.num_hexes() + r.mesh.num_tris() + r.mesh.num_quads() == 0)
     throw usage_error("nothing to mesh: no cell of the volume lies in the " + to_string(params.region.mode) +
                       " region for these isovalues");
-  return r;
+}
+
+}  // namespace
+
+std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams params, const std::vector<double>& tols) {
+  if (tols.empty()) throw usage_error("--tol: no tolerance given");
+  bool adaptive = false;
+  for (double t : tols) {
+    params.selection.tol = t;
+    validate_params(params);
+    adaptive = adaptive || is_adaptive(params);
+  }
+  for (const auto& b : params.refine) params.selection.refine.push_back(to_index_box(b, volume));
+  params.selection.size_field = params.size_field.get();
+  params.region = validate_region(params.region, volume);
+  std::vector<MeshResult> out(tols.size());
+  StageClock clk(out[0]);
+  OctreeStage o;
+  o.backend.requested = params.backend;
+  o.backend.device = params.device;
+  o.octree = region_octree(volume, params.region, adaptive, o.backend);
+  o.minimizers = level0_minimizers(volume, o.octree);
+  clk.lap("octree");
+  for (size_t i = 0; i < tols.size(); ++i) {
+    MeshResult& r = out[i];
+    r.backend = backend_name(o.backend.used);
+    r.device = o.backend.device_name;
+    r.backend_note = o.backend.note;
+    r.device_ms = o.backend.device_ms;
+    clk.retarget(r);
+    params.selection.tol = tols[i];
+    mesh_one(r, volume, params, o, clk);
+  }
+  return out;
+}
+
+MeshResult mesh_volume(const Volume& volume, MeshParams params) {
+  const double tol = params.selection.tol;
+  return std::move(mesh_volume_tolerances(volume, std::move(params), {tol})[0]);
 }
 
 }  // namespace ivmesh

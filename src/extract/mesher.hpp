@@ -66,6 +66,10 @@ struct MeshResult {
 // Throws usage Error for an impossible parameter combination.
 void validate_params(const MeshParams& params);
 MeshResult mesh_volume(const Volume& volume, MeshParams params);
+// One mesh per tolerance (params.selection.tol is replaced by each in turn) from one octree build,
+// the paper's interactive re-extraction: after the first, each mesh costs only its states, leaf
+// selection, subdivision, extraction and repair. The first result's timings hold the octree.
+std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams params, const std::vector<double>& tols);
 
 std::string to_string(ElementType e);
 

@@ -496,9 +496,7 @@ TetStats run_slabs(DualContext& whole, const SurfaceRequest* surface, const Extr
     const bool coarse = L.has_coarse();
     for (size_t c = c0; c < c1; ++c) {
       // Cells inside coarse leaves make few elements (an underestimate only costs a regrowth).
-      if (coarse && L.voxel_level(int64_t(c % size_t(whole.cells(0))), int64_t(c / size_t(whole.cells(0))) % whole.cells(1),
-                                  int64_t(c / per_layer)) > kDepth)
-        continue;
+      if (coarse && L.voxel_level_at(c) > kDepth) continue;
       const uint8_t m = whole.mask(c);
       a += m == 255;
       b += m != 0 && m != 255;

@@ -90,7 +90,8 @@ class Selector {
   uint8_t sample_state(int64_t i, int64_t j, int64_t k) const {  // volume sample (i, j, k)
     return s_.sample_states()[size_t((i + 1) + s_.ext(0) * ((j + 1) + s_.ext(1) * (k + 1)))];
   }
-  uint8_t level0(int64_t i, int64_t j, int64_t k) const;
+  // Voxel cell i of the rows (j, k), (j+1, k), (j, k+1), (j+1, k+1) of extended sample states.
+  uint8_t level0(const uint8_t* const row[4], int64_t i) const;
   uint8_t merge(int m, int64_t a, int64_t b, int64_t c) const;
   bool boundary_merges(int m, int64_t a, int64_t b, int64_t c, uint8_t states) const;
   double size_limit(int m, int64_t a, int64_t b, int64_t c) const;
@@ -108,11 +109,11 @@ class Selector {
   std::vector<std::vector<float>> field_min_;  // [m]: least size-field value over the cell's samples
 };
 
-uint8_t Selector::level0(int64_t i, int64_t j, int64_t k) const {
+uint8_t Selector::level0(const uint8_t* const row[4], int64_t i) const {
   uint8_t states = 0;
   unsigned in = 0;
   for (int c = 0; c < 8; ++c) {
-    const uint8_t st = sample_state(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
+    const uint8_t st = row[c >> 1][i + (c & 1)];
     states |= uint8_t(1u << st);
     in |= unsigned(st == st_in) << c;
   }
@@ -236,9 +237,14 @@ void Selector::bottom_up() {
   const Grid& g0 = grids_[0];
   mask_[0].resize(g0.size());
   parallel_slabs(size_t(g0.d[2]), thread_count(), [&](int, size_t kb, size_t ke) {
+    const int64_t sx = s_.ext(0), sxy = s_.ext(0) * s_.ext(1);
     for (int64_t k = int64_t(kb); k < int64_t(ke); ++k)
-      for (int64_t j = 0; j < g0.d[1]; ++j)
-        for (int64_t i = 0; i < g0.d[0]; ++i) mask_[0][g0.at(i, j, k)] = level0(i, j, k);
+      for (int64_t j = 0; j < g0.d[1]; ++j) {
+        const uint8_t* r0 = s_.sample_states() + (1 + (j + 1) * sx + (k + 1) * sxy);  // volume sample (0, j, k)
+        const uint8_t* const row[4] = {r0, r0 + sx, r0 + sxy, r0 + sx + sxy};
+        uint8_t* out = &mask_[0][g0.at(0, j, k)];
+        for (int64_t i = 0; i < g0.d[0]; ++i) out[i] = level0(row, i);
+      }
   });
   if (p_.size_field) {  // least size-field value per cell, level by level
     const Volume& f = *p_.size_field;
@@ -334,7 +340,7 @@ bool LevelMinimizers::find(const Leaf& l, Vec3& x) const {
   return true;
 }
 
-LeafSelection select_leaves(const FieldSampler& sampler, OctreeResult&& octree, const SelectionParams& params,
+LeafSelection select_leaves(const FieldSampler& sampler, const OctreeResult& octree, const SelectionParams& params,
                             int out1_surface) {
   if (params.size_field) {
     for (int a = 0; a < 3; ++a)
@@ -347,10 +353,9 @@ LeafSelection select_leaves(const FieldSampler& sampler, OctreeResult&& octree, 
   LeafSelection r = sel.top_down();
   r.minimizers.levels.resize(octree.levels.size());
   for (size_t m = 1; m < octree.levels.size(); ++m) {
-    OctreeLevel& L = octree.levels[m];
+    const OctreeLevel& L = octree.levels[m];
     auto& M = r.minimizers.levels[m];
-    M.key = std::move(L.key), M.x = std::move(L.x), M.y = std::move(L.y), M.z = std::move(L.z);
-    L = OctreeLevel{};  // the sums are no longer needed
+    M.key = L.key, M.x = L.x, M.y = L.y, M.z = L.z;
   }
   return r;
 }

@@ -61,9 +61,10 @@ struct LeafSelection {
   std::vector<size_t> chosen;   // [m]: cells chosen at octree level m (before balance)
 };
 
-// `octree`: all levels of run_octree for the region's surfaces (its arrays are moved from);
-// `out1_surface`: the octree surface (1 or 2) whose crossings the sampler's st_out1 states are.
-LeafSelection select_leaves(const FieldSampler& sampler, OctreeResult&& octree, const SelectionParams& params,
+// `octree`: all levels of run_octree for the region's surfaces (one build serves any number of
+// selections); `out1_surface`: the octree surface (1 or 2) whose crossings the sampler's st_out1
+// states are.
+LeafSelection select_leaves(const FieldSampler& sampler, const OctreeResult& octree, const SelectionParams& params,
                             int out1_surface);
 
 // How far the surface in a cell of `size` voxels bows away from the chords between its vertices,

@@ -59,6 +59,7 @@ class LeafSet {
   // The level of the leaf holding voxel cell (i, j, k): kDepth for a voxel leaf, above for a coarse
   // leaf, kSplitVoxel when the cell is split.
   uint8_t voxel_level(int64_t i, int64_t j, int64_t k) const { return voxel_level_[vindex(i, j, k)]; }
+  uint8_t voxel_level_at(size_t cell_index) const { return voxel_level_[cell_index]; }  // i + nx·(j + ny·k)
   bool has_coarse() const { return coarse_leaves_ > 0; }
   size_t coarse_leaves() const { return coarse_leaves_; }
   // The coarse leaf (level above kDepth) holding voxel cell (i, j, k) at level `level`.

@@ -139,6 +139,14 @@ expect_usage() {  # $1 what, $2 text the message must hold (or ""), then ivmesh 
   ls "$tmp" | grep -q '^bad\.vtu\.' && fail "$what: a temporary output file was left behind"
   return 0
 }
+# --- Several tolerances from one octree: one file each, equal to separate runs. ---
+rc=0; "$IVMESH" mesh "$tmp/ph.nrrd" --iso 0 --tol 0.5,2 --out "$tmp/tol_{tol}.vtu" --report "$tmp/tol_{tol}.json" --quiet || rc=$?
+[ "$rc" = 0 ] || fail "--tol 0.5,2: exit $rc"
+"$IVMESH" mesh "$tmp/ph.nrrd" --iso 0 --tol 2 --out "$tmp/tol_single.vtu" --quiet || fail "--tol 2 alone"
+cmp -s "$tmp/tol_2.vtu" "$tmp/tol_single.vtu" || fail "--tol 0.5,2: the tol-2 mesh differs from a separate --tol 2 run"
+[ -f "$tmp/tol_0.5.vtu" ] && [ -f "$tmp/tol_0.5.json" ] && [ -f "$tmp/tol_2.json" ] || fail "--tol 0.5,2: a file is missing"
+"$PY" -c "import json,sys; a,b=(json.load(open(f)) for f in sys.argv[1:]); assert a['parameters']['tol']==0.5 and b['parameters']['tol']==2 and 'octree' in a['timings_ms'] and 'octree' not in b['timings_ms'], (a['parameters'], b['timings_ms'])" "$tmp/tol_0.5.json" "$tmp/tol_2.json" || fail "--tol list reports"
+expect_usage "--tol list without {tol}" "{tol}" mesh "$tmp/ph.nrrd" --iso 0 --tol 0.5,2 --out "$tmp/bad.vtu"
 expect_usage "negative --tol" "tol" mesh "$tmp/ph.nrrd" --iso 0 --tol -1 --out "$tmp/bad.vtu"
 expect_usage "NaN --tol" "tol" mesh "$tmp/ph.nrrd" --iso 0 --tol nan --out "$tmp/bad.vtu"
 expect_usage "non-numeric --tol" "tol" mesh "$tmp/ph.nrrd" --iso 0 --tol fine --out "$tmp/bad.vtu"
