@@ -23,6 +23,37 @@
 #include "volume_options.hpp"
 
 namespace ivmesh::cli {
+namespace {
+
+double sum_ms(const MeshResult& r) {
+  double t = 0;
+  for (const auto& [k, v] : r.timings_ms) t += v;
+  return t;
+}
+
+// Each tolerance's mesher time within one --tol list run (the first holds the octree) against a
+// run of its own, best of `repeat`: what re-extraction from one octree saves.
+nlohmann::json bench_tolerances(const Volume& volume, MeshParams p, const std::vector<std::string>& text, int repeat) {
+  std::vector<double> tols;
+  for (const std::string& t : text) tols.push_back(parse_double(t, "--tol"));
+  std::vector<double> in_list(tols.size(), 1e300), alone(tols.size(), 1e300);
+  std::vector<size_t> tets(tols.size());
+  for (int r = 0; r < repeat; ++r) {
+    const std::vector<MeshResult> all = mesh_volume_tolerances(volume, p, tols);
+    for (size_t i = 0; i < tols.size(); ++i) in_list[i] = std::min(in_list[i], sum_ms(all[i])), tets[i] = all[i].mesh.num_tets();
+    for (size_t i = 0; i < tols.size(); ++i) {
+      p.selection.tol = tols[i];
+      alone[i] = std::min(alone[i], sum_ms(mesh_volume(volume, p)));
+    }
+  }
+  nlohmann::json out = nlohmann::json::array();
+  for (size_t i = 0; i < tols.size(); ++i)
+    out.push_back({{"tol", text[i]}, {"tets", tets[i]}, {"ms_in_list", in_list[i]}, {"ms_alone", alone[i]},
+                   {"ratio", alone[i] > 0 ? in_list[i] / alone[i] : 0.0}});
+  return out;
+}
+
+}  // namespace
 
 int cmd_bench(const std::vector<std::string>& argv) {
   auto spec = volume_option_specs();
@@ -129,6 +160,15 @@ int cmd_bench(const std::vector<std::string>& argv) {
     for (auto& [k, v] : reference.host_ms) j["reference"]["octree_stages_ms"][k] = v;
     j["speedup_vs_reference"] = chosen.ms > 0 ? reference.ms / chosen.ms : 0.0;
   }
+  // The mesher proper (paper pipeline without read, check and write), and the improvement apart.
+  double mesher = 0;
+  for (const char* k : {"classify", "octree", "select", "subdivide", "well_composed", "extract", "untangle"})
+    if (best.count(k)) mesher += best[k];
+  j["mesher_ms"] = mesher;
+  j["adaptive"] = p.selection.tol > 0 || p.selection.sized();
+  j["tol"] = p.selection.tol;
+  const std::vector<std::string> tol_text = tol_list_from(args);
+  if (tol_text.size() > 1) j["tolerances"] = bench_tolerances(volume, p, tol_text, repeat);
   j["total_ms"] = best["total"];
   j["voxels_per_s"] = best["total"] > 0 ? voxels / (best["total"] / 1000.0) : 0.0;
   if (args.has("json")) {
@@ -157,6 +197,14 @@ int cmd_bench(const std::vector<std::string>& argv) {
     std::printf("  reference (cpu path, same run): %.1f ms; speedup_vs_reference %.3g\n", reference.ms,
                 j["speedup_vs_reference"].get<double>());
   if (!chosen.choice.note.empty()) std::printf("  note: %s\n", chosen.choice.note.c_str());
+  std::printf("  mesher (%s, tol %g): %.1f ms without read, check, write%s\n",
+              j["adaptive"].get<bool>() ? "adaptive" : "uniform", p.selection.tol, mesher,
+              best.count("improve") ? (", improve " + std::to_string(int(best["improve"])) + " ms apart").c_str() : "");
+  if (j.contains("tolerances"))
+    for (const auto& t : j["tolerances"])
+      std::printf("  --tol list: tol %-6s %9zu tets  %8.1f ms in the list, %8.1f ms alone (%.2f)\n",
+                  t["tol"].get<std::string>().c_str(), t["tets"].get<size_t>(), t["ms_in_list"].get<double>(),
+                  t["ms_alone"].get<double>(), t["ratio"].get<double>());
   return 0;
 }
 
