@@ -66,13 +66,15 @@ DigitalSet repaired_set(const Volume& v, RegionSpec region) {
   const FieldSampler S(v, region);
   DigitalSet d;
   d.n = v.dims;
-  d.flips = make_well_composed(S).flipped;
+  WellComposedStats st;
+  const PointStates repaired = make_well_composed(S, &st);
+  d.flips = st.flipped;
   d.in.resize(size_t(v.dims[0] * v.dims[1] * v.dims[2]));
   for (int64_t k = 0; k < v.dims[2]; ++k)
     for (int64_t j = 0; j < v.dims[1]; ++j)
       for (int64_t i = 0; i < v.dims[0]; ++i)
         d.in[size_t(i + v.dims[0] * (j + v.dims[1] * k))] =
-            S.state(LPoint{int32_t((i + 1) * kVoxel), int32_t((j + 1) * kVoxel), int32_t((k + 1) * kVoxel)}) == st_in;
+            repaired.state(LPoint{int32_t((i + 1) * kVoxel), int32_t((j + 1) * kVoxel), int32_t((k + 1) * kVoxel)}) == st_in;
   return d;
 }
 

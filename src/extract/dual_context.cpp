@@ -60,8 +60,8 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers
       }
     }
   });
-  // Tie-break overrides at sample points change the masks of the cells around them.
-  for (const LPoint& p : S.override_points()) {
+  // Overridden sample points (tie-breaks, well-composed flips) change the masks of the cells around them.
+  for (const LPoint& p : states().points()) {
     if (((p.x | p.y | p.z) & (kVoxel - 1)) != 0) continue;
     const int64_t i = p.x >> kDepth, j = p.y >> kDepth, k = p.z >> kDepth;
     for (int c = 0; c < 8; ++c) {
@@ -69,7 +69,7 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers
       if (ci < 0 || cj < 0 || ck < 0 || ci >= nc_[0] || cj >= nc_[1] || ck >= nc_[2]) continue;
       const int bit = (1 - (c & 1)) | (1 - ((c >> 1) & 1)) << 1 | (1 - ((c >> 2) & 1)) << 2;
       uint8_t& m = own_mask_[cell_index(ci, cj, ck)];
-      m = uint8_t((m & ~(1 << bit)) | ((S.state(p) == st_in) << bit));
+      m = uint8_t((m & ~(1 << bit)) | ((states().state(p) == st_in) << bit));
     }
   }
   // Cells within one cell of a split voxel take the general path.
@@ -354,7 +354,7 @@ LeafKind DualContext::kind(const Leaf& l) const {
     // A coarse leaf with agreeing corners is uniform (leaf selection merged all its samples'
     // states), and the points finer neighbours put on its boundary are samples of it (2:1
     // balance): only a tie-break override can make one differ.
-    if (l.level > kDepth && sampler().override_points().empty()) return n == 8 ? LeafKind::interior : LeafKind::empty;
+    if (l.level > kDepth && states().empty()) return n == 8 ? LeafKind::interior : LeafKind::empty;
   }
   const LeafBoundary B = L_.boundary(l);
   bool any_in = false, any_out = false;
@@ -425,7 +425,7 @@ uint32_t DualContext::solve_minimizer(const Leaf& l, const LeafBoundary* generic
     beyond[a] = corner[a] + size <= 0 || corner[a] >= double(S.volume().dims[a] - 1);
   const bool any_beyond = beyond[0] || beyond[1] || beyond[2];
   auto add = [&](const LPoint& in, const LPoint& out) {
-    Hermite h = S.crossing(in, out);
+    Hermite h = S.crossing(in, out, states().state(out));
     if (any_beyond && (h.tag == st_out1 || h.tag == st_out2)) {
       for (int a = 0; a < 3; ++a)
         if (beyond[a]) h.normal[a] = 0;

@@ -81,6 +81,7 @@ class DualContext {
 
   const LeafSet& leaves() const { return L_; }
   const FieldSampler& sampler() const { return L_.sampler(); }
+  const PointStates& states() const { return L_.states(); }
   Mesh& mesh() { return *mesh_; }
 
   LeafKind kind(const Leaf& l) const;

@@ -16,7 +16,7 @@ HexStats hexahedralize(DualContext& ctx) {
     for (int64_t j = 1; j + 1 < ey; ++j)
       for (int64_t i = 1; i + 1 < ex; ++i) {
         const LPoint p{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel)};
-        if (S.state(p) != st_in) continue;
+        if (ctx.states().state(p) != st_in) continue;
         uint32_t v[8];
         for (int c = 0; c < 8; ++c) {
           const Leaf cell{int32_t((i - 1 + order[c][0]) * kVoxel), int32_t((j - 1 + order[c][1]) * kVoxel),
@@ -31,7 +31,7 @@ HexStats hexahedralize(DualContext& ctx) {
         ++st.hexes;
         for (int f = 0; f < 6; ++f) {
           const LPoint q{p.x + across[f][0] * kVoxel, p.y + across[f][1] * kVoxel, p.z + across[f][2] * kVoxel};
-          const uint8_t sq = S.state(q);
+          const uint8_t sq = ctx.states().state(q);
           if (sq == st_in) continue;
           m.quads.insert(m.quads.end(), {v[faces[f][0]], v[faces[f][1]], v[faces[f][2]], v[faces[f][3]]});
           m.quad_tag.push_back(sq);

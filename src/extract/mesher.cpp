@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <ctime>
 
 #include "core/error.hpp"
@@ -184,16 +185,18 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
     clk.lap("select");
   }
   const bool hex = params.element == ElementType::hex;
+  std::optional<PointStates> repaired;
   if (hex && params.topology_subdivision) {
     // Hexes skip the topology subdivision; their boundary is manifold when the in-set is
     // well-composed, so the in-set is repaired instead (extract/well_composed.hpp).
-    const WellComposedStats wc = make_well_composed(sampler);
+    WellComposedStats wc;
+    repaired = make_well_composed(sampler, &wc);
     r.counters["well_composed_flips"] = double(wc.flipped);
     r.counters["well_composed_rounds"] = double(wc.rounds);
     clk.lap("well_composed");
   }
   const LeafSet leaves(sampler, params.topology_subdivision && !hex, params.max_splits,
-                       r.adaptive ? &selection.levels : nullptr);
+                       r.adaptive ? &selection.levels : nullptr, repaired ? &*repaired : nullptr);
   r.counters["split_cells"] = double(leaves.split_count());
   r.counters["tie_breaks"] = double(leaves.tie_breaks());
   r.counters["coarse_leaves"] = double(leaves.coarse_leaves());

@@ -113,13 +113,12 @@ struct Emitter {
     LPoint f0 = s.corner();
     f0[normal] = plane;
     const int u = (normal + 1) % 3, v = (normal + 2) % 3;
-    const FieldSampler& S = ctx.sampler();
     for (int du = 0; du < 2; ++du)
       for (int dv = 0; dv < 2; ++dv) {
         LPoint q = f0;
         q[u] += du * size;
         q[v] += dv * size;
-        if (S.state(q) != st_in) return false;
+        if (ctx.states().state(q) != st_in) return false;
       }
     return true;
   }
@@ -142,7 +141,6 @@ struct Emitter {
   }
 
   void edges_of(const Leaf& l) {
-    const FieldSampler& S = ctx.sampler();
     const LeafSet& L = ctx.leaves();
     const int32_t s = l.size();
     for (int a = 0; a < 3; ++a) {
@@ -154,7 +152,7 @@ struct Emitter {
           p0[c] += ic * s;
           LPoint p1 = p0;
           p1[a] += s;
-          const uint8_t s0 = S.state(p0), s1 = S.state(p1);
+          const uint8_t s0 = ctx.states().state(p0), s1 = ctx.states().state(p1);
           const bool in0 = s0 == st_in, in1 = s1 == st_in;
           if (!in0 && !in1) continue;
           if (surface && in0 == in1) continue;
@@ -188,7 +186,6 @@ struct Emitter {
   // leaf or the grid's edge) with four in corners.
   void faces_of(const Leaf& l) {
     const LeafSet& L = ctx.leaves();
-    const FieldSampler& S = ctx.sampler();
     const int32_t s = l.size();
     for (int n = 0; n < 3; ++n)
       for (int side = -1; side <= 1; side += 2) {
@@ -203,7 +200,7 @@ struct Emitter {
           LPoint q = f0;
           q[u] += (c & 1) * s;
           q[v] += (c >> 1) * s;
-          all_in = S.state(q) == st_in;
+          all_in = ctx.states().state(q) == st_in;
         }
         if (!all_in) continue;
         ++stats.interior_faces;
@@ -333,11 +330,11 @@ struct Emitter {
     const int64_t ss[3] = {1, ctx.sampler().ext(0), ctx.sampler().ext(0) * ctx.sampler().ext(1)};
     const int64_t si = i + ss[1] * j + ss[2] * k;  // sample (i, j, k): this cell's lowest corner
     const uint8_t* st = ctx.sampler().sample_states();
-    const bool overrides = !ctx.sampler().override_points().empty();
+    const bool overrides = !ctx.states().empty();
     auto state_at = [&](int64_t s) -> uint8_t {
       if (!overrides) return st[s];
       const int64_t z = s / ss[2], y = (s - z * ss[2]) / ss[1], x = s - z * ss[2] - y * ss[1];
-      return ctx.sampler().state({int32_t(x * kVoxel), int32_t(y * kVoxel), int32_t(z * kVoxel)});
+      return ctx.states().state({int32_t(x * kVoxel), int32_t(y * kVoxel), int32_t(z * kVoxel)});
     };
     for (int a = 0; a < 3; ++a) {
       const int b = a == 2 ? 0 : a + 1, c = a == 0 ? 2 : a - 1;

@@ -49,8 +49,9 @@ const CriticalTable& table() {
 
 bool critical_block(unsigned mask) { return table().cand[mask & 0xffu] != 0; }
 
-WellComposedStats make_well_composed(const FieldSampler& S) {
+PointStates make_well_composed(const FieldSampler& S, WellComposedStats* stats) {
   WellComposedStats st;
+  PointStates out(S);
   const CriticalTable& T = table();
   const Volume& vol = S.volume();
   const RegionSpec& spec = S.region();
@@ -62,9 +63,6 @@ WellComposedStats make_well_composed(const FieldSampler& S) {
   std::vector<uint8_t> in(nsamp);
   const uint8_t* states = S.sample_states();
   for (size_t s = 0; s < nsamp; ++s) in[s] = states[s] == st_in;
-  for (const LPoint& p : S.override_points())
-    if (((p.x | p.y | p.z) & (kVoxel - 1)) == 0)
-      in[sidx(p.x >> kDepth, p.y >> kDepth, p.z >> kDepth)] = S.state(p) == st_in;
 
   // Cost of turning the out-sample (i, j, k) (extended indices) in: its physical distance to the
   // surface it lies behind; pad samples cannot be flipped.
@@ -141,8 +139,9 @@ WellComposedStats make_well_composed(const FieldSampler& S) {
     for (int64_t j = 0; j < ns[1]; ++j)
       for (int64_t i = 0; i < ns[0]; ++i)
         if (flipped[sidx(i, j, k)])
-          S.override_state(LPoint{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel)}, st_in);
-  return st;
+          out.set(LPoint{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel)}, st_in);
+  if (stats) *stats = st;
+  return out;
 }
 
 }  // namespace ivmesh

@@ -26,11 +26,12 @@
 // intact: a hex face's tag is the state of the out-sample across it, which the repair never
 // changes.
 //
-// The flips are written to the sampler as state overrides (FieldSampler::override_state), so the
-// leaf set, the cell masks and the Hermite data all see the repaired set.
+// The flips come back as a point-state overlay (PointStates) that the leaf set starts from, so the
+// cell masks and the Hermite data all see the repaired set.
 #pragma once
 #include <cstddef>
 
+#include "octree/point_states.hpp"
 #include "octree/sampler.hpp"
 
 namespace ivmesh {
@@ -44,6 +45,7 @@ struct WellComposedStats {
 // True when the 8 in-bits of a 2×2×2 block (bit dx | dy<<1 | dz<<2) hold a critical configuration.
 bool critical_block(unsigned mask);
 
-WellComposedStats make_well_composed(const FieldSampler& sampler);
+// The repaired states; `stats` (optional) gets the counts.
+PointStates make_well_composed(const FieldSampler& sampler, WellComposedStats* stats = nullptr);
 
 }  // namespace ivmesh

@@ -13,8 +13,9 @@ inline int local_slot(int u, int v, int w) { return u + 3 * (v + 3 * w); }
 
 }  // namespace
 
-LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits, std::vector<uint8_t>* coarse)
-    : s_(sampler) {
+LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits, std::vector<uint8_t>* coarse,
+                 const PointStates* initial)
+    : s_(sampler), states_(initial ? *initial : PointStates(sampler)) {
   for (int a = 0; a < 3; ++a) {
     nc_[a] = s_.ext(a) - 1;
     if ((nc_[a] + 1) * int64_t(kVoxel) * 2 > kMaxLatticeCoord * 2)
@@ -98,13 +99,13 @@ void LeafSet::tie_break(const Leaf& f, std::vector<Leaf>& touched) {
     const LPoint p{f.x + (c & 1), f.y + ((c >> 1) & 1), f.z + ((c >> 2) & 1)};
     double d;
     uint8_t st;
-    if (s_.flip_candidate(p, false, d, st)) {
-      s_.set_probe(p, st);
+    if (states_.flip_candidate(p, false, d, st)) {
+      states_.set_probe(p, st);
       const bool fixes = !needs_split(f);
-      s_.clear_probe();
+      states_.clear_probe();
       if (fixes && d < best_fixing_d) best_fixing = c, best_fixing_d = d, best_fixing_state = st;
     }
-    if (s_.state(p) == st_in && s_.flip_candidate(p, true, d, st) && d < best_d) best = c, best_d = d, best_state = st;
+    if (states_.state(p) == st_in && states_.flip_candidate(p, true, d, st) && d < best_d) best = c, best_d = d, best_state = st;
   }
   if (best_fixing >= 0) best = best_fixing, best_state = best_fixing_state;
   if (best < 0) throw internal_error("topology tie-break: a non-manifold finest cell without an in corner");
@@ -129,7 +130,7 @@ void LeafSet::tie_break(const Leaf& f, std::vector<Leaf>& touched) {
     touched.push_back(f);
     return;
   }
-  s_.override_state(p, best_state);
+  states_.set(p, best_state);
   // Every leaf that has this point on its boundary must be tested again.
   for (int o = 0; o < 8; ++o) {
     const Leaf l = locate(2 * int64_t(p.x) + ((o & 1) ? 1 : -1), 2 * int64_t(p.y) + ((o & 2) ? 1 : -1),
@@ -255,7 +256,7 @@ int LeafSet::in_corners(const Leaf& l) const {
   int n = 0;
   const int32_t s = l.size();
   for (int c = 0; c < 8; ++c)
-    n += s_.state({l.x + ((c & 1) ? s : 0), l.y + ((c & 2) ? s : 0), l.z + ((c & 4) ? s : 0)}) == st_in;
+    n += states_.state({l.x + ((c & 1) ? s : 0), l.y + ((c & 2) ? s : 0), l.z + ((c & 4) ? s : 0)}) == st_in;
   return n;
 }
 
@@ -274,7 +275,7 @@ LeafBoundary LeafSet::boundary(const Leaf& l) const {
       } else {
         B.point[size_t(B.npoints)] = p;
       }
-      B.state[size_t(B.npoints)] = s_.state(B.point[size_t(B.npoints)]);
+      B.state[size_t(B.npoints)] = states_.state(B.point[size_t(B.npoints)]);
       slot_to_point[sl] = int8_t(B.npoints++);
     }
     return uint8_t(slot_to_point[sl]);

@@ -12,6 +12,7 @@
 
 #include "core/hash_map.hpp"
 #include "octree/lattice.hpp"
+#include "octree/point_states.hpp"
 #include "octree/sampler.hpp"
 
 namespace ivmesh {
@@ -42,13 +43,17 @@ class LeafSet {
   // `coarse`: the leaf level (≥ kDepth) of every extended voxel cell from leaf selection
   // (leaf_selection.hpp; moved from), 2:1 balanced here before the subdivision; null: every voxel
   // cell a leaf.
+  // `initial`: the point states to start from (the hexes' well-composed repair); null: the
+  // sampler's. The tie-breaks add to them; states() is the result.
   LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits = 0,
-          std::vector<uint8_t>* coarse = nullptr);
+          std::vector<uint8_t>* coarse = nullptr, const PointStates* initial = nullptr);
   static constexpr size_t kSplitsPerVoxel = 2, kMinSplitBudget = 200000;
   // voxel_level() of a voxel cell split below the voxel.
   static constexpr uint8_t kSplitVoxel = kDepth - 1;
 
   const FieldSampler& sampler() const { return s_; }
+  // The point states every later stage reads: the sampler's with the tie-break overrides.
+  const PointStates& states() const { return states_; }
   int64_t cells(int a) const { return nc_[a]; }
 
   // The leaf containing the doubled-lattice point q (odd coordinates lie strictly inside a leaf);
@@ -107,6 +112,7 @@ class LeafSet {
   void visit(const Leaf& l, F& f) const;
 
   const FieldSampler& s_;
+  PointStates states_;
   int64_t nc_[3];
   std::vector<uint8_t> voxel_level_;
   std::vector<Leaf>* made_ = nullptr;  // while balancing: where split() lists the leaves it makes

@@ -59,34 +59,7 @@ uint8_t FieldSampler::state_at_index(Vec3 p) const {
   return s;
 }
 
-void FieldSampler::override_state(const LPoint& p, uint8_t state) const {
-  if (overrides_.find(point_key(p)) == ~0u) override_points_.push_back(p);
-  overrides_.set(point_key(p), state);
-}
-
-bool FieldSampler::flip_candidate(const LPoint& p, bool allow_moved, double& distance, uint8_t& flipped) const {
-  if (!allow_moved && overrides_.size() != 0 && overrides_.find(point_key(p)) != ~0u) return false;
-  const uint8_t s = state(p);
-  if (s == st_void || s == st_outer) return false;
-  const double f = value(p);
-  const double d1 = std::abs(f - spec_.iso1);
-  const double d2 = spec_.mode == MeshMode::interval ? std::abs(f - spec_.iso2) : 1e300;
-  if (s == st_in) {
-    distance = std::min(d1, d2);
-    flipped = d1 <= d2 ? st_out1 : st_out2;
-  } else {
-    distance = s == st_out1 ? d1 : d2;
-    flipped = st_in;
-  }
-  return true;
-}
-
 uint8_t FieldSampler::state(const LPoint& p) const {
-  if (probing_ && p == probe_) return probe_state_;
-  if (overrides_.size() != 0) {
-    const uint32_t o = overrides_.find(point_key(p));
-    if (o != ~0u) return uint8_t(o);
-  }
   if (((p.x | p.y | p.z) & (kVoxel - 1)) == 0) {
     const int64_t i = p.x >> kDepth, j = p.y >> kDepth, k = p.z >> kDepth;
     return sample_state_[size_t(i + ext(0) * (j + ext(1) * k))];
@@ -123,8 +96,8 @@ Vec3 FieldSampler::edge_gradient(Vec3 a, Vec3 b, int axis, double t, double fa, 
 
 double FieldSampler::value(const LPoint& p) const { return trilinear_value(vol_, lattice_to_index(p)); }
 
-Hermite FieldSampler::crossing(const LPoint& in, const LPoint& out) const {
-  const uint8_t tag = state(out);
+Hermite FieldSampler::crossing(const LPoint& in, const LPoint& out, uint8_t out_state) const {
+  const uint8_t tag = out_state;
   const Vec3 a = lattice_to_index(in), b = lattice_to_index(out);
   int axis = 0;
   for (int k = 1; k < 3; ++k)

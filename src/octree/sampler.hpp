@@ -30,25 +30,14 @@ class FieldSampler {
   // Extended grid: dims + 2 samples per axis (one pad sample each side).
   int64_t ext(int a) const { return vol_.dims[a] + 2; }
 
+  // The field's state at p (later stages' decisions are a PointStates overlay on these).
   uint8_t state(const LPoint& p) const;
-  // States of the extended samples (x fastest, ext(0)·ext(1)·ext(2)), before tie-break overrides;
-  // the lattice points that were overridden are listed by override_points().
+  // States of the extended samples (x fastest, ext(0)·ext(1)·ext(2)).
   const uint8_t* sample_states() const { return sample_state_.data(); }
-  const std::vector<LPoint>& override_points() const { return override_points_; }
   double value(const LPoint& p) const;  // clamped trilinear F
-  // Hermite data on the edge from `in` (state in) to `out` (state out).
-  Hermite crossing(const LPoint& in, const LPoint& out) const;
+  // Hermite data on the edge from `in` (state in) to `out`, whose state (tag) is `out_state`.
+  Hermite crossing(const LPoint& in, const LPoint& out, uint8_t out_state) const;
   uint8_t state_of_value(double f) const;
-  // Finest-level tie-break: a cell still ambiguous kDepth levels below the voxel has a saddle
-  // within a hair of the isovalue; the leaf set then moves the lattice point nearest the isovalue
-  // across it. The override is a property of the point, so every cell sees the same state.
-  void override_state(const LPoint& p, uint8_t state) const;
-  size_t overrides() const { return overrides_.size(); }
-  // A trial state for one point (to test a move before making it), cleared with clear_probe().
-  void set_probe(const LPoint& p, uint8_t state) const { probe_ = p, probe_state_ = state, probing_ = true; }
-  void clear_probe() const { probing_ = false; }
-  // (Points already moved are skipped unless allow_moved.) |F − α| to the isovalue of the nearest surface and the state across it, for iso states only.
-  bool flip_candidate(const LPoint& p, bool allow_moved, double& distance, uint8_t& flipped) const;
 
  private:
   uint8_t state_at_index(Vec3 p) const;
@@ -60,11 +49,6 @@ class FieldSampler {
   Vec3 centre_;          // sphere centre, index space
   uint8_t void_state_;   // st_void, or st_outer for exterior --outer box
   std::vector<uint8_t> sample_state_;  // states of the extended samples (x fastest)
-  mutable HashMap64 overrides_{4};
-  mutable std::vector<LPoint> override_points_;
-  mutable LPoint probe_{0, 0, 0};
-  mutable uint8_t probe_state_ = 0;
-  mutable bool probing_ = false;
 };
 
 }  // namespace ivmesh
