@@ -207,7 +207,9 @@ void Selector::set_octree_flags(const OctreeResult& o) {
         for (size_t i = b; i < e; ++i) {
           const double x[3] = {L.x[i], L.y[i], L.z[i]};
           const double* q = &L.qef[i * ref::kQefStride];
-          err[i] = std::max({qef_rms_voxels(q, x, sp), iso_offset(m, L.key[i], x), chord_estimate(q, double(int64_t(1) << m))});
+          err[i] = std::max(qef_rms_voxels(q, x, sp), iso_offset(m, L.key[i], x));
+          // The eigen-solve only where the cheaper terms leave the cell within tolerance.
+          if (err[i] <= p_.tol) err[i] = std::max(err[i], chord_estimate(q, double(int64_t(1) << m)));
         }
       });
       if (m >= 2) {  // monotone: E* = max(E, the children's E*); children are contiguous by key
