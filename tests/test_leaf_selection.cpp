@@ -162,6 +162,15 @@ TEST_CASE("adaptive size options: --max-size bounds the edges, --refine is fine 
   CHECK(longest_edge(refined.result.mesh, inside) <= std::sqrt(6.0) + 1e-9);
   CHECK(longest_edge(refined.result.mesh, [&](Vec3 x) { return !inside(x) && x.x > 48; }) > 4);
 
+  // --min-size merges boundary cells up to that size whatever the error (topology permitting).
+  const Run tight = run(c.volume, c.iso, 0.01);
+  MeshParams mn;
+  mn.selection.min_size = 4;
+  const Run floor4 = run(c.volume, c.iso, 0.01, mn);
+  same_topology(floor4, tight);
+  INFO("tol 0.01: " << tets(tight) << " tets, with --min-size 4: " << tets(floor4));
+  CHECK(tets(floor4) * 2 < tets(tight));
+
   MeshParams f;
   auto field = std::make_shared<Volume>(c.volume);
   for (int64_t k = 0; k < 65; ++k)
