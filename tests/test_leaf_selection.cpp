@@ -240,3 +240,19 @@ TEST_CASE("several tolerances from one octree equal separate runs, and only the 
   CHECK(all[2].mesh.num_tets() < all[1].mesh.num_tets());
   CHECK(all[1].mesh.num_tets() < all[0].mesh.num_tets());
 }
+
+TEST_CASE("adaptive --below and exterior: valid, the uniform mesh's topology, fewer tets", "[selection]") {
+  const AnalyticCase c = make_torus(65, 20, 7);
+  MeshParams below;
+  below.region.below = true;  // the complement of the torus, cut by the volume's box (tag 4)
+  MeshParams ext;
+  ext.region.mode = MeshMode::exterior;  // the torus's complement inside a sphere (tag 3)
+  for (const MeshParams& p : {below, ext}) {
+    const Run uniform = run(c.volume, c.iso, 0.0, p);
+    const Run a = run(c.volume, c.iso, MeshParams::kDefaultTol, p);
+    INFO((p.region.below ? "below" : "exterior") << ": tets uniform " << tets(uniform) << " adaptive " << tets(a));
+    same_topology(a, uniform);
+    CHECK(a.result.adaptive);
+    CHECK(tets(a) * 2 < tets(uniform));
+  }
+}
