@@ -23,6 +23,7 @@ const Subcommand kSubcommands[] = {
     {"mesh", ivmesh::cli::cmd_mesh, "mesh a volume into tets, hexes or a surface"},
     {"check", ivmesh::cli::cmd_check, "validate a mesh file and report its quality"},
     {"bench", ivmesh::cli::cmd_bench, "time each stage and report rates"},
+    {"improve", ivmesh::cli::cmd_improve, "improve an existing tet mesh (.vtu .msh .mesh) against a volume"},
     {"convert", ivmesh::cli::cmd_convert, "convert a mesh between formats (.vtu .msh .mesh -> any)"},
     {"compare", ivmesh::cli::cmd_compare, "run the CPU and Vulkan backends on one input and compare every array"},
 };

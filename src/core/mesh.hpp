@@ -42,5 +42,8 @@ struct Mesh {
 // Maps vertex coordinates from voxel index space to physical space. When the map mirrors
 // (negative determinant) the element orders are fixed so orientation stays positive/outward.
 void apply_physical_transform(Mesh& mesh, const Volume& volume);
+// The inverse: physical coordinates back to voxel index space (for improving a mesh read from a
+// file). Throws an input Error when the volume's direction·spacing matrix is singular.
+void apply_index_transform(Mesh& mesh, const Volume& volume);
 
 }  // namespace ivmesh

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# ivmesh improve IN OUT --volume V --iso A: the raw mesh (mesh --no-improve) improved from its file
+# is valid, keeps its boundary, and matches what mesh does by default; bad usage exits 2 with one
+# line and leaves no file.
+set -u
+source "$(dirname "${BASH_SOURCE[0]}")/common.bash"
+cli_setup improve
+
+"$IVMESH" phantom --size 33 --out "$tmp/ph.nrrd" > /dev/null || { echo "FAIL: ivmesh phantom"; exit 1; }
+"$IVMESH" mesh "$tmp/ph.nrrd" --iso 0 --no-improve --out "$tmp/raw.vtu" --quiet || fail "mesh --no-improve"
+"$IVMESH" mesh "$tmp/ph.nrrd" --iso 0 --out "$tmp/default.vtu" --quiet || fail "mesh"
+for ext in vtu msh; do
+  "$IVMESH" improve "$tmp/raw.vtu" "$tmp/imp.$ext" --volume "$tmp/ph.nrrd" --iso 0 > "$tmp/out.txt" || fail "improve to .$ext: exit $?"
+  grep -q "check valid" "$tmp/out.txt" || fail "improve .$ext summary: $(cat "$tmp/out.txt")"
+done
+for f in raw imp default; do
+  "$IVMESH" check "$tmp/$f.vtu" --volume "$tmp/ph.nrrd" --iso 0 --json > "$tmp/$f.json" || fail "check $f"
+done
+"$PY" - "$tmp/raw.json" "$tmp/imp.json" "$tmp/default.json" <<'PYCODE' || fail "improved against raw and default"
+import json, sys
+raw, imp, default = (json.load(open(f)) for f in sys.argv[1:4])
+assert imp["valid"] and imp["inverted"] == 0, imp.get("problems")
+assert imp["boundary"]["components"] == raw["boundary"]["components"]
+assert imp["quality"]["dihedral_deg"]["min"] > raw["quality"]["dihedral_deg"]["min"] + 3, (imp["quality"], raw["quality"])
+assert imp["iso_distance_vox"]["max"] <= 0.5, imp["iso_distance_vox"]
+# The same stage on the same mesh: what mesh writes by default (up to the file's float rounding).
+assert abs(imp["quality"]["dihedral_deg"]["min"] - default["quality"]["dihedral_deg"]["min"]) < 1e-3
+PYCODE
+
+bad() {  # $1 what, then arguments: exit 2, one line, no output file
+  local what=$1
+  shift
+  rm -f "$tmp/bad".*
+  rc=0; "$IVMESH" improve "$@" > /dev/null 2> "$tmp/err" || rc=$?
+  [ "$rc" = 2 ] || fail "$what: exit $rc, expected 2"
+  [ "$(wc -l < "$tmp/err")" = 1 ] && grep -q '^ivmesh: ' "$tmp/err" || fail "$what: $(cat "$tmp/err")"
+  ls "$tmp" | grep -q '^bad\.' && fail "$what: a file was left behind"
+  return 0
+}
+bad "no --volume" "$tmp/raw.vtu" "$tmp/bad.vtu" --iso 0
+bad "surface output" "$tmp/raw.vtu" "$tmp/bad.stl" --volume "$tmp/ph.nrrd" --iso 0
+bad "unreadable input" "$tmp/ph.nrrd" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --iso 0
+bad "missing input" "$tmp/none.vtu" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --iso 0
+cli_finish

@@ -1,0 +1,69 @@
+// ivmesh improve IN OUT --volume V --iso A [--iso2 B]: improves an existing tet mesh (ivmesh's own
+// or another tool's, .vtu .msh .mesh, in the volume's physical space, boundary faces stored with
+// tags 1-4) with the tet improvement stage (quality/improve.hpp), checks it and writes it.
+#include <cstdio>
+
+#include "check/checker.hpp"
+#include "cli.hpp"
+#include "core/error.hpp"
+#include "io/mesh_reader.hpp"
+#include "io/mesh_writer.hpp"
+#include "io/volume_reader.hpp"
+#include "quality/improve.hpp"
+#include "quality/summary.hpp"
+#include "volume_options.hpp"
+
+namespace ivmesh::cli {
+
+int cmd_improve(const std::vector<std::string>& argv) {
+  auto spec = volume_option_specs();
+  spec.push_back({"volume", true, "the volume the mesh came from (required)"});
+  spec.push_back({"iso", true, "isovalue α1 of the tag-1 surface (required)"});
+  spec.push_back({"iso2", true, "isovalue α2 of the tag-2 surface"});
+  spec.push_back({"quiet", false, "print nothing on success"});
+  Args args("improve", argv, spec, 2, 2, "improve IN OUT --volume V --iso A [--iso2 B]");
+  if (args.help_requested()) {
+    std::printf("%s", args.help_text().c_str());
+    return 0;
+  }
+  const std::string in = args.positional()[0], out = args.positional()[1];
+  if (!is_mesh_read_extension(in)) throw usage_error("improve: cannot read '" + in + "' (readable: .vtu, .msh, .mesh)");
+  if (!is_mesh_write_extension(out)) throw usage_error("improve: cannot write '" + out + "' (use .vtu, .msh, .mesh or .inp)");
+  const std::string ext = out.substr(out.find_last_of('.') + 1);
+  if (ext == "off" || ext == "stl" || ext == "ply" || ext == "obj")
+    throw usage_error("improve: " + out + " is a surface format; tets need .vtu .msh .mesh or .inp");
+  if (!args.has("volume") || !args.has("iso")) throw usage_error("improve: --volume V and --iso A are required");
+  ImproveOptions o;
+  o.iso1 = parse_double(args.get("iso"), "--iso");
+  o.iso2 = args.has("iso2") ? parse_double(args.get("iso2"), "--iso2") : o.iso1;
+  Mesh mesh = read_mesh(in);
+  if (mesh.num_tets() == 0) throw input_error("improve: " + in + " has no tets");
+  if (mesh.num_tris() == 0) throw input_error("improve: " + in + " stores no boundary triangles (their tags say which vertices may slide)");
+  const Volume volume = read_volume(args.get("volume"), volume_options_from(args));
+  apply_index_transform(mesh, volume);
+  const nlohmann::json before = quality_summary(mesh, volume);
+  const ImproveStats st = improve_tets(mesh, volume, o);
+  const nlohmann::json after = quality_summary(mesh, volume);
+  apply_physical_transform(mesh, volume);
+  CheckOptions co;
+  co.volume = &volume;
+  co.iso1 = o.iso1;
+  if (args.has("iso2")) co.iso2 = o.iso2;
+  const nlohmann::json check = check_mesh(mesh, co);
+  write_mesh(out, mesh, MeshWriteOptions{});
+  if (!args.has("quiet")) {
+    std::printf("ivmesh improve: %s -> %s (%zu vertices moved)\n", in.c_str(), out.c_str(), st.projected + st.smoothed);
+    std::printf("  dihedral %.2f..%.2f -> %.2f..%.2f deg; Joe-Liu min %.4g -> %.4g; check %s\n",
+                before["dihedral_deg"]["min"].get<double>(), before["dihedral_deg"]["max"].get<double>(),
+                after["dihedral_deg"]["min"].get<double>(), after["dihedral_deg"]["max"].get<double>(),
+                before["joe_liu"]["min"].get<double>(), after["joe_liu"]["min"].get<double>(),
+                check["valid"].get<bool>() ? "valid" : "INVALID");
+  }
+  if (!check["valid"].get<bool>()) {
+    std::fprintf(stderr, "ivmesh: warning: the mesh written to %s failed the checker\n", out.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace ivmesh::cli
