@@ -115,11 +115,15 @@ int cmd_bench(const std::vector<std::string>& argv) {
   j["elements"] = elements;
   for (auto& [k, v] : best) {
     if (k == "total") continue;
-    const bool per_element = k == "extract" || k == "untangle";
+    const bool per_element =
+        k == "extract" || k == "untangle" || k == "improve" || k == "quality_before" || k == "quality_after";
     const double per_s = v > 0 ? (per_element ? double(elements) : voxels) / (v / 1000.0) : 0.0;
     j["stages"][k] = {{"ms", v}, {"per_s", per_s}, {"unit", per_element ? "elements/s" : "voxels/s"}, {"cpu_ms", best_cpu[k]}};
     if (k == "extract") j["stages"][k]["tets_per_s"] = v > 0 ? double(tets) / (v / 1000.0) : 0.0;
   }
+  // The cost bound for the quality stage: at most the extraction's time (1 or less).
+  if (best.count("improve") && best.count("extract") && best["extract"] > 0)
+    j["improve_vs_extract"] = best["improve"] / best["extract"];
   j["octree_ms"] = chosen.ms;
   j["octree_voxels_per_s"] = chosen.ms > 0 ? voxels / (chosen.ms / 1000.0) : 0.0;
   for (auto& [k, v] : chosen.host_ms) j["octree_stages_ms"][k] = v;

@@ -17,17 +17,21 @@ constexpr int kPasses = 4;
 // The sequential steps' work, in tet evaluations per tet of the mesh: the bound that keeps the
 // stage within the extraction's time where many tets are bad (real images).
 constexpr double kBudgetPerTet = 16;
-// Boundary vertices nearer their surface than this (first order, voxels) are left where they are.
-constexpr double kProjectFrom = 0.05;
 
-// Each tet's quality (slabs in parallel; each value depends on its tet alone).
-std::vector<float> all_qualities(const Context& c) {
+// Each tet's quality (slabs in parallel; each value depends on its tet alone), and the worst
+// squared edge ratio into c.ratio2_cap.
+std::vector<float> all_qualities(Context& c) {
   const size_t nt = c.m.num_tets();
   std::vector<float> q(nt);
   const int slabs = std::max(1, std::min(thread_count(), int(nt / 65536)));
-  parallel_slabs(nt, slabs, [&](int, size_t b, size_t e) {
-    for (size_t t = b; t < e; ++t) q[t] = float(tet_objective(c.frame, c.m, t));
+  std::vector<double> ratio2(static_cast<size_t>(slabs), 0.0);
+  parallel_slabs(nt, slabs, [&](int s, size_t b, size_t e) {
+    for (size_t t = b; t < e; ++t) {
+      q[t] = float(tet_objective(c.frame, c.m, t));
+      ratio2[size_t(s)] = std::max(ratio2[size_t(s)], tet_edge_ratio2(c.frame, c.m, t));
+    }
   });
+  c.ratio2_cap = *std::max_element(ratio2.begin(), ratio2.end());
   return q;
 }
 
@@ -39,12 +43,16 @@ std::vector<size_t> refresh(const Context& c, std::vector<float>& q, const std::
   return bad;
 }
 
-bool off_surface(const Context& c, uint32_t v) {
+// The surface (1 or 2) a boundary vertex goes onto in step 1, 0 if none: a sliding vertex farther
+// than kProjectFrom from it (first order). Features stay, even far off: the trilinear interpolant
+// rounds true corners and edges.
+int projection_surface(const Context& c, uint32_t v) {
   const Role r = c.roles.role[v];
-  if (r != Role::surface1 && r != Role::surface2) return false;
+  const int s = r == Role::surface1 ? 1 : r == Role::surface2 ? 2 : 0;
+  if (s == 0) return 0;
   const Vec3 p = vpos(c.m, v);
   const double g = norm(interpolant_gradient_index(c.vol, p));
-  return !(std::abs(trilinear_value(c.vol, p) - c.iso[r == Role::surface1 ? 0 : 1]) <= kProjectFrom * g);
+  return std::abs(trilinear_value(c.vol, p) - c.iso[s - 1]) <= kProjectFrom * g ? 0 : s;
 }
 
 // The vertices of the bad tets, the one with the worst tet first (ties by index).
@@ -61,20 +69,70 @@ std::vector<uint32_t> worst_first(const Context& c, const std::vector<float>& q,
   return order;
 }
 
+// The next batch from `order`: in order, each vertex that is no neighbour of one already taken
+// (so a batch's vertices can move at once: each one's star, faces and neighbours hold no other
+// vertex of the batch); the others stay in `order`, in order, for the next batch.
+std::vector<uint32_t> next_batch(const Context& c, std::vector<uint32_t>& order, std::vector<uint32_t>& stamp,
+                                 uint32_t id) {
+  std::vector<uint32_t> batch, rest;
+  for (uint32_t v : order) {
+    if (stamp[v] == id) {
+      rest.push_back(v);
+      continue;
+    }
+    batch.push_back(v);
+    for (const uint32_t* t = c.tets.begin(v); t != c.tets.end(v); ++t)
+      for (int k = 0; k < 4; ++k) stamp[c.m.tets[4 * size_t(*t) + size_t(k)]] = id;
+  }
+  order.swap(rest);
+  return batch;
+}
+
+// One pass: batches in parallel until `order` is done or the budget spent (checked between
+// batches, on exact counts). Returns the vertices moved, in increasing index order.
+std::vector<uint32_t> smooth_pass(Context& c, std::vector<uint32_t> order, size_t budget, ImproveStats& st) {
+  constexpr size_t kTask = 64;
+  std::vector<uint32_t> stamp(c.m.num_vertices(), 0), moved;
+  for (uint32_t id = 1; !order.empty(); ++id) {
+    if (st.evaluations > budget) {
+      st.budget_spent = true;
+      break;
+    }
+    const std::vector<uint32_t> batch = next_batch(c, order, stamp, id);
+    std::vector<uint8_t> did(batch.size(), 0);
+    std::vector<size_t> used((batch.size() + kTask - 1) / kTask, 0);
+    parallel_tasks(used.size(), thread_count(), [&](int, size_t task) {
+      const size_t e0 = Context::evals;
+      for (size_t i = task * kTask; i < std::min(batch.size(), (task + 1) * kTask); ++i) did[i] = smooth_vertex(c, batch[i]);
+      used[task] = Context::evals - e0;
+    });
+    for (size_t u : used) st.evaluations += u;
+    for (size_t i = 0; i < batch.size(); ++i)
+      if (did[i]) moved.push_back(batch[i]);
+  }
+  std::sort(moved.begin(), moved.end());
+  return moved;
+}
+
 // Step 1: boundary vertices onto their isosurface, where the star stays as good as it was or at
 // least at the target, and no boundary face flips. Returns the vertices moved.
 std::vector<uint32_t> project_boundary(Context& c) {
   std::vector<uint32_t> moved;
   for (uint32_t v = 0; v < c.m.num_vertices(); ++v) {
-    if (!off_surface(c, v)) continue;
+    const int surface = projection_surface(c, v);
+    if (surface == 0) continue;
     const Vec3 was = vpos(c.m, v);
-    Vec3 p = was;
-    if (!c.constrain(v, p)) continue;
+    Vec3 on = was;
+    if (!c.onto_level(c.iso[surface - 1], on, 2.0)) continue;
     const double before = c.star_min(v);
-    const std::vector<Vec3> normals = c.face_normals(v);
-    set_pos(c.m, v, p);
-    if (c.star_min(v) >= std::min(before, kTargetQuality) && c.faces_kept(v, normals)) moved.push_back(v);
-    else set_pos(c.m, v, was);
+    const Context::Guard guard = c.guard(v);
+    // All the way, else as far toward it as the star allows.
+    for (const double lambda : {1.0, 0.75, 0.5, 0.25}) {
+      set_pos(c.m, v, was + lambda * (on - was));
+      if (c.star_min(v) >= std::min(before, kTargetQuality) && c.kept(v, guard)) break;
+      set_pos(c.m, v, was);
+    }
+    if (!(vpos(c.m, v) == was)) moved.push_back(v);
   }
   return moved;
 }
@@ -93,25 +151,23 @@ ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
   const std::vector<uint32_t> projected = project_boundary(c);
   st.projected = projected.size();
   refresh(c, q, items_around(c.tets, projected));
+  c.take_levels();
   std::vector<size_t> bad;
   for (size_t t = 0; t < q.size(); ++t)
     if (q[t] < kTargetQuality) bad.push_back(t);
   // Step 2: passes over the vertices of the bad tets; later passes look only around what moved.
-  for (int pass = 0; pass < kPasses && !bad.empty(); ++pass) {
+  for (int pass = 0; pass < kPasses && !bad.empty() && !st.budget_spent; ++pass) {
     ++st.passes;
-    std::vector<uint32_t> moved;
-    for (uint32_t v : worst_first(c, q, bad)) {
-      if (c.evals > budget) {
-        st.budget_spent = true;
-        break;
-      }
-      if (smooth_vertex(c, v)) moved.push_back(v);
-    }
+    const std::vector<uint32_t> moved = smooth_pass(c, worst_first(c, q, bad), budget, st);
     st.smoothed += moved.size();
     bad = refresh(c, q, items_around(c.tets, moved));
   }
-  st.evaluations = c.evals;
+
+  const std::vector<uint32_t> again = project_boundary(c);  // what the smoothing made room for
+  st.projected += again.size();
+  refresh(c, q, items_around(c.tets, again));
   st.worst_after = *std::min_element(q.begin(), q.end());
+  st.bad_after = size_t(std::count_if(q.begin(), q.end(), [](float x) { return x < kTargetQuality; }));
   return st;
 }
 

@@ -1,16 +1,22 @@
 // Tet mesh improvement (paper §7, DESIGN §4 "Quality"), after untangle, in voxel index space:
-//  1. boundary vertices off their isosurface go onto it (Newton steps on the trilinear interpolant)
-//     where their star stays as good as it was, or at least kTargetQuality;
+//  1. boundary vertices off their isosurface go onto it (damped Newton steps on the trilinear
+//     interpolant), or as far toward it as their star stays as good as it was, or at least
+//     kTargetQuality; once more after step 2, which may have made room;
 //  2. passes over the vertices of the tets below kTargetQuality (quality/objective.hpp): smart
 //     Laplacian (the neighbours' centroid), then ascent on the star's worst tets (the sum of their
 //     normalised gradients, a halving line search). A move is kept only if the star's worst quality
-//     strictly improves and no boundary face flips, so nothing inverts. Boundary vertices move
+//     strictly improves, no boundary face flips (so nothing inverts) and no edge ratio in the star
+//     rises above its worst before or 10 (the objective alone trades short edges for angles).
+//     Boundary vertices move
 //     within their surface (projected back onto F = α) or cap plane; features, the outer boundary
 //     and where tags meet stay (quality/vertex_roles.hpp).
-// Each pass takes the vertices of the bad tets worst first (by their worst tet, ties by index),
-// one at a time, until the passes end or a work budget (tet evaluations, a fixed multiple of the
-// tet count) is spent: where many tets are bad (real images) the worst get the work. Nothing
-// depends on timing or threads, so the output is the same for any thread count.
+// Each pass takes the vertices of the bad tets worst first (by their worst tet, ties by index), in
+// batches: in that order, every vertex that is no neighbour of one already in the batch. A batch's
+// vertices move in parallel, each seeing only neighbours that stay, so the result is the one of
+// moving them one by one. Passes end early when a work budget (tet evaluations, a fixed multiple of
+// the tet count, checked between batches on exact counts) is spent: where many tets are bad (real
+// images) the worst get the work. Nothing depends on timing or threads: the output is the same for
+// any thread count.
 #pragma once
 #include <cstddef>
 

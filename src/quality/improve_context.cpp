@@ -17,6 +17,18 @@ double Context::star_min(uint32_t v, double floor) const {
   return q;
 }
 
+double Context::star_ratio2(uint32_t v) const {
+  double r = 0;
+  for (const uint32_t* t = tets.begin(v); t != tets.end(v); ++t) r = std::max(r, tet_edge_ratio2(frame, m, *t));
+  return r;
+}
+
+Context::Guard Context::guard(uint32_t v) const {
+  return {face_normals(v), std::max(star_ratio2(v), ratio2_cap)};
+}
+
+bool Context::kept(uint32_t v, const Guard& g) const { return faces_kept(v, g.normals) && star_ratio2(v) <= g.ratio2_limit; }
+
 bool Context::constrain(uint32_t v, Vec3& p) const {
   const Role r = roles.role[v];
   if (r == Role::fixed) return false;
@@ -26,11 +38,23 @@ bool Context::constrain(uint32_t v, Vec3& p) const {
     return true;
   }
   if (r == Role::interior) return true;
-  // On the surface: Newton steps from p, which must land close to where they started (a far jump
-  // means another sheet of the surface) and inside the volume's extent.
-  const double alpha = iso[r == Role::surface1 ? 0 : 1];
+  return onto_level(level[v], p, 0.5);
+}
+
+void Context::take_levels() {
+  level.assign(m.num_vertices(), 0.0);
+  for (uint32_t v = 0; v < m.num_vertices(); ++v)
+    if (roles.role[v] == Role::surface1 || roles.role[v] == Role::surface2) {
+      const double alpha = iso[roles.role[v] == Role::surface1 ? 0 : 1];
+      const Vec3 p = vpos(m, v);
+      const double g = norm(interpolant_gradient_index(vol, p)), f = trilinear_value(vol, p);
+      level[v] = std::clamp(f, alpha - kProjectFrom * g, alpha + kProjectFrom * g);
+    }
+}
+
+bool Context::onto_level(double alpha, Vec3& p, double max_jump) const {
   const Vec3 start = p;
-  if (!newton_to_iso(vol, alpha, p, 4) || norm2(p - start) > 0.25) return false;
+  if (!newton_to_iso(vol, alpha, p, 8, 0.5) || norm2(p - start) > max_jump * max_jump) return false;
   for (int a = 0; a < 3; ++a)
     if (!(p[a] >= -0.5 && p[a] <= double(vol.dims[size_t(a)]) - 0.5)) return false;
   const double g = norm(interpolant_gradient_index(vol, p));

@@ -11,6 +11,9 @@
 
 namespace ivmesh::improve_detail {
 
+// Boundary vertices nearer their surface than this (first order, voxels) keep their offset.
+inline constexpr double kProjectFrom = 0.2;
+
 struct Context {
   Mesh& m;
   const Volume& vol;
@@ -18,15 +21,37 @@ struct Context {
   double iso[2];
   VertexRoles roles;
   Stars tets, tris;  // vertex → tets, vertex → boundary triangles
+  double ratio2_cap = 0;  // the squared worst edge ratio before improvement
 
   Context(Mesh& mesh, const Volume& volume, double iso1, double iso2);
-  mutable size_t evals = 0;  // tet evaluations by the sequential steps (their work budget)
+  // Tet evaluations, counted per thread (each vertex's count is its own, so sums are exact
+  // whatever the threads): the work budget.
+  static inline thread_local size_t evals = 0;
   double tet_q(size_t t) const { return ++evals, tet_objective(frame, m, t); }
   // The worst quality of v's tets where v is now; with a floor, any value ≤ floor as soon as one
   // tet is at or below it (enough to reject a candidate).
   double star_min(uint32_t v, double floor = -1e300) const;
+  // The worst squared edge ratio of v's tets where v is now.
+  double star_ratio2(uint32_t v) const;
+  // What a move of v must keep: no boundary face turned over, no edge ratio in its star above the
+  // star's worst before the move or the mesh's worst before improvement, whichever is larger
+  // (so the worst edge ratio never rises).
+  struct Guard {
+    std::vector<Vec3> normals;
+    double ratio2_limit;
+  };
+  Guard guard(uint32_t v) const;
+  bool kept(uint32_t v, const Guard& g) const;
   // Puts p into v's allowed set (onto its isosurface, or its plane); false when it cannot.
   bool constrain(uint32_t v, Vec3& p) const;
+  // Newton steps from p onto F = level; false when they jump far (another sheet), leave the volume
+  // or do not converge.
+  bool onto_level(double level, Vec3& p, double max_jump) const;
+  // Each sliding vertex's own level of F, which its moves keep: its isovalue once step 1 put it
+  // there, else F where it was, within kProjectFrom of the isovalue (a QEF minimiser's offset
+  // from the trilinear surface is kept: it is often nearer the true surface, and volumes stay).
+  std::vector<double> level;
+  void take_levels();
   // The normals of v's boundary triangles where v is now, and whether none has turned by 90° or more since.
   std::vector<Vec3> face_normals(uint32_t v) const;
   bool faces_kept(uint32_t v, const std::vector<Vec3>& before) const;

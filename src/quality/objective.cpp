@@ -42,4 +42,16 @@ double tet_objective(const Frame& f, const Mesh& m, size_t t) {
   return tet_objective(f, vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]));
 }
 
+double tet_edge_ratio2(const Frame& f, const Mesh& m, size_t t) {
+  Vec3 p[4];
+  for (int k = 0; k < 4; ++k) p[k] = f.apply(vpos(m, m.tets[4 * t + size_t(k)]));
+  double lo = 1e300, hi = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      const double l = norm2(p[j] - p[i]);
+      lo = std::min(lo, l), hi = std::max(hi, l);
+    }
+  return lo > 0 ? hi / lo : 1e300;
+}
+
 }  // namespace ivmesh

@@ -6,8 +6,9 @@
 
 namespace ivmesh {
 
-// `steps` Newton steps p ← p − (F(p) − iso) ∇F / |∇F|² along the interpolant's gradient. False
-// (p then partly moved) where the gradient vanishes.
-bool newton_to_iso(const Volume& volume, double iso, Vec3& p, int steps = 4);
+// `steps` Newton steps p ← p − (F(p) − iso) ∇F / |∇F|² along the interpolant's gradient, each at
+// most max_step long (damped: on a plateau the full step overshoots). False (p then partly moved)
+// where the gradient vanishes.
+bool newton_to_iso(const Volume& volume, double iso, Vec3& p, int steps = 4, double max_step = 1e300);
 
 }  // namespace ivmesh

@@ -99,12 +99,11 @@ Vec3 ascent_direction(Context& c, uint32_t v, double worst, double h) {
 bool smooth_vertex(Context& c, uint32_t v) {
   if (c.roles.role[v] == Role::fixed || c.tets.size(v) == 0) return false;
   worst_tets_first(c, v);
-  const bool boundary = c.tris.size(v) > 0;
-  const std::vector<Vec3> normals = boundary ? c.face_normals(v) : std::vector<Vec3>{};
+  const Context::Guard guard = c.guard(v);
   double floor = -1e300;  // the best so far: a candidate at or below it is rejected at its first such tet
   auto eval = [&](uint32_t u) {
     const double q = c.star_min(u, floor);
-    return Score{q > floor && boundary && !c.faces_kept(u, normals) ? -2.0 : q};
+    return Score{q > floor && !c.kept(u, guard) ? -2.0 : q};
   };
   BestPosition bp(c.m, v, eval);
   auto try_at = [&](Vec3 p) {
