@@ -41,16 +41,13 @@ void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region
   o.iso1 = region.iso1;
   o.iso2 = region.mode == MeshMode::interval ? region.iso2 : region.iso1;
   const ImproveStats is = improve_tets(r.mesh, volume, o);
-  r.counters["improve_projected"] = double(is.projected);
-  r.counters["improve_smoothed"] = double(is.smoothed);
-  r.counters["improve_passes"] = double(is.passes);
-  r.counters["improve_budget_spent"] = double(is.budget_spent);
-  r.counters["improve_evaluations"] = double(is.evaluations);
-  r.counters["improve_fixed_features"] = double(is.fixed_features);
-  r.counters["improve_bad_before"] = double(is.bad_before);
-  r.counters["improve_bad_after"] = double(is.bad_after);
-  r.counters["improve_worst_before"] = is.worst_before;
-  r.counters["improve_worst_after"] = is.worst_after;
+  const std::pair<const char*, double> counters[] = {
+      {"projected", double(is.projected)},         {"smoothed", double(is.smoothed)},
+      {"passes", double(is.passes)},               {"budget_spent", double(is.budget_spent)},
+      {"evaluations", double(is.evaluations)},     {"fixed_features", double(is.fixed_features)},
+      {"bad_before", double(is.bad_before)},       {"bad_after", double(is.bad_after)},
+      {"worst_before", is.worst_before},           {"worst_after", is.worst_after}};
+  for (const auto& [name, value] : counters) r.counters[std::string("improve_") + name] = value;
 }
 
 }  // namespace
