@@ -1,5 +1,6 @@
 #include "quality/vertex_roles.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "quality/star.hpp"
@@ -28,6 +29,20 @@ Vec3 physical_normal(const Mesh& m, const Volume& vol, size_t t) {
   return cross(p[1] - p[0], p[2] - p[0]);
 }
 
+// A sliver triangle (twice its area under kThin of its longest edge squared; 0.87 when
+// equilateral): its normal is noise, so it marks no feature (smoothing may then repair it).
+constexpr double kThin = 0.15;
+bool thin(const Mesh& m, const Volume& vol, size_t t) {
+  Vec3 p[3];
+  for (int k = 0; k < 3; ++k) {
+    const uint32_t v = m.tris[3 * t + size_t(k)];
+    const auto q = vol.to_physical(m.x[v], m.y[v], m.z[v]);
+    p[k] = {q[0], q[1], q[2]};
+  }
+  const double l2 = std::max({norm2(p[1] - p[0]), norm2(p[2] - p[1]), norm2(p[0] - p[2])});
+  return !(norm(cross(p[1] - p[0], p[2] - p[0])) >= kThin * l2);
+}
+
 // Marks both ends of every boundary edge whose faces meet at a sharp angle (same tag: mixed tags
 // make the vertices fixed anyway). Each edge is seen from its two faces; both give the same answer.
 void mark_features(const Mesh& m, const Volume& vol, std::vector<uint8_t>& sharp) {
@@ -41,6 +56,7 @@ void mark_features(const Mesh& m, const Volume& vol, std::vector<uint8_t>& sharp
         if (*u <= t || (c[0] != b && c[1] != b && c[2] != b)) continue;
         const Vec3 na = physical_normal(m, vol, t), nb = physical_normal(m, vol, *u);
         const double l = norm(na) * norm(nb);
+        if (thin(m, vol, t) || thin(m, vol, *u)) continue;  // no normal to judge by
         if (!(l > 0) || dot(na, nb) < cos_limit * l) sharp[a] = sharp[b] = 1;
       }
     }
@@ -54,14 +70,6 @@ VertexRoles vertex_roles(const Mesh& m, const Volume& vol) {
   for (size_t f = 0; f < m.num_tris(); ++f)
     for (int k = 0; k < 3; ++k) tags[m.tris[3 * f + size_t(k)]] |= uint8_t(1u << (m.tri_tag[f] & 7));
   mark_features(m, vol, sharp);
-  // One ring around the features stays too: those vertices lie on the feature's planes, which the
-  // trilinear interpolant rounds near the edge (projecting them would round the edge off).
-  std::vector<uint8_t> near = sharp;
-  for (size_t f = 0; f < m.num_tris(); ++f) {
-    const uint32_t* c = &m.tris[3 * f];
-    if (sharp[c[0]] || sharp[c[1]] || sharp[c[2]]) near[c[0]] = near[c[1]] = near[c[2]] = 1;
-  }
-  sharp.swap(near);
   VertexRoles r;
   r.role.assign(nv, Role::fixed);
   r.plane_axis.assign(nv, 0);

@@ -2,7 +2,8 @@
 // vertices within their surface (tag 1 on F = α1, tag 2 on F = α2) or their cap plane (tag 4, on
 // the image extent); the rest stay: the outer boundary (tag 3), where tags meet, and sharp features
 // (a boundary edge whose two faces meet at less than kFeatureDeg, in physical space, as a QEF corner
-// or sharp edge makes them), and the ring of boundary vertices around those.
+// or sharp edge makes them; sliver triangles, whose normals are noise, mark none). Vertices near a
+// feature slide on their own level of F (improve_context.hpp), which keeps them on its planes.
 #pragma once
 #include <cstdint>
 #include <vector>
