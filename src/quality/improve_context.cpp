@@ -23,11 +23,43 @@ double Context::star_ratio2(uint32_t v) const {
   return r;
 }
 
-Context::Guard Context::guard(uint32_t v) const {
-  return {face_normals(v), std::max(star_ratio2(v), ratio2_cap)};
+namespace {
+
+Vec3 tri_normal(const Mesh& m, uint32_t t) {
+  const uint32_t* c = &m.tris[3 * size_t(t)];
+  return cross(vpos(m, c[1]) - vpos(m, c[0]), vpos(m, c[2]) - vpos(m, c[0]));
 }
 
-bool Context::kept(uint32_t v, const Guard& g) const { return faces_kept(v, g.normals) && star_ratio2(v) <= g.ratio2_limit; }
+double cosine(Vec3 a, Vec3 b) {
+  const double l = norm(a) * norm(b);
+  return l > 0 ? dot(a, b) / l : -1.0;
+}
+
+}  // namespace
+
+Context::Guard Context::guard(uint32_t v) const {
+  Guard g{face_normals(v), std::max(star_ratio2(v), ratio2_cap), {}, {}};
+  for (const uint32_t* f = tris.begin(v); f != tris.end(v); ++f)
+    for (int e = 0; e < 3; ++e) {  // the faces across each edge of f
+      const uint32_t a = m.tris[3 * size_t(*f) + size_t(e)], b = m.tris[3 * size_t(*f) + size_t(e + 1) % 3];
+      for (const uint32_t* h = tris.begin(a); h != tris.end(a); ++h) {
+        const uint32_t* c = &m.tris[3 * size_t(*h)];
+        if (*h != *f && (c[0] == b || c[1] == b || c[2] == b)) {
+          g.pairs.push_back({*f, *h});
+          g.pair_cos.push_back(cosine(tri_normal(m, *f), tri_normal(m, *h)));
+        }
+      }
+    }
+  return g;
+}
+
+bool Context::kept(uint32_t v, const Guard& g) const {
+  if (!faces_kept(v, g.normals) || star_ratio2(v) > g.ratio2_limit) return false;
+  for (size_t i = 0; i < g.pairs.size(); ++i)
+    if (cosine(tri_normal(m, g.pairs[i].first), tri_normal(m, g.pairs[i].second)) < std::min(g.pair_cos[i], kFoldCos))
+      return false;
+  return true;
+}
 
 bool Context::constrain(uint32_t v, Vec3& p) const {
   const Role r = roles.role[v];

@@ -11,6 +11,7 @@
 
 namespace ivmesh::improve_detail {
 
+inline constexpr double kFoldCos = -0.9;
 // Boundary vertices nearer their surface than this (first order, voxels) keep their offset.
 inline constexpr double kProjectFrom = 0.2;
 
@@ -33,12 +34,16 @@ struct Context {
   double star_min(uint32_t v, double floor = -1e300) const;
   // The worst squared edge ratio of v's tets where v is now.
   double star_ratio2(uint32_t v) const;
-  // What a move of v must keep: no boundary face turned over, no edge ratio in its star above the
+  // What a move of v must keep: no boundary face turned over, no pair of adjacent boundary faces
+  // around it folded further than kFoldCos or than it was (a fold fails the checker), no edge
+  // ratio in its star above the
   // star's worst before the move or the mesh's worst before improvement, whichever is larger
   // (so the worst edge ratio never rises).
   struct Guard {
     std::vector<Vec3> normals;
     double ratio2_limit;
+    std::vector<std::pair<uint32_t, uint32_t>> pairs;  // v's boundary faces and their neighbours
+    std::vector<double> pair_cos;                      // the cosine between their normals
   };
   Guard guard(uint32_t v) const;
   bool kept(uint32_t v, const Guard& g) const;
