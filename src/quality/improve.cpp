@@ -69,9 +69,10 @@ std::vector<uint32_t> worst_first(const Context& c, const std::vector<float>& q,
   return order;
 }
 
-// The next batch from `order`: in order, each vertex that is no neighbour of one already taken
-// (so a batch's vertices can move at once: each one's star, faces and neighbours hold no other
-// vertex of the batch); the others stay in `order`, in order, for the next batch.
+// The next batch from `order`: in order, each vertex that is no neighbour of one already taken,
+// nor (for boundary vertices) a corner of a boundary face touching its faces (the fold guard looks
+// at those): so a batch's vertices can move at once, none seeing another move. The others stay in
+// `order`, in order, for the next batch.
 std::vector<uint32_t> next_batch(const Context& c, std::vector<uint32_t>& order, std::vector<uint32_t>& stamp,
                                  uint32_t id) {
   std::vector<uint32_t> batch, rest;
@@ -83,6 +84,12 @@ std::vector<uint32_t> next_batch(const Context& c, std::vector<uint32_t>& order,
     batch.push_back(v);
     for (const uint32_t* t = c.tets.begin(v); t != c.tets.end(v); ++t)
       for (int k = 0; k < 4; ++k) stamp[c.m.tets[4 * size_t(*t) + size_t(k)]] = id;
+    for (const uint32_t* f = c.tris.begin(v); f != c.tris.end(v); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = c.m.tris[3 * size_t(*f) + size_t(k)];
+        for (const uint32_t* h = c.tris.begin(a); h != c.tris.end(a); ++h)
+          for (int j = 0; j < 3; ++j) stamp[c.m.tris[3 * size_t(*h) + size_t(j)]] = id;
+      }
   }
   order.swap(rest);
   return batch;
