@@ -1,6 +1,7 @@
 #include "quality/vertex_roles.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "quality/star.hpp"
@@ -19,13 +20,18 @@ int cap_axis(const Volume& vol, Vec3 p) {
   return axis;
 }
 
-Vec3 physical_normal(const Mesh& m, const Volume& vol, size_t t) {
-  Vec3 p[3];
-  for (int k = 0; k < 3; ++k) {
-    const uint32_t v = m.tris[3 * t + size_t(k)];
+std::array<Vec3, 3> physical_corners(const Mesh& m, const Volume& vol, size_t t) {
+  std::array<Vec3, 3> p;
+  for (size_t k = 0; k < 3; ++k) {
+    const uint32_t v = m.tris[3 * t + k];
     const auto q = vol.to_physical(m.x[v], m.y[v], m.z[v]);
     p[k] = {q[0], q[1], q[2]};
   }
+  return p;
+}
+
+Vec3 physical_normal(const Mesh& m, const Volume& vol, size_t t) {
+  const std::array<Vec3, 3> p = physical_corners(m, vol, t);
   return cross(p[1] - p[0], p[2] - p[0]);
 }
 
@@ -33,12 +39,7 @@ Vec3 physical_normal(const Mesh& m, const Volume& vol, size_t t) {
 // equilateral): its normal is noise, so it marks no feature (smoothing may then repair it).
 constexpr double kThin = 0.15;
 bool thin(const Mesh& m, const Volume& vol, size_t t) {
-  Vec3 p[3];
-  for (int k = 0; k < 3; ++k) {
-    const uint32_t v = m.tris[3 * t + size_t(k)];
-    const auto q = vol.to_physical(m.x[v], m.y[v], m.z[v]);
-    p[k] = {q[0], q[1], q[2]};
-  }
+  const std::array<Vec3, 3> p = physical_corners(m, vol, t);
   const double l2 = std::max({norm2(p[1] - p[0]), norm2(p[2] - p[1]), norm2(p[0] - p[2])});
   return !(norm(cross(p[1] - p[0], p[2] - p[0])) >= kThin * l2);
 }
