@@ -47,8 +47,9 @@ PYCODE
 # Phantom at 33: h = 14, V = h^3 * 1.0283983 (src/synth/phantom.hpp).
 cross_check phantom 2821.92 0.02 "[0, 1]" "$tmp/ph.nrrd" --iso 0
 # Torus: 2 pi^2 R r^2. Its tube is 3.7 voxels thick: at the default tolerance (0.25 voxel) the
-# adaptive mesh's chords lose ~3.4% of it; the uniform mesh is within 2%.
-cross_check torus 2513.14 0.05 "[1]" "$tmp/torus.raw" "${TORUS_ARGS[@]}" --iso 0
+# adaptive mesh's chords lose 1.5% of it (3.4% before the improvement kept near-surface offsets);
+# the uniform mesh is within 2% too.
+cross_check torus 2513.14 0.03 "[1]" "$tmp/torus.raw" "${TORUS_ARGS[@]}" --iso 0
 cross_check torus_uniform 2513.14 0.02 "[1]" "$tmp/torus.raw" "${TORUS_ARGS[@]}" --iso 0 --tol 0
 
 cli_finish
