@@ -235,6 +235,7 @@ TEST_CASE("several tolerances from one octree equal separate runs, and only the 
     CHECK(one.mesh.x == all[i].mesh.x);
     CHECK(one.mesh.tri_tag == all[i].mesh.tri_tag);
     CHECK(all[i].timings_ms.count("octree") == (i == 0 ? 1u : 0u));
+    CHECK(all[i].timings_ms.count("classify") == (i == 0 ? 1u : 0u));  // one sampler serves all
     CHECK(all[i].adaptive == (tols[i] > 0));
   }
   CHECK(all[2].mesh.num_tets() < all[1].mesh.num_tets());

@@ -125,9 +125,11 @@ class StageClock {
   double c0_;
 };
 
-// What every tolerance shares: the octree (all levels when any mesh is adaptive) and level 0's
-// minimisers, with the backend that computed them.
+// What every tolerance shares: the field's point states (later decisions are each mesh's own
+// PointStates), the octree (all levels when any mesh is adaptive) and level 0's minimisers, with
+// the backend that computed them.
 struct OctreeStage {
+  const FieldSampler& sampler;
   RegionOctree octree;
   CellMinimizers minimizers;
   BackendChoice backend;
@@ -168,11 +170,10 @@ void tet_stage(MeshResult& r, DualContext& ctx, StageClock& clk) {
   clk.lap("untangle");
 }
 
-// One mesh from the shared octree: states, leaf selection at `tol`, subdivision, extraction,
+// One mesh from the shared states and octree: leaf selection at `tol`, subdivision, extraction,
 // untangling and improvement.
 void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const OctreeStage& o, StageClock& clk) {
-  const FieldSampler sampler(volume, params.region);
-  clk.lap("classify");
+  const FieldSampler& sampler = o.sampler;
   r.adaptive = is_adaptive(params) && o.octree.ran;
   LeafSelection selection;
   if (r.adaptive) {
@@ -240,7 +241,9 @@ std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams 
   params.region = validate_region(params.region, volume);
   std::vector<MeshResult> out(tols.size());
   StageClock clk(out[0]);
-  OctreeStage o;
+  const FieldSampler sampler(volume, params.region);
+  clk.lap("classify");
+  OctreeStage o{sampler, {}, {}, {}};
   o.backend.requested = params.backend;
   o.backend.device = params.device;
   o.octree = region_octree(volume, params.region, adaptive, o.backend);

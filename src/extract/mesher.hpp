@@ -67,8 +67,9 @@ struct MeshResult {
 void validate_params(const MeshParams& params);
 MeshResult mesh_volume(const Volume& volume, MeshParams params);
 // One mesh per tolerance (params.selection.tol is replaced by each in turn) from one octree build,
-// the paper's interactive re-extraction: after the first, each mesh costs only its states, leaf
-// selection, subdivision, extraction and repair. The first result's timings hold the octree.
+// the paper's interactive re-extraction: after the first, each mesh costs only its leaf
+// selection, subdivision, extraction and repair. The first result's timings hold the classify and
+// octree stages.
 std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams params, const std::vector<double>& tols);
 
 std::string to_string(ElementType e);
