@@ -23,7 +23,7 @@ std::vector<OptionSpec> mesh_option_specs() {
       {"no-topology", false, "skip the topology subdivision of ambiguous cells (paper §5)"},
       {"max-splits", true, "most cells the subdivision may split (default 2 per voxel, at least 200000)"},
       {"tol", true, "adaptive error tolerance, voxels, of the --error measure (default 0.25; 0: uniform); mesh: a list a,b,c makes one mesh each from one octree"},
-      {"error", true, "eq5|qef: the paper's Eq. 5 or the QEF residual distance (default qef)"},
+      {"error", true, "qef|eq5: the geometric error (QEF residual, iso offset, chord; voxels) or the paper's Eq. 5 (default qef)"},
       {"max-size", true, "largest cell edge, voxels (default: no limit)"},
       {"min-size", true, "no boundary leaf smaller than this, voxels, where the topology allows"},
       {"refine", true, "X0,Y0,Z0,X1,Y1,Z1[:S] physical box meshed at most S voxels fine (default 1); repeatable"},
