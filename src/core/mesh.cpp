@@ -36,24 +36,12 @@ void apply_physical_transform(Mesh& mesh, const Volume& volume) {
 }
 
 void apply_index_transform(Mesh& mesh, const Volume& volume) {
-  double a[3][3];  // direction · diag(spacing), inverted by cofactors
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) a[r][c] = volume.direction[size_t(r)][size_t(c)] * volume.spacing[size_t(c)];
-  const double det = volume.transform_determinant();
-  if (!(std::fabs(det) > 0) || !std::isfinite(det)) throw input_error("the volume's direction·spacing matrix is singular");
-  double inv[3][3];
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
-      inv[r][c] = (a[r1][c1] * a[r2][c2] - a[r1][c2] * a[r2][c1]) / det;
-    }
+  const Mat3 inv = volume.index_matrix();
   for (size_t v = 0; v < mesh.num_vertices(); ++v) {
-    const double d[3] = {mesh.x[v] - volume.origin[0], mesh.y[v] - volume.origin[1], mesh.z[v] - volume.origin[2]};
-    mesh.x[v] = inv[0][0] * d[0] + inv[0][1] * d[1] + inv[0][2] * d[2];
-    mesh.y[v] = inv[1][0] * d[0] + inv[1][1] * d[1] + inv[1][2] * d[2];
-    mesh.z[v] = inv[2][0] * d[0] + inv[2][1] * d[1] + inv[2][2] * d[2];
+    const auto p = volume.to_index(inv, mesh.x[v], mesh.y[v], mesh.z[v]);
+    mesh.x[v] = p[0], mesh.y[v] = p[1], mesh.z[v] = p[2];
   }
-  if (det < 0) mirror_orders(mesh);
+  if (volume.transform_determinant() < 0) mirror_orders(mesh);
 }
 
 }  // namespace ivmesh

@@ -40,6 +40,16 @@ struct Volume {
   }
   // Determinant of direction·diag(spacing): negative means the index→physical map mirrors.
   double transform_determinant() const;
+  // The inverse of direction·diag(spacing), by cofactors: maps a physical offset from the origin
+  // to voxel index coordinates. Throws an input Error when the matrix is singular.
+  Mat3 index_matrix() const;
+  // Voxel index coordinates of a physical position (the inverse of to_physical).
+  std::array<double, 3> to_index(const Mat3& index_matrix, double x, double y, double z) const {
+    const double d[3] = {x - origin[0], y - origin[1], z - origin[2]};
+    std::array<double, 3> p{};
+    for (int r = 0; r < 3; ++r) p[r] = index_matrix[r][0] * d[0] + index_matrix[r][1] * d[1] + index_matrix[r][2] * d[2];
+    return p;
+  }
 };
 
 // Makes an empty volume of the given size (values 0), spacing 1, origin 0, identity directions.

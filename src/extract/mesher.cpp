@@ -30,13 +30,16 @@ std::string to_string(ElementType e) {
   return "?";
 }
 
+// Whether a size option is set (before mesh_volume maps --refine and --size-field into the selection).
+static bool has_size_option(const MeshParams& p) { return p.selection.sized() || !p.refine.empty() || p.size_field; }
+
 void validate_params(const MeshParams& p) {
   const bool surface_elem = p.element == ElementType::tri || p.element == ElementType::quad;
   if (p.region.mode == MeshMode::surface && !surface_elem)
     throw usage_error("--mode surface makes surface elements: use --element tri or quad, not " + to_string(p.element));
   const SelectionParams& s = p.selection;
   if (!(s.tol >= 0) || !std::isfinite(s.tol)) throw usage_error("--tol must be a finite number >= 0 (voxels)");
-  if (p.element == ElementType::hex && ((p.tol_explicit && s.tol > 0) || s.sized() || !p.refine.empty() || p.size_field))
+  if (p.element == ElementType::hex && ((p.tol_explicit && s.tol > 0) || has_size_option(p)))
     throw usage_error("adaptive hexahedral meshes are not supported yet: --element hex takes no --tol or size option");
   if (s.max_size > 0 && s.min_size > s.max_size) throw usage_error("--min-size must not exceed --max-size");
 }
@@ -45,20 +48,7 @@ void validate_params(const MeshParams& p) {
 // limit.
 static bool is_adaptive(const MeshParams& p) {
   return p.element != ElementType::hex &&
-         (p.selection.tol > 0 || p.selection.sized() || !p.refine.empty() || p.size_field);
-}
-
-static Mat3 inverse3(const Mat3& m) {
-  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                     m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-  Mat3 r;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {  // cofactor of m[j][i] over det
-      const int a = (j + 1) % 3, b = (j + 2) % 3, c = (i + 1) % 3, d = (i + 2) % 3;
-      r[i][j] = (m[a][c] * m[b][d] - m[a][d] * m[b][c]) / det;
-    }
-  return r;
+         (p.selection.tol > 0 || has_size_option(p));
 }
 
 // A physical box as the index-space box that bounds its 8 corners.
@@ -66,15 +56,10 @@ static RefineBox to_index_box(const MeshParams::PhysicalBox& b, const Volume& v)
   RefineBox r;
   r.size = b.size;
   r.lo = Vec3(1e300, 1e300, 1e300), r.hi = Vec3(-1e300, -1e300, -1e300);
-  const Mat3 inv = inverse3(v.direction);
+  const Mat3 inv = v.index_matrix();
   for (int c = 0; c < 8; ++c) {
-    const double p[3] = {(c & 1) ? b.hi[0] : b.lo[0], (c & 2) ? b.hi[1] : b.lo[1], (c & 4) ? b.hi[2] : b.lo[2]};
-    for (int a = 0; a < 3; ++a) {
-      double t = 0;
-      for (int q = 0; q < 3; ++q) t += inv[a][q] * (p[q] - v.origin[q]);
-      t /= v.spacing[a];
-      r.lo[a] = std::min(r.lo[a], t), r.hi[a] = std::max(r.hi[a], t);
-    }
+    const auto t = v.to_index(inv, (c & 1) ? b.hi[0] : b.lo[0], (c & 2) ? b.hi[1] : b.lo[1], (c & 4) ? b.hi[2] : b.lo[2]);
+    for (int a = 0; a < 3; ++a) r.lo[a] = std::min(r.lo[a], t[size_t(a)]), r.hi[a] = std::max(r.hi[a], t[size_t(a)]);
   }
   return r;
 }

@@ -85,8 +85,4 @@ CellMinimizers level0_minimizers(const Volume& volume, const RegionOctree& o) {
   return m;
 }
 
-CellMinimizers regular_minimizers(const Volume& volume, const RegionSpec& region, BackendChoice& choice) {
-  return level0_minimizers(volume, region_octree(volume, region, false, choice));
-}
-
 }  // namespace ivmesh

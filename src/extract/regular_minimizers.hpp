@@ -42,6 +42,5 @@ struct RegionOctree {
 RegionOctree region_octree(const Volume& volume, const RegionSpec& region, bool all_levels, BackendChoice& choice);
 // Level 0's minimisers; empty when the region's mode is not covered (see above).
 CellMinimizers level0_minimizers(const Volume& volume, const RegionOctree& octree);
-CellMinimizers regular_minimizers(const Volume& volume, const RegionSpec& region, BackendChoice& choice);
 
 }  // namespace ivmesh
