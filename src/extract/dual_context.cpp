@@ -382,7 +382,7 @@ uint32_t DualContext::lattice_vertex(const LPoint& p) {
   const Vec3 x = lattice_to_index(p);
   const uint32_t id = add_vertex(x, false, x, 0, key);
   lattice_ids_.insert(key, id);
-  if (slab_) slab_->split_key.push_back(key), slab_->split_local.push_back(id), slab_->split_is_leaf.push_back(0);
+  if (slab_ && !global_ids_) slab_->split_key.push_back(key), slab_->split_local.push_back(id), slab_->split_is_leaf.push_back(0);
   return id;
 }
 
@@ -405,7 +405,7 @@ uint32_t DualContext::minimizer(const Leaf& l) {
     id = solve_minimizer(l, &B);
   }
   leaf_ids_.insert(key, id);
-  if (slab_) slab_->split_key.push_back(key), slab_->split_local.push_back(id), slab_->split_is_leaf.push_back(1);
+  if (slab_ && !global_ids_) slab_->split_key.push_back(key), slab_->split_local.push_back(id), slab_->split_is_leaf.push_back(1);
   return id;
 }
 

@@ -38,7 +38,8 @@ struct SlabVertices {
   // and the two cell layers there, by slot (sample layer first, then the two cell layers).
   std::vector<uint64_t> edge_ids[2];
   HashMap64 lattice_ids, leaf_ids;    // key → local id
-  std::vector<uint64_t> split_key;    // sub-voxel points and leaves in creation order ...
+  std::vector<uint64_t> split_key;    // sub-voxel points and leaves in creation order (not kept with
+                                      // coarse leaves: `identity` serves then) ...
   std::vector<uint32_t> split_local;  // ... their local ids ...
   std::vector<uint8_t> split_is_leaf;  // ... and which table they are in
   std::vector<uint64_t> identity;     // with coarse leaves: every vertex's identity, by local id

@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/field.hpp"
 #include "core/qef.hpp"
+#include "octree/disk_test.hpp"
 #include "core/parallel.hpp"
 #include "octree/ref/morton.hpp"
 #include "octree/ref/qef_leaf.hpp"
@@ -21,36 +22,14 @@ constexpr uint8_t kSafe1 = 1, kSafe2 = 2, kErrOk = 4;  // octree flags per cell
 // One state bit set (no kBlocked): every sample of the cell has that state.
 inline bool single_state(uint8_t states) { return states != 0 && (states & (states - 1)) == 0; }
 
-// Whether the dual contour of a cube with these in-corners is one disk: no face with four
-// crossing edges, and the crossing edges connected through the faces (Ju's collapse test on 8
-// corners, as LeafSet::needs_split tests a leaf's boundary).
+// Whether the dual contour of a cube with these in-corners is one disk (Ju's collapse test on 8
+// corners, the test LeafSet::needs_split makes on a leaf's boundary).
 bool cube_manifold(unsigned in) {
   static const int face_edges[6][4] = {{4, 6, 8, 9}, {5, 7, 10, 11}, {0, 1, 8, 10},
                                        {2, 3, 9, 11}, {0, 2, 4, 5},  {1, 3, 6, 7}};
-  int parent[12];
-  for (int e = 0; e < 12; ++e) parent[e] = e;
-  auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  auto crossing = [&](int e) { return ((in >> ref::kCellEdge[e][0]) & 1) != ((in >> ref::kCellEdge[e][1]) & 1); };
-  for (const auto& f : face_edges) {
-    int first = -1, count = 0;
-    for (int e : f) {
-      if (!crossing(e)) continue;
-      ++count;
-      if (first < 0) first = e;
-      else parent[find(e)] = find(first);
-    }
-    if (count > 2) return false;
-  }
-  int root = -1;
-  for (int e = 0; e < 12; ++e) {
-    if (!crossing(e)) continue;
-    if (root < 0) root = find(e);
-    else if (find(e) != root) return false;
-  }
-  return true;
+  return contour_is_disk(
+      12, 6, [](int) { return 4; }, [](int f, int i) { return face_edges[f][i]; },
+      [&](int e) { return ((in >> ref::kCellEdge[e][0]) & 1) != ((in >> ref::kCellEdge[e][1]) & 1); });
 }
 
 const std::array<bool, 256>& manifold_table() {

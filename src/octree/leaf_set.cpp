@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "octree/disk_test.hpp"
 
 namespace ivmesh {
 namespace {
@@ -190,11 +191,10 @@ void LeafSet::balance_coarse() {
   while (!work.empty()) {
     const Leaf l = work.back();
     work.pop_back();
-    if (is_split(l) || locate(2 * int64_t(l.x) + 1, 2 * int64_t(l.y) + 1, 2 * int64_t(l.z) + 1) != l) continue;
+    // Still a leaf (a split since it was listed makes this point locate a child)?
+    if (locate(2 * int64_t(l.x) + 1, 2 * int64_t(l.y) + 1, 2 * int64_t(l.z) + 1) != l) continue;
     if (!coarse_unbalanced(l)) continue;
-    made_ = &made;
-    split(l, touched);
-    made_ = nullptr;
+    split(l, touched, &made);
     // New leaves only: a neighbour left whole is no coarser than l, so balanced with l's children.
     for (const Leaf& t : made)
       if (t.level > kDepth + 1) work.push_back(t);
@@ -390,38 +390,14 @@ bool LeafSet::needs_split(const Leaf& l) const {
   }
   if (!any_in || !any_out) return false;
   if (tag1 && tag2 && l.level > 0) return true;  // one cell, two surfaces (paper Fig. 5)
-  // Manifold test: every minimal face has at most two crossing edges, and the crossing edges form
-  // one cycle through the faces (the collapse test of Ju et al., on the leaf's actual boundary).
-  int parent[48];
-  for (int e = 0; e < B.nedges; ++e) parent[e] = e;
-  auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  auto crossing = [&](int e) {
-    return (B.state[B.edge[size_t(e)][0]] == st_in) != (B.state[B.edge[size_t(e)][1]] == st_in);
-  };
-  for (int f = 0; f < B.nfaces; ++f) {
-    int first = -1, count = 0;
-    for (int i = 0; i < B.face_edge_count[size_t(f)]; ++i) {
-      const int e = B.face_edges[size_t(f)][size_t(i)];
-      if (e == 255 || !crossing(e)) continue;
-      ++count;
-      if (first < 0) first = e;
-      else parent[find(e)] = find(first);
-    }
-    if (count > 2) return true;
-  }
-  int root = -1;
-  for (int e = 0; e < B.nedges; ++e) {
-    if (!crossing(e)) continue;
-    if (root < 0) root = find(e);
-    else if (find(e) != root) return true;
-  }
-  return false;
+  // Manifold test on the leaf's actual boundary, over its minimal faces (disk_test.hpp).
+  return !contour_is_disk(
+      B.nedges, B.nfaces, [&](int f) { return int(B.face_edge_count[size_t(f)]); },
+      [&](int f, int i) { return int(B.face_edges[size_t(f)][size_t(i)]); },
+      [&](int e) { return (B.state[B.edge[size_t(e)][0]] == st_in) != (B.state[B.edge[size_t(e)][1]] == st_in); });
 }
 
-void LeafSet::split(const Leaf& l, std::vector<Leaf>& touched) {
+void LeafSet::split(const Leaf& l, std::vector<Leaf>& touched, std::vector<Leaf>* made) {
   if (is_split(l)) return;
   if (l.level == 0) throw internal_error("split below the finest lattice level");
   if (l.level > kDepth) {
@@ -439,7 +415,7 @@ void LeafSet::split(const Leaf& l, std::vector<Leaf>& touched) {
   for (int c = 0; c < 8; ++c) {
     const Leaf child{l.x + ((c & 1) ? h : 0), l.y + ((c & 2) ? h : 0), l.z + ((c & 4) ? h : 0), l.level - 1};
     touched.push_back(child);
-    if (made_) made_->push_back(child);
+    if (made) made->push_back(child);
   }
   // 2:1 balance across faces and edges: a neighbour more than one level coarser than the children
   // is split too (recursively).
@@ -451,7 +427,7 @@ void LeafSet::split(const Leaf& l, std::vector<Leaf>& touched) {
         if (m == 0 || m == 3) continue;
         const Leaf n = locate(cx + 2 * dx * s, cy + 2 * dy * s, cz + 2 * dz * s);
         if (!n.valid()) continue;
-        if (n.level > l.level) split(n, touched);
+        if (n.level > l.level) split(n, touched, made);
         const Leaf n2 = locate(cx + 2 * dx * s, cy + 2 * dy * s, cz + 2 * dz * s);
         touched.push_back(n2);
       }

@@ -99,7 +99,8 @@ class LeafSet {
 
  private:
   size_t vindex(int64_t i, int64_t j, int64_t k) const { return size_t(i + nc_[0] * (j + nc_[1] * k)); }
-  void split(const Leaf& l, std::vector<Leaf>& touched);
+  // `made` (optional): where to list the leaves the split makes, its own children and its cascade's.
+  void split(const Leaf& l, std::vector<Leaf>& touched, std::vector<Leaf>* made = nullptr);
   void set_level(const Leaf& l, uint8_t level);  // every voxel cell of coarse or voxel leaf l
   void balance_coarse();
   bool coarse_unbalanced(const Leaf& l) const;
@@ -115,7 +116,6 @@ class LeafSet {
   PointStates states_;
   int64_t nc_[3];
   std::vector<uint8_t> voxel_level_;
-  std::vector<Leaf>* made_ = nullptr;  // while balancing: where split() lists the leaves it makes
   size_t coarse_leaves_ = 0;
   HashMap64 split_sub_;      // keys of split cells below the voxel level
   std::vector<Leaf> split_list_;
