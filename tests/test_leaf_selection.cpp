@@ -92,7 +92,7 @@ TEST_CASE("adaptive phantom 129^3, default settings: valid, uniform topology, 10
 
 TEST_CASE("adaptive sphere, torus and genus-3: topology kept, tets non-increasing in tol, boundary near",
           "[selection]") {
-  const std::vector<AnalyticCase> cases = {make_sphere(97, 30.3), make_torus(97, 28, 10), make_genus3(97)};
+  const std::vector<AnalyticCase> cases = {make_sphere(129, 40.3), make_torus(129, 37.3, 13.3), make_genus3(129)};
   for (const AnalyticCase& c : cases) {
     const Run uniform = run(c.volume, c.iso, 0.0);
     size_t last = tets(uniform);
@@ -103,11 +103,11 @@ TEST_CASE("adaptive sphere, torus and genus-3: topology kept, tets non-increasin
       same_topology(a, uniform);
       CHECK(genus_list(a.check) == c.genus);
       CHECK(tets(a) <= last);
-      // Minimisers are within tol of the surface to first order; untangling can pull a vertex of
-      // a big cell toward its centre (torus at tol 0.5: 0.97), which the quality stage's
-      // projection onto F = α is to take back.
+      // Minimisers are within tol of the surface to first order (the iso-offset term), and the
+      // quality stage slides boundary vertices on F = α (measured at 129³, tol 0.1 / 0.5: sphere
+      // 0.08 / 0.20, torus 0.09 / 0.20, genus-3 0.26 / 0.46).
       if (tol <= 0.1) CHECK(iso_max(a) <= 0.3);
-      if (tol <= 0.5) CHECK(iso_max(a) <= 1.0);
+      if (tol <= 0.5) CHECK(iso_max(a) <= 0.5);
       last = tets(a);
     }
     CHECK(last * 4 < tets(uniform));

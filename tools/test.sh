@@ -26,8 +26,10 @@ bash tools/install_deps.sh
 
 # The sanitized subset: everything except these (their code is not a reader, writer, checker or
 # mesher, or it is the GPU driver's, whose leaks are not ours; cli.soak_regressions meshes millions
-# of tets, minutes under ASan, and replays soak cases the soak stage covers on the normal build).
-SAN_EXCLUDE='^vulkan|^cli.vulkan|^ref::|^ref kernels|^synth:|^quality:|bench|soak_regressions'
+# of tets, minutes under ASan, and replays soak cases the soak stage covers on the normal build;
+# the 129³ analytic tolerance sweep runs the mesher code the adaptive phantom test covers, twelve
+# times over).
+SAN_EXCLUDE='^vulkan|^cli.vulkan|^ref::|^ref kernels|^synth:|^quality:|bench|soak_regressions|^adaptive sphere'
 
 stage_normal() {
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
