@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 
@@ -50,7 +51,8 @@ ForcedFailure forced_failure_from_env() {
   if (v == "nodevice") return ForcedFailure::nodevice;
   if (v == "oom") return ForcedFailure::oom;
   if (v == "lost") return ForcedFailure::lost;
-  throw usage_error("IVMESH_FORCE_DEVICE_FAILURE=" + v + ": expected noloader, nodevice, oom or lost");
+  if (v == "crash") return ForcedFailure::crash;
+  throw usage_error("IVMESH_FORCE_DEVICE_FAILURE=" + v + ": expected noloader, nodevice, oom, lost or crash");
 }
 
 namespace {
@@ -96,6 +98,7 @@ void Context::load_loader(const std::string& name) {
 }
 
 Context::Context(const ContextOptions& options) : forced_(options.forced) {
+  if (forced_ == ForcedFailure::crash) raise(SIGKILL);
   try {
     load_loader(options.loader);
 

@@ -12,6 +12,8 @@
 //   nodevice  the instance reports no physical devices
 //   oom       the first device-memory allocation fails with VK_ERROR_OUT_OF_DEVICE_MEMORY
 //   lost      the first queue submission fails with VK_ERROR_DEVICE_LOST
+//   crash     the process dies (SIGKILL) opening the context, as a broken driver may; only auto's
+//             probe in a child process (host/probe.hpp) survives it
 #pragma once
 #include <cstdint>
 #include <map>
@@ -25,7 +27,7 @@ namespace ivmesh::host {
 
 class Pipeline;
 
-enum class ForcedFailure { none, noloader, nodevice, oom, lost };
+enum class ForcedFailure { none, noloader, nodevice, oom, lost, crash };
 
 // The forced failure named by IVMESH_FORCE_DEVICE_FAILURE (unset or empty: none; an unknown value
 // is a usage Error).

@@ -240,6 +240,32 @@ TEST_CASE("vulkan: forced device failures: an Error for vulkan, a one-line CPU f
   compare(v, p);
 }
 
+TEST_CASE("vulkan: auto asks a child process first; a driver that fails or dies there is a CPU fallback",
+          "[vulkan]") {
+  if (!have_vulkan()) return;
+  const Volume v = sphere(19, 21, 23, 7.5f);
+  const ref::ClassifyParams p{0.f, 0.f, false};
+  BackendChoice cpu;
+  cpu.requested = Backend::cpu;
+  const ClassifyResult want = run_classify(v, p, cpu);
+  // Plain auto (no device named): the failure happens in the probe's child, and its kind and
+  // one-line message come back as the in-process ones would.
+  const std::pair<const char*, const char*> modes[] = {{"noloader", "cannot load the Vulkan loader"},
+                                                       {"nodevice", "no Vulkan device"},
+                                                       {"crash", "the driver crashed (signal 9)"}};
+  for (const auto& [mode, text] : modes) {
+    INFO("IVMESH_FORCE_DEVICE_FAILURE=" << mode);
+    ForcedFailure forced(mode);
+    BackendChoice aut;
+    const ClassifyResult got = run_classify(v, p, aut);
+    INFO(aut.note);
+    CHECK(aut.used == Backend::cpu);
+    CHECK(aut.note.find(text) != std::string::npos);
+    CHECK(aut.note.find('\n') == std::string::npos);
+    require_equal(got, want);
+  }
+}
+
 TEST_CASE("vulkan backend choice: auto skips CPU devices, --device and IVMESH_DEVICE choose", "[vulkan]") {
   if (!have_vulkan()) return;
   const auto devices = list_devices();

@@ -14,6 +14,7 @@
 #include "cli.hpp"
 #include "huge_pages.hpp"
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "core/parallel.hpp"
 #include "extract/mesher.hpp"
 #include "octree/octree.hpp"
@@ -174,6 +175,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
   const std::vector<std::string> tol_text = tol_list_from(args);
   if (tol_text.size() > 1) j["tolerances"] = bench_tolerances(volume, p, tol_text, repeat);
   j["total_ms"] = best["total"];
+  j["peak_rss_bytes"] = peak_rss_bytes();
   j["voxels_per_s"] = best["total"] > 0 ? voxels / (best["total"] / 1000.0) : 0.0;
   if (args.has("json")) {
     std::printf("%s\n", j.dump(2).c_str());

@@ -13,6 +13,7 @@
 #include "check/checker.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "extract/mesher.hpp"
 #include "io/atomic_file.hpp"
 #include "io/mesh_writer.hpp"
@@ -140,6 +141,7 @@ int finish(const Args& args, const std::string& input, const Volume& volume, con
 
   report["input"] = {{"file", input}, {"dims", volume.dims}, {"spacing", volume.spacing},
                      {"origin", volume.origin}, {"type", volume.sample_type}};
+  report["memory"] = {{"peak_rss_bytes", peak_rss_bytes()}};  // the whole run so far: read, mesh, check, write
   report["parameters"] = parameters_json(p, out);
   report["parameters"]["adaptive"] = r.adaptive;
   report["counts"] = {{"vertices", r.mesh.num_vertices()}, {"tets", r.mesh.num_tets()},

@@ -1,5 +1,9 @@
 #include "core/memory.hpp"
 
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -15,6 +19,14 @@ void advise_huge_pages(void* p, size_t bytes) {
   (void)p;
   (void)bytes;
 #endif
+}
+
+uint64_t peak_rss_bytes() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmHWM:", 0) == 0) return uint64_t(std::strtoull(line.c_str() + 6, nullptr, 10)) * 1024;
+  return 0;
 }
 
 }  // namespace ivmesh

@@ -9,6 +9,9 @@
 
 namespace ivmesh {
 
+// The process's peak resident memory so far (VmHWM), in bytes; 0 where the system does not say.
+uint64_t peak_rss_bytes();
+
 // Advises huge pages for the 2 MiB-aligned part of [p, p + bytes) (Linux; elsewhere a no-op).
 void advise_huge_pages(void* p, size_t bytes);
 

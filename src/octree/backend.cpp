@@ -12,6 +12,7 @@
 #include "host/buffer.hpp"
 #include "host/context.hpp"
 #include "host/pipeline.hpp"
+#include "host/probe.hpp"
 #include "host/recorder.hpp"
 #include "octree/ref/compact.hpp"
 #include "octree/ref/scan.hpp"
@@ -80,6 +81,10 @@ std::shared_ptr<DeviceSession> acquire(BackendChoice& choice) {
   auto s = std::make_shared<DeviceSession>();
   s->options = o;
   try {
+    // auto: ask a child process first, so that no driver is loaded here unless it has a device
+    // auto would use (host/probe.hpp).
+    if (!o.allow_cpu_device)
+      if (const auto probe = host::probe_in_child(o); probe && !probe->ok) throw Error(probe->kind, probe->message);
     s->ctx = std::make_unique<host::Context>(o);
   } catch (const Error& e) {
     if (e.kind() == ErrorKind::device) {

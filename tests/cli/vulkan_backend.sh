@@ -97,5 +97,20 @@ PYCODE
 "$IVMESH" bench --phantom 25 --backend cpu --repeat 1 > "$tmp/b.txt" || fail "bench --backend cpu exited $?"
 grep -q "octree build" "$tmp/b.txt" || fail "bench table: no octree line"
 
+# --- auto without a hardware GPU loads no driver into the process (host/probe.hpp): its peak
+# memory is the CPU path's, not 50 MB more (Mesa's drivers link LLVM). A GPU machine uses it. ---
+for b in cpu auto; do
+  "$IVMESH" mesh "$tmp/ph.nrrd" --iso 0 --backend $b --out "$tmp/m.vtu" --report "$tmp/m_$b.json" --quiet --no-check ||
+    fail "mesh --backend $b exited $?"
+done
+"$PY" - "$tmp/m_cpu.json" "$tmp/m_auto.json" <<'PYCODE' || fail "auto's peak memory"
+import json, sys
+cpu, aut = (json.load(open(f)) for f in sys.argv[1:])
+peak = [r["memory"]["peak_rss_bytes"] for r in (cpu, aut)]
+print("peak bytes: cpu %d, auto %d (auto used %s)" % (peak[0], peak[1], aut["backend"]["used"]))
+assert peak[0] > 0
+assert aut["backend"]["used"] == "vulkan" or peak[1] < peak[0] + 15e6, peak
+PYCODE
+
 [ $failures -eq 0 ] && echo "vulkan_backend: all checks passed"
 exit $((failures > 0))
