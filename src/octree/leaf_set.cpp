@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "octree/disk_test.hpp"
 
 namespace ivmesh {
@@ -11,6 +12,21 @@ namespace {
 
 // Local 3×3×3 coordinates (0..2 per axis, at half the leaf size) → slot 0..26.
 inline int local_slot(int u, int v, int w) { return u + 3 * (v + 3 * w); }
+
+// The leaves of `in` for which keep(leaf) holds, in their order; keep runs in parallel and must
+// only read (the serial loops that act on the result are what change the leaf set).
+template <class Keep>
+std::vector<Leaf> filter_leaves(const std::vector<Leaf>& in, const Keep& keep) {
+  const int slabs = in.size() < 4096 ? 1 : thread_count();
+  std::vector<std::vector<Leaf>> part(static_cast<size_t>(slabs));
+  parallel_slabs(in.size(), slabs, [&](int t, size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i)
+      if (keep(in[i])) part[size_t(t)].push_back(in[i]);
+  });
+  std::vector<Leaf> out;
+  for (auto& p : part) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
 
 }  // namespace
 
@@ -34,23 +50,7 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits,
   max_splits_ = max_splits ? max_splits : std::max(kMinSplitBudget, kSplitsPerVoxel * size_t(nc_[0] * nc_[1] * nc_[2]));
 
   // Candidates: voxel cells with an in and an out corner, or corners on both sides of the interval.
-  std::vector<Leaf> candidates;
-  const uint8_t* st = s_.sample_states();
-  const int64_t sx = s_.ext(0), sxy = s_.ext(0) * s_.ext(1);
-  for (int64_t k = 0; k < nc_[2]; ++k)
-    for (int64_t j = 0; j < nc_[1]; ++j) {
-      const uint8_t* r[4] = {st + j * sx + k * sxy, st + (j + 1) * sx + k * sxy, st + j * sx + (k + 1) * sxy,
-                             st + (j + 1) * sx + (k + 1) * sxy};
-      for (int64_t i = 0; i < nc_[0]; ++i) {
-        if (voxel_level_[vindex(i, j, k)] != kDepth) continue;  // inside a coarse leaf (below)
-        // Bits of the states present among the 8 corners.
-        unsigned seen = 0;
-        for (int q = 0; q < 4; ++q) seen |= (1u << r[q][i]) | (1u << r[q][i + 1]);
-        const bool in = seen & (1u << st_in), out = seen & ~(1u << st_in);
-        if ((in && out) || ((seen & (1u << st_out1)) && (seen & (1u << st_out2))))
-          candidates.push_back(Leaf{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth});
-      }
-    }
+  std::vector<Leaf> candidates = voxel_candidates();
   if (coarse_leaves_ > 0)
     for_each_leaf([&](const Leaf& l) {
       if (l.level > kDepth && in_corners(l) % 8 != 0) candidates.push_back(l);
@@ -58,9 +58,8 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits,
   // Rounds: test every candidate against the current leaf set, then split all that fail (with 2:1
   // balance), then retest what the splits touched. The fixed point does not depend on order.
   while (!candidates.empty()) {
-    std::vector<Leaf> failing;
-    for (const Leaf& c : candidates)
-      if (!is_split(c) && needs_split(c)) failing.push_back(c);
+    const std::vector<Leaf> failing =
+        filter_leaves(candidates, [&](const Leaf& c) { return !is_split(c) && needs_split(c); });
     if (failing.empty()) break;
     std::vector<Leaf> touched;
     for (const Leaf& f : failing) {
@@ -77,6 +76,32 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits,
     for (const Leaf& t : touched)
       if (!is_split(t)) candidates.push_back(t);
   }
+}
+
+std::vector<Leaf> LeafSet::voxel_candidates() const {
+  const int slabs = thread_count();
+  std::vector<std::vector<Leaf>> part(static_cast<size_t>(slabs));
+  const uint8_t* st = s_.sample_states();
+  const int64_t sx = s_.ext(0), sxy = s_.ext(0) * s_.ext(1);
+  parallel_slabs(size_t(nc_[2]), slabs, [&](int t, size_t kb, size_t ke) {
+    for (int64_t k = int64_t(kb); k < int64_t(ke); ++k)
+      for (int64_t j = 0; j < nc_[1]; ++j) {
+        const uint8_t* r[4] = {st + j * sx + k * sxy, st + (j + 1) * sx + k * sxy, st + j * sx + (k + 1) * sxy,
+                               st + (j + 1) * sx + (k + 1) * sxy};
+        for (int64_t i = 0; i < nc_[0]; ++i) {
+          if (voxel_level_[vindex(i, j, k)] != kDepth) continue;  // inside a coarse leaf (below)
+          // Bits of the states present among the 8 corners.
+          unsigned seen = 0;
+          for (int q = 0; q < 4; ++q) seen |= (1u << r[q][i]) | (1u << r[q][i + 1]);
+          const bool in = seen & (1u << st_in), out = seen & ~(1u << st_in);
+          if ((in && out) || ((seen & (1u << st_out1)) && (seen & (1u << st_out2))))
+            part[size_t(t)].push_back(Leaf{int32_t(i * kVoxel), int32_t(j * kVoxel), int32_t(k * kVoxel), kDepth});
+        }
+      }
+  });
+  std::vector<Leaf> out;
+  for (auto& p : part) out.insert(out.end(), p.begin(), p.end());
+  return out;
 }
 
 void LeafSet::tie_break(const Leaf& f, std::vector<Leaf>& touched) {
@@ -184,10 +209,13 @@ bool LeafSet::coarse_unbalanced(const Leaf& l) const {
 // split makes (split() keeps the balance of the neighbours it touches). Only required splits are
 // made, so the result is the unique coarsest balanced refinement, whatever the order.
 void LeafSet::balance_coarse() {
-  std::vector<Leaf> work, touched, made;
+  std::vector<Leaf> all, touched, made;
   for_each_leaf([&](const Leaf& l) {
-    if (l.level > kDepth + 1) work.push_back(l);
+    if (l.level > kDepth + 1) all.push_back(l);
   });
+  // A leaf balanced now stays balanced: split() keeps its neighbours balanced with the leaves it
+  // makes. So only the leaves unbalanced in the selection start the list (tested in parallel).
+  std::vector<Leaf> work = filter_leaves(all, [&](const Leaf& l) { return coarse_unbalanced(l); });
   while (!work.empty()) {
     const Leaf l = work.back();
     work.pop_back();

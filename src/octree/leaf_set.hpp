@@ -104,6 +104,7 @@ class LeafSet {
   void set_level(const Leaf& l, uint8_t level);  // every voxel cell of coarse or voxel leaf l
   void balance_coarse();
   bool coarse_unbalanced(const Leaf& l) const;
+  std::vector<Leaf> voxel_candidates() const;  // voxel leaves with corners in and out (or on both surfaces)
   void tie_break(const Leaf& finest, std::vector<Leaf>& touched);
   static constexpr size_t kMaxTieBreaks = 1000000;  // a bound, not a budget: the rounds terminate
   size_t tie_breaks_ = 0;
