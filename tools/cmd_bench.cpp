@@ -18,6 +18,7 @@
 #include "core/parallel.hpp"
 #include "extract/mesher.hpp"
 #include "octree/octree.hpp"
+#include "preprocess/spectrum.hpp"
 #include "io/volume_reader.hpp"
 #include "mesh_options.hpp"
 #include "synth/phantom.hpp"
@@ -175,6 +176,11 @@ int cmd_bench(const std::vector<std::string>& argv) {
   const std::vector<std::string> tol_text = tol_list_from(args);
   if (tol_text.size() > 1) j["tolerances"] = bench_tolerances(volume, p, tol_text, repeat);
   j["total_ms"] = best["total"];
+  {  // the contour spectrum at its default 256 isovalues (preprocess/spectrum.hpp), once
+    const auto ts = std::chrono::steady_clock::now();
+    contour_spectrum(volume, SpectrumParams{});
+    j["spectrum_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - ts).count();
+  }
   j["peak_rss_bytes"] = peak_rss_bytes();
   j["voxels_per_s"] = best["total"] > 0 ? voxels / (best["total"] / 1000.0) : 0.0;
   if (args.has("json")) {
@@ -206,6 +212,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
   std::printf("  mesher (%s, tol %g): %.1f ms without read, check, write%s\n",
               j["adaptive"].get<bool>() ? "adaptive" : "uniform", p.selection.tol, mesher,
               best.count("improve") ? (", improve " + std::to_string(int(best["improve"])) + " ms apart").c_str() : "");
+  std::printf("  contour spectrum, 256 isovalues: %.1f ms\n", j["spectrum_ms"].get<double>());
   if (j.contains("tolerances"))
     for (const auto& t : j["tolerances"])
       std::printf("  --tol list: tol %-6s %9zu tets  %8.1f ms in the list, %8.1f ms alone (%.2f)\n",

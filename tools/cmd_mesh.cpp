@@ -18,6 +18,7 @@
 #include "io/atomic_file.hpp"
 #include "io/mesh_writer.hpp"
 #include "io/volume_reader.hpp"
+#include "preprocess/spectrum.hpp"
 #include "volume_options.hpp"
 
 namespace ivmesh::cli {
@@ -97,6 +98,18 @@ void print_summary(const std::string& input, const std::string& out, const Volum
     stages += " " + k + " " + fmt(v, "%.0f");
   }
   std::printf("  time      %.0f ms (%s ms)\n", total, stages.c_str() + 1);
+}
+
+// --iso auto: the contour spectrum's strongest suggestion (preprocess/spectrum.hpp), said on stdout.
+double auto_isovalue(const Volume& volume) {
+  const Spectrum s = contour_spectrum(volume, SpectrumParams{});
+  if (s.suggested.empty())
+    throw input_error("mesh: --iso auto: the contour spectrum suggests no isovalue for this volume; give --iso A");
+  std::string others;
+  for (size_t i = 1; i < s.suggested.size(); ++i) others += (i > 1 ? ", " : "") + fmt(s.suggested[i], "%.6g");
+  std::printf("iso auto: %s, the sharpest boundary of the contour spectrum%s\n", fmt(s.suggested[0], "%.6g").c_str(),
+              others.empty() ? "" : (" (also suggested: " + others + ")").c_str());
+  return s.suggested[0];
 }
 
 nlohmann::json parameters_json(const MeshParams& p, const std::string& out) {
@@ -225,6 +238,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   auto t0 = std::chrono::steady_clock::now();
   const Volume volume = read_volume(input, volume_options_from(args));
   const double read_ms = ms_since(t0);
+  if (args.get("iso") == "auto") p.region.iso1 = auto_isovalue(volume);
   std::vector<MeshResult> results = mesh_volume_tolerances(volume, p, tols);
   int rc = 0;
   for (size_t i = 0; i < results.size(); ++i) {

@@ -25,6 +25,7 @@ const Subcommand kSubcommands[] = {
     {"bench", ivmesh::cli::cmd_bench, "time each stage and report rates"},
     {"improve", ivmesh::cli::cmd_improve, "improve an existing tet mesh (.vtu .msh .mesh) against a volume"},
     {"convert", ivmesh::cli::cmd_convert, "convert a mesh between formats (.vtu .msh .mesh -> any)"},
+    {"spectrum", ivmesh::cli::cmd_spectrum, "area, volume and gradient integral per isovalue; suggested isovalues"},
     {"compare", ivmesh::cli::cmd_compare, "run the CPU and Vulkan backends on one input and compare every array"},
 };
 

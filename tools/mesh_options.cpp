@@ -14,7 +14,7 @@ namespace ivmesh::cli {
 std::vector<OptionSpec> mesh_option_specs() {
   return {
       {"mode", true, "interior|exterior|interval|surface (default interior)"},
-      {"iso", true, "isovalue α (the lower one in interval mode)"},
+      {"iso", true, "isovalue α (the lower one in interval mode); mesh: auto picks the contour spectrum's strongest suggestion"},
       {"iso2", true, "upper isovalue (interval mode)"},
       {"below", false, "interior is F <= iso instead of F >= iso"},
       {"element", true, "tet|hex|tri|quad (default tet; surface mode: tri or quad)"},
@@ -87,7 +87,13 @@ MeshParams mesh_params_from(const Args& args, const std::string& command, std::o
                   : mode == "interval" ? MeshMode::interval
                                        : MeshMode::surface;
   if (!args.has("iso") && !default_iso) throw usage_error(command + ": --iso is required");
-  p.region.iso1 = args.has("iso") ? parse_double(args.get("iso"), "--iso") : *default_iso;
+  if (args.get("iso") == "auto") {  // mesh: chosen from the volume's contour spectrum once it is read
+    if (command != "mesh") throw usage_error(command + ": --iso auto is for ivmesh mesh only");
+    if (mode == "interval") throw usage_error("mesh: --iso auto is not for interval mode; give --iso and --iso2");
+    p.region.iso1 = 0;
+  } else {
+    p.region.iso1 = args.has("iso") ? parse_double(args.get("iso"), "--iso") : *default_iso;
+  }
   if (p.region.mode == MeshMode::interval) {
     if (!args.has("iso2")) throw usage_error(command + ": interval mode needs --iso2");
     p.region.iso2 = parse_double(args.get("iso2"), "--iso2");
