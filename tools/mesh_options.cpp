@@ -21,7 +21,7 @@ std::vector<OptionSpec> mesh_option_specs() {
       {"outer", true, "exterior mode's outer boundary: sphere|box (default sphere)"},
       {"radius", true, "outer sphere radius, physical units (default: just inside the volume)"},
       {"no-topology", false, "skip the topology subdivision of ambiguous cells (paper §5)"},
-      {"max-splits", true, "most cells the subdivision may split (default 2 per voxel, at least 200000)"},
+      {"max-splits", true, "most cells the subdivision may split (default 1 per 16 voxels, at least 200000)"},
       {"tol", true, "adaptive error tolerance, voxels, of the --error measure (default 0.25; 0: uniform); mesh: a list a,b,c makes one mesh each from one octree"},
       {"error", true, "qef|eq5: the geometric error (QEF residual, iso offset, chord; voxels) or the paper's Eq. 5 (default qef)"},
       {"max-size", true, "largest cell edge, voxels (default: no limit)"},

@@ -47,7 +47,7 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits,
     voxel_level_.assign(nvox, uint8_t(kDepth));
   }
   if (!subdivide) return;
-  max_splits_ = max_splits ? max_splits : std::max(kMinSplitBudget, kSplitsPerVoxel * size_t(nc_[0] * nc_[1] * nc_[2]));
+  max_splits_ = max_splits ? max_splits : std::max(kMinSplitBudget, size_t(nc_[0] * nc_[1] * nc_[2]) / kVoxelsPerSplit);
 
   // Candidates: voxel cells with an in and an out corner, or corners on both sides of the interval.
   std::vector<Leaf> candidates = voxel_candidates();
@@ -57,10 +57,16 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits,
     });
   // Rounds: test every candidate against the current leaf set, then split all that fail (with 2:1
   // balance), then retest what the splits touched. The fixed point does not depend on order.
+  const size_t max_tests = candidates.size() + kTestsPerSplit * max_splits_;
+  size_t tests = 0;
   while (!candidates.empty()) {
+    if ((tests += candidates.size()) > max_tests) refuse_subdivision();
     const std::vector<Leaf> failing =
         filter_leaves(candidates, [&](const Leaf& c) { return !is_split(c) && needs_split(c); });
     if (failing.empty()) break;
+    size_t below_voxel = 0;  // splits of voxel and sub-voxel leaves this round would make (at least)
+    for (const Leaf& f : failing) below_voxel += f.level > 0 && f.level <= kDepth;
+    if (split_list_.size() + below_voxel > max_splits_) refuse_subdivision();
     std::vector<Leaf> touched;
     for (const Leaf& f : failing) {
       if (f.level == 0) {
@@ -76,6 +82,13 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits,
     for (const Leaf& t : touched)
       if (!is_split(t)) candidates.push_back(t);
   }
+}
+
+void LeafSet::refuse_subdivision() const {
+  throw input_error("topology subdivision needs more than " + std::to_string(max_splits_) +
+                    " sub-voxel cells: the surfaces are thinner than the field's detail (an interval too"
+                    " narrow, noise, or label values, which jump across both isovalues at once); widen the"
+                    " interval, smooth the volume, or raise --max-splits");
 }
 
 std::vector<Leaf> LeafSet::voxel_candidates() const {
@@ -431,9 +444,7 @@ void LeafSet::split(const Leaf& l, std::vector<Leaf>& touched, std::vector<Leaf>
   if (l.level > kDepth) {
     set_level(l, uint8_t(l.level - 1));
   } else if (split_list_.size() >= max_splits_) {
-    throw input_error("topology subdivision needs more than " + std::to_string(max_splits_) +
-                      " sub-voxel cells: the surfaces are thinner than the field's detail (an interval"
-                      " too narrow, or noise); widen the interval, smooth the volume, or raise --max-splits");
+    refuse_subdivision();
   } else {
     if (l.level == kDepth) voxel_level_[vindex(l.x / kVoxel, l.y / kVoxel, l.z / kVoxel)] = kSplitVoxel;
     else split_sub_.insert(leaf_key(l), 1);

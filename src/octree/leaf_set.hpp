@@ -37,9 +37,13 @@ class LeafSet {
  public:
   // Builds the voxel leaves of the extended grid and, when `subdivide`, splits ambiguous cells and
   // cells holding both surfaces until every leaf is manifold (throws resource Error past kDepth).
-  // At most max_splits split cells (0: kSplitsPerVoxel per voxel cell, at least kMinSplitBudget),
-  // else an input Error: a field whose subdivision explodes (thin interval shells over noise) gets
-  // a clear refusal in seconds instead of minutes of work and tens of millions of tets.
+  // At most max_splits split cells (0: one per kVoxelsPerSplit voxel cells, at least
+  // kMinSplitBudget), else an input Error: a field whose subdivision explodes (thin interval
+  // shells over noise, an interval over label values) gets a clear refusal in seconds instead of
+  // minutes of work and tens of millions of tets. The time is bounded too: a round whose splits
+  // would pass the budget refuses before making them, and the leaf tests of all rounds together
+  // may not pass kTestsPerSplit per budgeted split (each split is retested with its neighbours).
+  // The real volumes need at most 0.0065 split cells per voxel (CT head interval −500.5..300.5).
   // `coarse`: the leaf level (≥ kDepth) of every extended voxel cell from leaf selection
   // (leaf_selection.hpp; moved from), 2:1 balanced here before the subdivision; null: every voxel
   // cell a leaf.
@@ -47,7 +51,7 @@ class LeafSet {
   // sampler's. The tie-breaks add to them; states() is the result.
   LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits = 0,
           std::vector<uint8_t>* coarse = nullptr, const PointStates* initial = nullptr);
-  static constexpr size_t kSplitsPerVoxel = 2, kMinSplitBudget = 200000;
+  static constexpr size_t kVoxelsPerSplit = 16, kMinSplitBudget = 200000, kTestsPerSplit = 16;
   // voxel_level() of a voxel cell split below the voxel.
   static constexpr uint8_t kSplitVoxel = kDepth - 1;
 
@@ -104,7 +108,8 @@ class LeafSet {
   void set_level(const Leaf& l, uint8_t level);  // every voxel cell of coarse or voxel leaf l
   void balance_coarse();
   bool coarse_unbalanced(const Leaf& l) const;
-  std::vector<Leaf> voxel_candidates() const;  // voxel leaves with corners in and out (or on both surfaces)
+  std::vector<Leaf> voxel_candidates() const;
+  [[noreturn]] void refuse_subdivision() const;  // the budget's input Error  // voxel leaves with corners in and out (or on both surfaces)
   void tie_break(const Leaf& finest, std::vector<Leaf>& touched);
   static constexpr size_t kMaxTieBreaks = 1000000;  // a bound, not a budget: the rounds terminate
   size_t tie_breaks_ = 0;

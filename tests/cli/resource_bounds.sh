@@ -66,4 +66,21 @@ refuse "mesh --max-memory 1M on 65^3" 'limit|max-memory' mesh "$tmp/p65.nrrd" --
 [ ! -e "$tmp/x.vtu" ] || fail "a refused mesh left an output file"
 "$IVMESH" info "$tmp/p65.nrrd" --max-memory 2M >/dev/null || fail "--max-memory 2M refused a 1.1 MB volume"
 refuse "--max-memory garbage" 'max-memory' info "$tmp/p65.nrrd" --max-memory lots
+# The topology subdivision's budget bounds time too: label values (0 and 10 in a ball) meshed as
+# the interval 4.5..5.5 jump across both isovalues on every boundary edge, a shell no subdivision
+# resolves (at the default budget this 33³ ball meshes, slowly, into millions of tets); the frog's
+# labels as 5.5..6.5 once ran 706 s before refusing, at the default budget.
+/usr/bin/python3 - "$tmp/labels.raw" <<'PYCODE'
+import sys
+n, c = 33, 16
+open(sys.argv[1], "wb").write(bytes(10 if (i - c) ** 2 + (j - c) ** 2 + (k - c) ** 2 < 100 else 0
+                                    for k in range(n) for j in range(n) for i in range(n)))
+PYCODE
+refuse "labels as an interval" 'sub-voxel cells.*label' mesh "$tmp/labels.raw" --raw --dims 33,33,33 --type uint8 \
+  --mode interval --iso 4.5 --iso2 5.5 --max-splits 5000 --out "$tmp/x.vtu"
+[ ! -e "$tmp/x.vtu" ] || fail "a refused mesh left an output file"
+frog="${SHARED:-}/data/frog_tissue_labels.nrrd"
+if [ -n "${SHARED:-}" ] && [ -f "$frog" ]; then
+  refuse "frog labels as an interval" 'sub-voxel cells' mesh "$frog" --mode interval --iso 5.5 --iso2 6.5 --out "$tmp/x.vtu"
+fi
 echo "resource bounds: all ok"
