@@ -200,6 +200,19 @@ TEST_CASE("vulkan scan equals the CPU twin, multi-level and chunked", "[vulkan]"
   }
 }
 
+// auto falls back to the CPU path with the same arrays and a one-line note containing `text`.
+void expect_cpu_fallback(const Volume& v, const ref::ClassifyParams& p, BackendChoice aut, const char* text,
+                         const ClassifyResult& want) {
+  aut.requested = Backend::automatic;
+  const ClassifyResult got = run_classify(v, p, aut);
+  CHECK(aut.used == Backend::cpu);
+  INFO(aut.note);
+  CHECK(aut.note.find(text) != std::string::npos);
+  CHECK(aut.note.find("using the CPU path") != std::string::npos);
+  CHECK(aut.note.find('\n') == std::string::npos);
+  require_equal(got, want);
+}
+
 TEST_CASE("vulkan: forced device failures: an Error for vulkan, a one-line CPU fallback for auto", "[vulkan]") {
   if (!have_vulkan()) return;
   const Volume v = sphere(19, 21, 23, 7.5f);
@@ -226,15 +239,8 @@ TEST_CASE("vulkan: forced device failures: an Error for vulkan, a one-line CPU f
       CHECK(m.find('\n') == std::string::npos);
     }
     BackendChoice aut;
-    aut.requested = Backend::automatic;
     aut.device = 0;  // lavapipe explicitly, so auto would otherwise use it
-    const ClassifyResult got = run_classify(v, p, aut);
-    CHECK(aut.used == Backend::cpu);
-    INFO(aut.note);
-    CHECK(aut.note.find(text) != std::string::npos);
-    CHECK(aut.note.find("using the CPU path") != std::string::npos);
-    CHECK(aut.note.find('\n') == std::string::npos);
-    require_equal(got, want);
+    expect_cpu_fallback(v, p, aut, text, want);
   }
   // After the forced failures the device works again.
   compare(v, p);
@@ -256,13 +262,7 @@ TEST_CASE("vulkan: auto asks a child process first; a driver that fails or dies 
   for (const auto& [mode, text] : modes) {
     INFO("IVMESH_FORCE_DEVICE_FAILURE=" << mode);
     ForcedFailure forced(mode);
-    BackendChoice aut;
-    const ClassifyResult got = run_classify(v, p, aut);
-    INFO(aut.note);
-    CHECK(aut.used == Backend::cpu);
-    CHECK(aut.note.find(text) != std::string::npos);
-    CHECK(aut.note.find('\n') == std::string::npos);
-    require_equal(got, want);
+    expect_cpu_fallback(v, p, BackendChoice{}, text, want);
   }
 }
 
