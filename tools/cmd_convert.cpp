@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "io/mesh_reader.hpp"
 #include "io/mesh_writer.hpp"
+#include "output_paths.hpp"
 
 namespace ivmesh::cli {
 
@@ -26,6 +27,7 @@ int cmd_convert(const std::vector<std::string>& argv) {
   if (!is_mesh_read_extension(in)) throw usage_error("convert: cannot read '" + in + "' (readable: .vtu, .msh, .mesh)");
   if (!is_mesh_write_extension(out))
     throw usage_error("convert: cannot write '" + out + "' (use .vtu, .msh, .mesh, .inp, .off, .stl, .ply or .obj)");
+  check_output_path("convert", "", out);
   const Mesh mesh = read_mesh(in);
   MeshWriteOptions options;
   options.vtu_base64 = args.has("base64");

@@ -9,6 +9,7 @@
 #include "io/mesh_reader.hpp"
 #include "io/mesh_writer.hpp"
 #include "io/volume_reader.hpp"
+#include "output_paths.hpp"
 #include "quality/improve.hpp"
 #include "quality/summary.hpp"
 #include "volume_options.hpp"
@@ -33,6 +34,7 @@ int cmd_improve(const std::vector<std::string>& argv) {
   if (ext == "off" || ext == "stl" || ext == "ply" || ext == "obj")
     throw usage_error("improve: " + out + " is a surface format; tets need .vtu .msh .mesh or .inp");
   if (!args.has("volume") || !args.has("iso")) throw usage_error("improve: --volume V and --iso A are required");
+  check_output_path("improve", "", out);
   ImproveOptions o;
   o.iso1 = parse_double(args.get("iso"), "--iso");
   o.iso2 = args.has("iso2") ? parse_double(args.get("iso2"), "--iso2") : o.iso1;

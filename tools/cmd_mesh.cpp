@@ -10,6 +10,7 @@
 
 #include "backend_options.hpp"
 #include "mesh_options.hpp"
+#include "output_paths.hpp"
 #include "check/checker.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
@@ -218,6 +219,10 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   for (double t : tols) {
     p.selection.tol = t;
     validate_params(p);
+  }
+  for (const std::string& t : tol_text) {
+    check_output_path("mesh", "--out", with_tol(out, t));
+    if (args.has("report")) check_output_path("mesh", "--report", with_tol(args.get("report"), t));
   }
 
   auto t0 = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 #include "cli.hpp"
 #include "core/error.hpp"
 #include "io/volume_writer.hpp"
+#include "output_paths.hpp"
 #include "synth/phantom.hpp"
 
 namespace ivmesh::cli {
@@ -39,6 +40,7 @@ int cmd_phantom(const std::vector<std::string>& argv) {
       spacing[size_t(a)] = s[size_t(a)];
     }
   }
+  check_output_path("phantom", "--out", out);
   Volume v = make_phantom(n);
   v.spacing = spacing;
   write_nrrd(out, v, !args.has("raw"));

@@ -92,7 +92,7 @@ set +e
 "$IVMESH" convert "$T/mixed.mesh" "$T/no/such/dir/x.vtu" 2>/dev/null; rc2=$?
 "$IVMESH" convert "$T/mixed.mesh" "$T/x.xyz" 2>/dev/null; rc3=$?
 set -e
-[[ $rc1 == 2 && $rc2 == 3 && $rc3 == 2 ]] || { echo "unexpected exit codes $rc1 $rc2 $rc3"; exit 1; }
+[[ $rc1 == 2 && $rc2 == 2 && $rc3 == 2 ]] || { echo "unexpected exit codes $rc1 $rc2 $rc3"; exit 1; }
 [[ ! -e "$T/no" ]]
 
 if command -v gmsh >/dev/null 2>&1; then

@@ -1,0 +1,12 @@
+// Early output checks: before any reading or meshing, each output path must name a file in an
+// existing, writable folder (and not a folder itself), so a bad path fails in milliseconds with one
+// line instead of after minutes of work.
+#pragma once
+#include <string>
+
+namespace ivmesh::cli {
+
+// Throws usage Error "<command>: <option> PATH: <why>" when PATH cannot be written.
+void check_output_path(const std::string& command, const std::string& option, const std::string& path);
+
+}  // namespace ivmesh::cli
