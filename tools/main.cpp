@@ -8,6 +8,7 @@
 
 #include "cli.hpp"
 #include "core/error.hpp"
+#include "interrupt.hpp"
 
 namespace {
 
@@ -36,6 +37,7 @@ void print_usage(std::FILE* to) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  ivmesh::cli::install_interrupt_handlers();
   if (argc < 2) {
     print_usage(stderr);
     return 2;

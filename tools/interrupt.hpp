@@ -1,0 +1,11 @@
+// Safe interruption: on SIGINT or SIGTERM the CLI deletes the temporary files of any write in
+// progress (io/atomic_file), prints one line and exits 128 + the signal (130, 143), so Ctrl-C or
+// a job scheduler's kill leaves neither a partial output nor a hidden temporary behind.
+#pragma once
+
+namespace ivmesh::cli {
+
+// Installs the handlers (SIGINT only when it is not ignored, as under nohup or `cmd &` in a script).
+void install_interrupt_handlers();
+
+}  // namespace ivmesh::cli
