@@ -28,6 +28,8 @@ add_library(ivmesh_lib STATIC ${IVMESH_SOURCES})
 set_target_properties(ivmesh_lib PROPERTIES OUTPUT_NAME ivmesh)
 target_include_directories(ivmesh_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(ivmesh_lib PUBLIC ZLIB::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/version.cpp PROPERTIES
+  COMPILE_DEFINITIONS IVMESH_VERSION="${PROJECT_VERSION}")
 # The reference kernels must match the shaders bit for bit: no FMA contraction there (nor in the
 # Jacobi eigen-solve of core/qef.cpp, which the qef_solve twin shares).
 file(GLOB_RECURSE IVMESH_REF_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/octree/ref/*.cpp)

@@ -1,11 +1,14 @@
 #include "cli.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/version.hpp"
+#include "suggest.hpp"
 
 namespace ivmesh::cli {
 
@@ -13,11 +16,12 @@ Args::Args(std::string command, const std::vector<std::string>& argv, std::vecto
            size_t min_positional, size_t max_positional, std::string synopsis)
     : command_(std::move(command)), synopsis_(std::move(synopsis)), spec_(std::move(spec)) {
   for (size_t i = 0; i < argv.size(); ++i) {
-    const std::string& a = argv[i];
+    std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       help_ = true;
       continue;
     }
+    if (a.size() == 2 && a[0] == '-' && std::isalpha(static_cast<unsigned char>(a[1]))) a = "--" + long_name(a[1]);
     if (a.size() > 2 && a[0] == '-' && a[1] == '-') {
       std::string name = a.substr(2), value;
       bool inline_value = false;
@@ -27,7 +31,7 @@ Args::Args(std::string command, const std::vector<std::string>& argv, std::vecto
         inline_value = true;
       }
       const OptionSpec* s = find(name);
-      if (!s) throw usage_error(command_ + ": unknown option --" + name + " (see 'ivmesh " + command_ + " --help')");
+      if (!s) throw unknown_option(name);
       if (s->has_value) {
         if (!inline_value) {
           if (i + 1 >= argv.size()) throw usage_error(command_ + ": option --" + name + " needs a value");
@@ -52,6 +56,21 @@ Args::Args(std::string command, const std::vector<std::string>& argv, std::vecto
                       "' (usage: ivmesh " + synopsis_ + ")");
 }
 
+std::string Args::long_name(char short_name) const {
+  for (const auto& s : spec_)
+    if (s.short_name == short_name) return s.name;
+  throw usage_error(command_ + ": unknown option -" + std::string(1, short_name) + " (see 'ivmesh " + command_ +
+                    " --help')");
+}
+
+Error Args::unknown_option(const std::string& name) const {
+  std::vector<std::string> names;
+  for (const auto& s : spec_) names.push_back(s.name);
+  const std::string near = closest_word(name, names);
+  return usage_error(command_ + ": unknown option --" + name +
+                     (near.empty() ? "" : " (did you mean --" + near + "?)") + " (see 'ivmesh " + command_ + " --help')");
+}
+
 const OptionSpec* Args::find(const std::string& name) const {
   for (const auto& s : spec_)
     if (s.name == name) return &s;
@@ -63,7 +82,8 @@ std::string Args::help_text() const {
   o << "usage: ivmesh " << synopsis_ << "\n";
   if (!spec_.empty()) o << "options:\n";
   for (const auto& s : spec_) {
-    std::string left = "  --" + s.name + (s.has_value ? " VALUE" : "");
+    std::string left = std::string(s.short_name ? "  -" + std::string(1, s.short_name) + ", --" : "  --") + s.name +
+                       (s.has_value ? " VALUE" : "");
     if (left.size() < 28) left.resize(28, ' ');
     o << left << " " << s.help << "\n";
   }
@@ -80,6 +100,12 @@ std::string Args::get(const std::string& name, const std::string& fallback) cons
 std::vector<std::string> Args::get_all(const std::string& name) const {
   auto it = values_.find(name);
   return it == values_.end() ? std::vector<std::string>{} : it->second;
+}
+
+nlohmann::json with_version(const nlohmann::json& report) {
+  nlohmann::json j = report;
+  j["ivmesh_version"] = version();
+  return j;
 }
 
 double parse_double(const std::string& text, const std::string& what) {

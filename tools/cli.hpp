@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+
 namespace ivmesh::cli {
 
 struct OptionSpec {
@@ -13,6 +17,7 @@ struct OptionSpec {
   bool has_value;     // --name VALUE (or --name=VALUE) vs a flag
   std::string help;   // one line for --help
   bool repeatable = false;
+  char short_name = 0;  // e.g. 'o': "-o VALUE" means "--out VALUE"
 };
 
 class Args {
@@ -38,12 +43,17 @@ class Args {
 
  private:
   const OptionSpec* find(const std::string& name) const;
+  std::string long_name(char short_name) const;       // throws usage Error for an unknown -x
+  Error unknown_option(const std::string& name) const;  // with "did you mean" when one is close
   std::string command_, synopsis_;
   std::vector<OptionSpec> spec_;
   std::map<std::string, std::vector<std::string>> values_;
   std::vector<std::string> positional_;
   bool help_ = false;
 };
+
+// `report` plus "ivmesh_version", which every JSON report carries.
+nlohmann::json with_version(const nlohmann::json& report);
 
 // Parses "a,b,c" into numbers; throws usage Error naming `what` on a malformed list.
 std::vector<double> parse_number_list(const std::string& text, const std::string& what, size_t count);

@@ -176,7 +176,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
   j["total_ms"] = best["total"];
   j["voxels_per_s"] = best["total"] > 0 ? voxels / (best["total"] / 1000.0) : 0.0;
   if (args.has("json")) {
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", with_version(j).dump(2).c_str());
     return 0;
   }
   std::printf("ivmesh bench: %s (%lld x %lld x %lld), %s %s, %d thread(s), best of %d, mesh minimisers on %s, THP %s\n",

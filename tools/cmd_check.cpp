@@ -43,7 +43,7 @@ int cmd_check(const std::vector<std::string>& argv) {
   const Mesh mesh = read_mesh(args.positional()[0]);
   const nlohmann::json report = check_mesh(mesh, options);
   if (args.has("json"))
-    std::cout << report.dump(2) << "\n";
+    std::cout << with_version(report).dump(2) << "\n";
   else
     std::cout << format_check_report(report);
   std::cout.flush();

@@ -164,7 +164,7 @@ int cmd_compare(const std::vector<std::string>& argv) {
   j["agree"] = ok;
 
   if (args.has("json")) {
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", with_version(j).dump(2).c_str());
     return ok ? 0 : 1;
   }
   std::printf("ivmesh compare: %s (%lld x %lld x %lld), cpu vs %s\n", input.c_str(), (long long)volume.dims[0],

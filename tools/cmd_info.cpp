@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "core/version.hpp"
 #include "core/error.hpp"
 #include "io/volume_reader.hpp"
 #include "volume_options.hpp"
@@ -90,6 +91,7 @@ int cmd_info(const std::vector<std::string>& argv) {
     edges[kBins] = s.max;
     j["histogram"] = {{"bins", kBins}, {"edges", edges}, {"counts", s.counts}};
     if (info.replaced_nonfinite) j["replaced_nonfinite"] = info.replaced_nonfinite;
+    j["ivmesh_version"] = version();
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }

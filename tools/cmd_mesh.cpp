@@ -14,6 +14,7 @@
 #include "check/checker.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
+#include "core/version.hpp"
 #include "extract/mesher.hpp"
 #include "io/atomic_file.hpp"
 #include "io/mesh_writer.hpp"
@@ -118,6 +119,7 @@ nlohmann::json parameters_json(const MeshParams& p, const std::string& out) {
 int finish(const Args& args, const std::string& input, const Volume& volume, const MeshParams& p, MeshResult& r,
            const std::string& out, const std::string& report_path, double read_ms) {
   nlohmann::json report;
+  report["ivmesh_version"] = version();
   report["timings_ms"]["read"] = read_ms;
   for (auto& [k, v] : r.timings_ms) report["timings_ms"][k] = v;
   auto t0 = std::chrono::steady_clock::now();
@@ -146,11 +148,12 @@ int finish(const Args& args, const std::string& input, const Volume& volume, con
   report["counts"] = {{"vertices", r.mesh.num_vertices()}, {"tets", r.mesh.num_tets()},
                       {"hexes", r.mesh.num_hexes()}, {"triangles", r.mesh.num_tris()},
                       {"quads", r.mesh.num_quads()}};
-  for (auto& [k, v] : r.counters) report["extraction"][k] = v;
+  // Counts as integers; the few real-valued figures (e.g. a minimum scaled Jacobian) stay numbers.
+  for (auto& [k, v] : r.counters)
+    report["counters"][k] = v == std::floor(v) && std::fabs(v) < 9e15 ? nlohmann::json(int64_t(v)) : nlohmann::json(v);
   report["backend"] = {{"requested", backend_name(p.backend)}, {"used", r.backend}, {"device", r.device}};
   if (!r.backend_note.empty()) report["backend"]["note"] = r.backend_note;
   for (auto& [k, v] : r.device_ms) report["backend"]["device_ms"][k] = v;
-  report["counters"] = report["extraction"];  // the same figures under the name scripts look for
   if (!r.quality_before.is_null()) report["quality_before"] = r.quality_before;
   if (!r.quality_after.is_null()) report["quality_after"] = r.quality_after;
   if (!check.is_null()) report["check"] = check;
@@ -184,7 +187,8 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   const auto region_specs = mesh_option_specs();
   spec.insert(spec.end(), region_specs.begin(), region_specs.end());
   const std::vector<OptionSpec> own = {
-      {"out", true, "output mesh: .vtu .msh .mesh .inp .off .stl .ply .obj ({tol}: the tolerance, for --tol a,b,c)"},
+      {"out", true, "output mesh: .vtu .msh .mesh .inp .off .stl .ply .obj ({tol}: the tolerance, for --tol a,b,c)",
+       false, 'o'},
       {"report", true, "write a JSON report (parameters, counts, timings, quality, check; {tol} as in --out)"},
       {"base64", false, "VTU: inline base64 instead of appended raw data"},
       {"no-check", false, "skip the checker (no check in the report)"},

@@ -14,7 +14,7 @@ namespace ivmesh::cli {
 int cmd_phantom(const std::vector<std::string>& argv) {
   Args args("phantom", argv,
             {{"size", true, "samples per axis, 9..1025 (default 65)"},
-             {"out", true, "output file (.nrrd), required"},
+             {"out", true, "output file (.nrrd), required", false, 'o'},
              {"spacing", true, "physical sample spacing a,b,c (default 1,1,1)"},
              {"raw", false, "write uncompressed data (default gzip)"}},
             0, 0, "phantom --out FILE.nrrd [--size N] [--spacing a,b,c] [--raw]");

@@ -8,7 +8,9 @@
 
 #include "cli.hpp"
 #include "core/error.hpp"
+#include "core/version.hpp"
 #include "interrupt.hpp"
+#include "suggest.hpp"
 
 namespace {
 
@@ -30,7 +32,8 @@ const Subcommand kSubcommands[] = {
 };
 
 void print_usage(std::FILE* to) {
-  std::fprintf(to, "usage: ivmesh <subcommand> [options]   (ivmesh <subcommand> --help)\nsubcommands:\n");
+  std::fprintf(to, "usage: ivmesh <subcommand> [options]   (ivmesh <subcommand> --help; ivmesh --version)\n"
+                  "subcommands:\n");
   for (const auto& s : kSubcommands) std::fprintf(to, "  %-10s %s\n", s.name, s.summary);
 }
 
@@ -47,11 +50,19 @@ int main(int argc, char** argv) {
     print_usage(stdout);
     return 0;
   }
+  if (name == "--version" || name == "-V" || name == "version") {
+    std::printf("ivmesh %s\n", ivmesh::version());
+    return 0;
+  }
   std::vector<std::string> rest(argv + 2, argv + argc);
   try {
     for (const auto& s : kSubcommands)
       if (name == s.name) return s.run(rest);
-    throw ivmesh::usage_error("unknown subcommand '" + name + "' (see 'ivmesh --help')");
+    std::vector<std::string> names;
+    for (const auto& s : kSubcommands) names.push_back(s.name);
+    const std::string near = ivmesh::cli::closest_word(name, names);
+    throw ivmesh::usage_error("unknown subcommand '" + name + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
+                              " (see 'ivmesh --help')");
   } catch (const ivmesh::Error& e) {
     std::fprintf(stderr, "ivmesh: %s\n", e.what());
     return ivmesh::exit_code_for(e.kind());
