@@ -153,11 +153,12 @@ TEST_CASE("mesh round trips exactly through vtu, vtu base64, msh and medit", "[i
   TempDir dir;
   for (const auto& c : kCases) {
     const Mesh m = c.make();
-    for (const std::string ext : {".vtu", ".b64.vtu", ".msh", ".mesh", ".MESH"}) {
+    for (const std::string ext : {".vtu", ".raw.vtu", ".b64.vtu", ".msh", ".mesh", ".MESH"}) {
       INFO(c.name << " " << ext);
       const std::string p = dir.file(std::string("m") + ext);
       MeshWriteOptions o;
       o.vtu_base64 = ext == ".b64.vtu";
+      o.vtu_compress = ext != ".raw.vtu";
       write_mesh(p, m, o);
       require_same(m, read_mesh(p));
       // Deterministic: writing again gives the same bytes.
@@ -180,6 +181,12 @@ TEST_CASE("vtu uses the documented layout", "[io][mesh]") {
   CHECK(s.find("Name=\"tag\"") != std::string::npos);
   CHECK(s.find("Name=\"dim\"") != std::string::npos);
   CHECK(s.find("NumberOfCells=\"18\"") != std::string::npos);
+  CHECK(s.find("compressor=\"vtkZLibDataCompressor\"") != std::string::npos);
+  MeshWriteOptions raw;
+  raw.vtu_compress = false;
+  write_mesh(p, tet_cube(), raw);
+  CHECK(slurp(p).find("compressor=") == std::string::npos);
+  CHECK(slurp(p).size() > s.size());
   const std::string pb = dir.file("b.vtu");
   MeshWriteOptions o;
   o.vtu_base64 = true;
@@ -230,13 +237,14 @@ TEST_CASE("other formats have the expected shape", "[io][mesh]") {
   write_mesh(dir.file("c.ply"), cube);
   const std::string ply = slurp(dir.file("c.ply"));
   CHECK(ply.find("format binary_little_endian 1.0") != std::string::npos);
-  CHECK(ply.find("property int tag") != std::string::npos);
+  CHECK(ply.find("property int tag") == std::string::npos);  // meshio reads binary faces with no other property
   const size_t body = ply.find("end_header\n") + 11;
-  CHECK(ply.size() - body == 8 * 24 + 12 * (1 + 12 + 4));
+  CHECK(ply.size() - body == 8 * 24 + 12 * (1 + 12));
   MeshWriteOptions o;
   o.ply_ascii = true;
   write_mesh(dir.file("a.ply"), cube, o);
   CHECK(slurp(dir.file("a.ply")).find("format ascii 1.0") != std::string::npos);
+  CHECK(slurp(dir.file("a.ply")).find("property int tag") != std::string::npos);
   // OBJ groups by tag, 1-based faces.
   write_mesh(dir.file("c.obj"), cube);
   const std::string obj = slurp(dir.file("c.obj"));
@@ -246,11 +254,32 @@ TEST_CASE("other formats have the expected shape", "[io][mesh]") {
   write_mesh(dir.file("c.inp"), cube);
   const std::string inp = slurp(dir.file("c.inp"));
   CHECK(inp.find("*ELEMENT, TYPE=C3D4, ELSET=REGION1") != std::string::npos);
-  CHECK(inp.find("*ELEMENT, TYPE=S3, ELSET=ISO1") != std::string::npos);
-  CHECK(inp.find("*ELEMENT, TYPE=S3, ELSET=VOLUME_EDGE") != std::string::npos);
-  write_mesh(dir.file("h.inp"), hexes);
-  CHECK(slurp(dir.file("h.inp")).find("*ELEMENT, TYPE=C3D8, ELSET=REGION5\n2, 2, 3, 6, 5, 8, 9, 12, 11\n") !=
+  // The boundary as element-face surfaces, not shell elements. The cube's y = 1 and x = 0 sides are
+  // cut along the other diagonal than the tets' (4 triangles on no tet's face): those stay S3.
+  CHECK(inp.find("*SURFACE, TYPE=ELEMENT, NAME=ISO1\n") != std::string::npos);
+  CHECK(inp.find("*SURFACE, TYPE=ELEMENT, NAME=VOLUME_EDGE\n") != std::string::npos);
+  CHECK(inp.find("TYPE=S3, ELSET=ISO1") == std::string::npos);
+  CHECK(inp.find("*ELEMENT, TYPE=S3, ELSET=VOLUME_EDGE\n7, 3, 4, 8\n8, 3, 8, 7\n9, 4, 1, 5\n10, 4, 5, 8\n") !=
         std::string::npos);
+  auto face_lines = [](const std::string& text) {
+    size_t n = 0;
+    for (size_t at = 0; (at = text.find(", S", at)) != std::string::npos; ++at) ++n;
+    return n;
+  };
+  CHECK(face_lines(inp) == cube.num_tris() - 4);
+  write_mesh(dir.file("h.inp"), hexes);
+  const std::string hinp = slurp(dir.file("h.inp"));
+  CHECK(hinp.find("*ELEMENT, TYPE=C3D8, ELSET=REGION5\n2, 2, 3, 6, 5, 8, 9, 12, 11\n") != std::string::npos);
+  CHECK(face_lines(hinp) == hexes.num_quads());
+  CHECK(hinp.find("TYPE=S4") == std::string::npos);
+  // A surface mesh has no volume element to hang its faces on: they stay S3 elements.
+  Mesh shell = cube;
+  shell.tets.clear();
+  shell.tet_region.clear();
+  write_mesh(dir.file("s.inp"), shell);
+  const std::string sinp = slurp(dir.file("s.inp"));
+  CHECK(sinp.find("*ELEMENT, TYPE=S3, ELSET=ISO1\n") != std::string::npos);
+  CHECK(sinp.find("*SURFACE") == std::string::npos);
   // A surface format needs faces.
   Mesh bare = cube;
   bare.tris.clear();

@@ -12,10 +12,11 @@ namespace ivmesh::cli {
 
 int cmd_convert(const std::vector<std::string>& argv) {
   Args args("convert", argv,
-            {{"base64", false, "VTU output: inline base64 instead of raw appended binary"},
-             {"ply-ascii", false, "PLY output: ascii instead of binary little endian"}},
+            {{"base64", false, "VTU output: inline base64 (uncompressed) instead of appended binary"},
+             {"no-compress", false, "VTU output: appended data without zlib compression"},
+             {"ply-ascii", false, "PLY output: ascii with a per-face tag instead of binary little endian (no tags)"}},
             2, 2,
-            "convert IN OUT [--base64] [--ply-ascii]\n"
+            "convert IN OUT [--base64] [--no-compress] [--ply-ascii]\n"
             "  IN: .vtu, .msh (Gmsh 4.1 ASCII), .mesh (MEDIT ASCII)\n"
             "  OUT: .vtu, .msh, .mesh, .inp, .off, .stl, .ply, .obj (surface formats get the faces)");
   if (args.help_requested()) {
@@ -32,6 +33,7 @@ int cmd_convert(const std::vector<std::string>& argv) {
   MeshWriteOptions options;
   options.vtu_base64 = args.has("base64");
   options.ply_ascii = args.has("ply-ascii");
+  options.vtu_compress = !args.has("no-compress");
   write_mesh(out, mesh, options);
   return 0;
 }

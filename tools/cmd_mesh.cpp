@@ -138,6 +138,8 @@ int finish(const Args& args, const std::string& input, const Volume& volume, con
   t0 = std::chrono::steady_clock::now();
   MeshWriteOptions wo;
   wo.vtu_base64 = args.has("base64");
+  wo.ply_ascii = args.has("ply-ascii");
+  wo.vtu_compress = !args.has("no-compress");
   write_mesh(out, r.mesh, wo);
   report["timings_ms"]["write"] = ms_since(t0);
 
@@ -190,7 +192,9 @@ int cmd_mesh(const std::vector<std::string>& argv) {
       {"out", true, "output mesh: .vtu .msh .mesh .inp .off .stl .ply .obj ({tol}: the tolerance, for --tol a,b,c)",
        false, 'o'},
       {"report", true, "write a JSON report (parameters, counts, timings, quality, check; {tol} as in --out)"},
-      {"base64", false, "VTU: inline base64 instead of appended raw data"},
+      {"base64", false, "VTU: inline base64 (uncompressed) instead of appended binary data"},
+      {"no-compress", false, "VTU: appended data without zlib compression (faster to write, 2-4x larger)"},
+      {"ply-ascii", false, "PLY: ascii with a per-face tag instead of binary little endian (no tags)"},
       {"no-check", false, "skip the checker (no check in the report)"},
       {"quiet", false, "print nothing on success"},
   };

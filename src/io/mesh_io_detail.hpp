@@ -30,6 +30,7 @@ class OutBuf {
     if (buf_.size() + s.size() > kCap) flush();
     if (s.size() > kCap) {
       os_.write(s.data(), std::streamsize(s.size()));
+      flushed_ += s.size();
     } else {
       buf_.append(s);
     }
@@ -54,7 +55,18 @@ class OutBuf {
   // Flushes into the stream (the stream's own state is checked by AtomicFile::commit).
   void flush() {
     if (!buf_.empty()) os_.write(buf_.data(), std::streamsize(buf_.size()));
+    flushed_ += buf_.size();
     buf_.clear();
+  }
+  // Bytes put so far: the position in the file of the next byte.
+  uint64_t tell() const { return flushed_ + buf_.size(); }
+  // Overwrites n bytes at an earlier position (e.g. a size known only after the data), then goes on
+  // at the end.
+  void patch(uint64_t at, const void* p, size_t n) {
+    flush();
+    os_.seekp(std::streamoff(at));
+    os_.write(static_cast<const char*>(p), std::streamsize(n));
+    os_.seekp(0, std::ios::end);
   }
 
  private:
@@ -69,6 +81,7 @@ class OutBuf {
   static constexpr size_t kCap = size_t(1) << 20;
   std::ostream& os_;
   std::string buf_;
+  uint64_t flushed_ = 0;
 };
 
 // Lower-case extension including the dot (".vtu"), or "" when there is none.

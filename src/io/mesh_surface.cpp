@@ -2,8 +2,10 @@
 // faces only (for a volume mesh: its boundary triangles and quads, in that order) over the vertices
 // those faces use, renumbered in their original order. STL splits each quad (a,b,c,d) into (a,b,c)
 // and (a,c,d) and stores the unit normal of each triangle (zero for a degenerate one). PLY stores
-// coordinates as double and a per-face int `tag`; OBJ starts a group "g <tag name>" whenever the tag
-// changes.
+// coordinates as double; ascii PLY adds a per-face int `tag`, binary PLY does not: meshio's binary
+// reader (5.x) takes the face element's properties column by column, so any property after
+// `vertex_indices` is read as list counts (its IndexError). OBJ starts a group "g <tag name>"
+// whenever the tag changes.
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -118,11 +120,13 @@ void write_ply(const std::string& path, const Mesh& mesh, const MeshWriteOptions
   AtomicFile file(path);
   OutBuf o(file.stream());
   o.put("ply\nformat ").put(options.ply_ascii ? "ascii" : "binary_little_endian").put(" 1.0\n");
-  o.put("comment written by ivmesh; tag: 1 iso1, 2 iso2, 3 outer, 4 volume_edge\n");
+  o.put(options.ply_ascii ? "comment written by ivmesh; tag: 1 iso1, 2 iso2, 3 outer, 4 volume_edge\n"
+                          : "comment written by ivmesh; boundary tags only in ascii PLY (--ply-ascii)\n");
   o.put("element vertex ").num(uint64_t(s.used.size())).put('\n');
   o.put("property double x\nproperty double y\nproperty double z\n");
   o.put("element face ").num(uint64_t(s.ntri + s.nquad)).put('\n');
-  o.put("property list uchar int vertex_indices\nproperty int tag\nend_header\n");
+  o.put("property list uchar int vertex_indices\n").put(options.ply_ascii ? "property int tag\n" : "");
+  o.put("end_header\n");
   if (options.ply_ascii) {
     for (const uint32_t v : s.used) o.num(mesh.x[v]).put(' ').num(mesh.y[v]).put(' ').num(mesh.z[v]).put('\n');
     for (size_t f = 0; f < s.ntri; ++f) {
@@ -143,12 +147,10 @@ void write_ply(const std::string& path, const Mesh& mesh, const MeshWriteOptions
     for (size_t f = 0; f < s.ntri; ++f) {
       o.pod(uint8_t(3));
       for (int k = 0; k < 3; ++k) o.pod(int32_t(s.remap[mesh.tris[3 * f + k]]));
-      o.pod(tri_tag(mesh, f));
     }
     for (size_t f = 0; f < s.nquad; ++f) {
       o.pod(uint8_t(4));
       for (int k = 0; k < 4; ++k) o.pod(int32_t(s.remap[mesh.quads[4 * f + k]]));
-      o.pod(quad_tag(mesh, f));
     }
   }
   o.flush();

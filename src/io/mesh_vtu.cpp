@@ -2,7 +2,11 @@
 // Writer: Points Float64; connectivity/offsets Int32 when they fit, else Int64; types UInt8; cell
 // data `region`, `tag`, `dim` (Int32). Cells: tets (10), hexes (12), then the boundary faces as
 // triangles (5) and quads (9). Data is raw appended by default (offsets count from the byte after
-// the '_' marker) or base64 inline (header and data encoded separately, as VTK does).
+// the '_' marker), zlib-compressed in VTK's block layout (vtkZLibDataCompressor, which ParaView and
+// meshio read; each offset is filled in once the compressed sizes are known, into a field
+// reserved after `offset="`: the digits, `"/>`, then spaces, as meshio matches offsets by their
+// exact text), or uncompressed (vtu_compress false), or base64 inline, uncompressed (header and data
+// encoded separately, as VTK does).
 // Reader: one Piece; ascii, binary (inline base64) and appended (raw or base64) DataArrays; UInt32
 // or UInt64 headers; vtkZLibDataCompressor; either byte order. Every size is checked against the
 // bytes actually present before anything is allocated from it.
@@ -12,6 +16,7 @@
 #include <bit>
 #include <cctype>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <map>
@@ -19,6 +24,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "io/atomic_file.hpp"
 #include "io/base64.hpp"
 #include "io/mesh_io_detail.hpp"
@@ -69,6 +75,70 @@ class Base64Sink : public Sink {
   std::string pending_, enc_;
 };
 
+// Streams zlib blocks in VTK's layout: a UInt64 header [blocks, block size, size of a partial last
+// block (0: the last is full), compressed size of each block], then the blocks. The sizes are known
+// only after compressing, so the header is reserved first and filled in by finish(). Blocks are
+// compressed a batch at a time on all threads (each block alone, so the bytes do not depend on the
+// thread count).
+class ZlibSink : public Sink {
+ public:
+  ZlibSink(OutBuf& o, uint64_t bytes) : o_(o), header_at_(o.tell()), threads_(thread_count()) {
+    const uint64_t nblocks = (bytes + kBlock - 1) / kBlock;
+    header_.assign(3 + nblocks, 0);
+    header_[0] = nblocks;
+    header_[1] = kBlock;
+    header_[2] = bytes % kBlock;
+    o_.raw(header_.data(), header_.size() * sizeof(uint64_t));
+    batch_.resize(size_t(2 * threads_));
+    packed_.resize(batch_.size());
+  }
+  void write(const void* p, size_t n) override {
+    const char* c = static_cast<const char*>(p);
+    while (n > 0) {
+      std::string& block = batch_[filled_];
+      const size_t take = std::min(n, kBlock - block.size());
+      block.append(c, take);
+      c += take;
+      n -= take;
+      if (block.size() == kBlock && ++filled_ == batch_.size()) compress_batch();
+    }
+  }
+  void finish() {
+    if (!batch_[filled_].empty()) ++filled_;
+    compress_batch();
+    if (done_ + 3 != header_.size()) throw internal_error("VTU writer: an array is shorter than declared");
+    o_.patch(header_at_, header_.data(), header_.size() * sizeof(uint64_t));
+  }
+
+ private:
+  void compress_batch() {
+    if (done_ + 3 + filled_ > header_.size()) throw internal_error("VTU writer: an array is longer than declared");
+    parallel_tasks(filled_, threads_, [&](int, size_t b) {
+      uLongf n = compressBound(uLong(batch_[b].size()));
+      packed_[b].resize(n);
+      // Level 1: most of the size gain of the default level at a fraction of its time.
+      const Bytef* in = reinterpret_cast<const Bytef*>(batch_[b].data());
+      if (compress2(packed_[b].data(), &n, in, uLong(batch_[b].size()), 1) != Z_OK)
+        throw internal_error("VTU writer: zlib compress failed");
+      packed_[b].resize(n);
+    });
+    for (size_t b = 0; b < filled_; ++b) {
+      header_[3 + done_++] = packed_[b].size();
+      o_.raw(packed_[b].data(), packed_[b].size());
+      batch_[b].clear();
+    }
+    filled_ = 0;
+  }
+  static constexpr size_t kBlock = size_t(1) << 20;
+  OutBuf& o_;
+  uint64_t header_at_;
+  int threads_;
+  std::vector<uint64_t> header_;
+  std::vector<std::string> batch_;       // blocks waiting to be compressed (batch_[filled_] filling)
+  std::vector<std::vector<Bytef>> packed_;
+  size_t filled_ = 0, done_ = 0;
+};
+
 struct OutArray {
   const char* name;
   const char* type;
@@ -91,6 +161,48 @@ void stream_values(Sink& s, size_t n, F value) {
     }
   }
   if (k) s.write(buf, k * sizeof(T));
+}
+
+constexpr size_t kOffsetField = 24;  // any uint64, `"/>`, padding spaces
+
+void write_base64_array(OutBuf& o, const OutArray& a) {
+  o.put(" format=\"binary\">\n");
+  {
+    Base64Sink h(o);
+    const uint64_t n = a.bytes;
+    h.write(&n, sizeof n);
+    h.finish();
+  }
+  Base64Sink d(o);
+  a.produce(d);
+  d.finish();
+  o.put("\n        </DataArray>\n");
+}
+
+// The AppendedData section: each array (its size header and raw data, or its zlib blocks) at an
+// offset from the byte after '_', written into the placeholder that emit() left for it.
+void write_appended(OutBuf& o, const std::vector<std::pair<const OutArray*, uint64_t>>& arrays, bool compress) {
+  o.put("  <AppendedData encoding=\"raw\">\n   _");
+  const uint64_t start = o.tell();
+  std::vector<uint64_t> offsets;
+  for (const auto& [a, where] : arrays) {
+    offsets.push_back(o.tell() - start);
+    if (compress) {
+      ZlibSink z(o, a->bytes);
+      a->produce(z);
+      z.finish();
+    } else {
+      RawSink raw(o);
+      o.pod(a->bytes);
+      a->produce(raw);
+    }
+  }
+  o.put("\n  </AppendedData>\n");
+  for (size_t i = 0; i < arrays.size(); ++i) {
+    std::string field = std::to_string(offsets[i]) + "\"/>";
+    field.resize(kOffsetField, ' ');
+    o.patch(arrays[i].second, field.data(), kOffsetField);
+  }
 }
 
 }  // namespace
@@ -157,32 +269,20 @@ void write_vtu(const std::string& path, const Mesh& mesh, const MeshWriteOptions
 
   AtomicFile file(path);
   OutBuf o(file.stream());
+  const bool compress = options.vtu_compress && !options.vtu_base64;
   o.put("<?xml version=\"1.0\"?>\n");
-  o.put("<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n");
+  o.put("<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\"");
+  o.put(compress ? " compressor=\"vtkZLibDataCompressor\">\n" : ">\n");
   o.put("  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"").num(uint64_t(nv)).put("\" NumberOfCells=\"");
   o.num(uint64_t(nc)).put("\">\n");
-  uint64_t offset = 0;
-  std::vector<const OutArray*> appended;
+  std::vector<std::pair<const OutArray*, uint64_t>> appended;  // with where its offset goes
   auto emit = [&](const OutArray& a) {
     o.put("        <DataArray type=\"").put(a.type).put("\" Name=\"").put(a.name).put('"');
     if (a.components != 1) o.put(" NumberOfComponents=\"").num(a.components).put('"');
-    if (options.vtu_base64) {
-      o.put(" format=\"binary\">\n");
-      {
-        Base64Sink h(o);
-        const uint64_t n = a.bytes;
-        h.write(&n, sizeof n);
-        h.finish();
-      }
-      Base64Sink d(o);
-      a.produce(d);
-      d.finish();
-      o.put("\n        </DataArray>\n");
-    } else {
-      o.put(" format=\"appended\" offset=\"").num(offset).put("\"/>\n");
-      offset += 8 + a.bytes;
-      appended.push_back(&a);
-    }
+    if (options.vtu_base64) return write_base64_array(o, a);
+    o.put(" format=\"appended\" offset=\"");
+    appended.push_back({&a, o.tell()});
+    o.put("0\"/>").put(std::string(kOffsetField - 4, ' ')).put('\n');
   };
   o.put("      <Points>\n");
   for (const auto& a : points) emit(a);
@@ -191,16 +291,7 @@ void write_vtu(const std::string& path, const Mesh& mesh, const MeshWriteOptions
   o.put("      </Cells>\n      <CellData Scalars=\"region\">\n");
   for (const auto& a : celldata) emit(a);
   o.put("      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n");
-  if (!options.vtu_base64) {
-    o.put("  <AppendedData encoding=\"raw\">\n   _");
-    RawSink raw(o);
-    for (const auto* a : appended) {
-      const uint64_t n = a->bytes;
-      o.pod(n);
-      a->produce(raw);
-    }
-    o.put("\n  </AppendedData>\n");
-  }
+  if (!options.vtu_base64) write_appended(o, appended, compress);
   o.put("</VTKFile>\n");
   o.flush();
   file.commit();

@@ -8,7 +8,8 @@
 // "volume_edge" (other values "tag_N"); element tags are the global element index + 1 so a reader
 // can restore the order. MEDIT/Abaqus: region/tag as reference / ELSET (REGION<N>, ISO1, ISO2,
 // OUTER, VOLUME_EDGE). Surface formats write only the faces (quads split into two triangles for
-// STL) over the vertices they use, renumbered in their original order; PLY carries a face `tag`.
+// STL) over the vertices they use, renumbered in their original order; ascii PLY carries a face
+// `tag` (binary PLY does not, so that meshio reads it; see mesh_surface.cpp).
 // Errors: resource Error naming the file when it cannot be written, input Error when the mesh cannot
 // be expressed in the format (e.g. a surface format for a mesh without faces).
 #pragma once
@@ -19,7 +20,8 @@
 namespace ivmesh {
 
 struct MeshWriteOptions {
-  bool vtu_base64 = false;  // VTU: inline base64 instead of raw appended data
+  bool vtu_base64 = false;   // VTU: inline base64 (uncompressed) instead of raw appended data
+  bool vtu_compress = true;  // VTU appended data: zlib blocks (vtkZLibDataCompressor)
   bool ply_ascii = false;   // PLY: ascii instead of binary_little_endian
 };
 

@@ -1,6 +1,5 @@
 """Checks ivmesh convert's outputs with meshio; see meshio_roundtrip.sh. argv: TMPDIR IVMESH."""
 import os
-import struct
 import subprocess
 import sys
 import warnings
@@ -64,7 +63,7 @@ def same_volume_mesh(m, name, region_key=None, tag_key=None, exact=True):
             check(tag.get(t) == want, f"{name}: {tag_key} of {t}: {tag.get(t)}")
 
 
-for f in ("out_mixed.vtu", "out_b64.vtu"):
+for f in ("out_mixed.vtu", "out_raw.vtu", "out_b64.vtu"):  # zlib (the default), uncompressed, base64
     m = meshio.read(os.path.join(T, f))
     same_volume_mesh(m, f, "region", "tag")
     dim = per_type(m, "dim")
@@ -82,10 +81,41 @@ check(names.get("region_1") == 1 and names.get("region_3") == 3 and names.get("i
 m = meshio.read(os.path.join(T, "out_mixed.mesh"))
 same_volume_mesh(m, "out_mixed.mesh", "medit:ref", "medit:ref")
 
+# Abaqus: the volume elements, and the boundary as *SURFACE, TYPE=ELEMENT lines "element, Sk" that
+# must name exactly the tagged faces (Abaqus face numbering; meshio skips *SURFACE, so parse it).
 m = meshio.read(os.path.join(T, "out_mixed.inp"))
-same_volume_mesh(m, "out_mixed.inp")
-check({"REGION1", "REGION2", "REGION3", "ISO1", "ISO2", "VOLUME_EDGE"} <= set(m.cell_sets),
-      f"out_mixed.inp: element sets {sorted(m.cell_sets)}")
+check(len(m.points) == 12 and np.array_equal(m.points, ref.points), "out_mixed.inp: points")
+# Four of the hand-written triangles (on the cube side 3-4-8-7, cut along 3-8) are no tet's faces
+# (the tets cut it along 4-7): they have no element to hang on and stay S3 elements, the rest are
+# surfaces on element faces.
+check(per_type(m) == {"tetra": 6, "hexahedron": 1, "triangle": 4}, f"out_mixed.inp: cells {per_type(m)}")
+for t in ("tetra", "hexahedron"):
+    check(np.array_equal(conn(m, t), conn(ref, t)), f"out_mixed.inp: {t} connectivity")
+check({"REGION1", "REGION2", "REGION3"} <= set(m.cell_sets), f"out_mixed.inp: element sets {sorted(m.cell_sets)}")
+ABAQUS_FACES = {4: [(0, 1, 2), (0, 3, 1), (1, 3, 2), (2, 3, 0)],
+                8: [(0, 1, 2, 3), (4, 7, 6, 5), (0, 4, 5, 1), (1, 5, 6, 2), (2, 6, 7, 3), (3, 7, 4, 0)]}
+elements = list(conn(ref, "tetra")) + list(conn(ref, "hexahedron"))  # numbered 1.. in this order
+surfaces, name = {}, None
+for line in open(os.path.join(T, "out_mixed.inp")).read().splitlines():
+    if line.startswith("*"):
+        name = line.split("NAME=")[1] if line.startswith("*SURFACE, TYPE=ELEMENT") else None
+    elif name:
+        e, label = (x.strip() for x in line.split(","))
+        cell = elements[int(e) - 1]
+        surfaces.setdefault(name, []).append(frozenset(int(cell[i]) for i in ABAQUS_FACES[len(cell)][int(label[1:]) - 1]))
+element_faces = {frozenset(int(c[i]) for i in f) for c in elements for f in ABAQUS_FACES[len(c)]}
+want, loose = {}, []
+for t in ("triangle", "quad"):
+    for face, tag in zip(conn(ref, t), TAG[t]):
+        f = frozenset(int(v) for v in face)
+        if f in element_faces:
+            want.setdefault({1: "ISO1", 2: "ISO2", 4: "VOLUME_EDGE"}[tag], []).append(f)
+        else:
+            loose.append(f)
+check(len(loose) == 4 and sorted(map(sorted, loose)) == sorted(sorted(int(v) for v in f) for f in conn(m, "triangle")),
+      f"out_mixed.inp: the S3 elements are the faces on no tet: {loose}")
+check({k: sorted(map(sorted, v)) for k, v in surfaces.items()} == {k: sorted(map(sorted, v)) for k, v in want.items()},
+      f"out_mixed.inp: *SURFACE faces {surfaces}")
 
 # Surfaces: every vertex of this mesh is on its boundary, so the point order is kept.
 m = meshio.read(os.path.join(T, "out_tets.off"))
@@ -103,24 +133,12 @@ check(np.array_equal(m.points, ref.points), "out_ascii.ply: coordinates")
 tag = per_type(m, "tag")
 check(tag.get("triangle") == TAG["triangle"] and tag.get("quad") == TAG["quad"], f"out_ascii.ply: tags {tag}")
 
-# meshio 5's binary PLY reader mishandles a scalar face property after the index list, so the binary
-# file is checked with a direct parse of the (standard, row-wise) layout.
-with open(os.path.join(T, "out_mixed.ply"), "rb") as fh:
-    data = fh.read()
-head, body = data.split(b"end_header\n", 1)
-check(b"format binary_little_endian 1.0" in head and b"property int tag" in head, "out_mixed.ply: header")
-nv = int(head.split(b"element vertex ")[1].split(b"\n")[0])
-nf = int(head.split(b"element face ")[1].split(b"\n")[0])
-pts = np.frombuffer(body[: nv * 24], dtype="<f8").reshape(-1, 3)
-check(nv == 12 and np.array_equal(pts, ref.points), "out_mixed.ply: binary coordinates")
-at, faces, ftags = nv * 24, [], []
-for _ in range(nf):
-    n = body[at]
-    faces.append(struct.unpack_from("<%di" % n, body, at + 1))
-    ftags.append(struct.unpack_from("<i", body, at + 1 + 4 * n)[0])
-    at += 1 + 4 * n + 4
-check(at == len(body) and ftags == TAG["triangle"] + TAG["quad"], f"out_mixed.ply: binary faces and tags {ftags}")
-check([list(f) for f in faces[:12]] == conn(ref, "triangle").tolist(), "out_mixed.ply: binary triangles")
+# Binary PLY: meshio's reader takes only vertex_indices on faces, so the tags live in ascii PLY.
+m = meshio.read(os.path.join(T, "out_mixed.ply"))
+check(per_type(m) == {"triangle": 12, "quad": 5}, f"out_mixed.ply: {per_type(m)}")
+check(np.array_equal(m.points, ref.points), "out_mixed.ply: coordinates")
+for t in ("triangle", "quad"):
+    check(np.array_equal(conn(m, t), conn(ref, t)), f"out_mixed.ply: {t} connectivity")
 
 m = meshio.read(os.path.join(T, "out_mixed.obj"))
 check(per_type(m) == {"triangle": 12, "quad": 5}, f"out_mixed.obj: {per_type(m)}")
@@ -156,8 +174,9 @@ back = via_ivmesh(p, "meshio.mesh")
 if back is not None:
     same_volume_mesh(back, "ivmesh reading meshio.mesh", "medit:ref", "medit:ref")
 
-# VTK itself (ParaView's reader), when Debian's python3-vtk9 is installed: it must read both VTU
-# encodings, and what it writes (zlib-compressed appended raw, and ascii) must read through ivmesh.
+# VTK itself (ParaView's reader), when Debian's python3-vtk9 is installed: it must read every VTU
+# encoding, and what it writes (zlib-compressed appended raw, and ascii) must read through ivmesh;
+# its PLY reader must read both PLY files.
 try:
     import vtk
     from vtk.util.numpy_support import vtk_to_numpy
@@ -165,34 +184,46 @@ except ImportError:
     vtk = None
     print("python vtk not installed: skipping the VTK reader check")
 if vtk is not None:
-    for f in ("out_mixed.vtu", "out_b64.vtu"):
+    for f in ("out_mixed.vtu", "out_raw.vtu", "out_b64.vtu"):
         r = vtk.vtkXMLUnstructuredGridReader()
         r.SetFileName(os.path.join(T, f))
         r.Update()
         g = r.GetOutput()
         check(r.GetErrorCode() == 0 and g.GetNumberOfPoints() == 12 and g.GetNumberOfCells() == 24, f"VTK reads {f}")
-        if g.GetNumberOfCells() == 24:
-            types = list(vtk_to_numpy(g.GetCellTypesArray()))
-            check(types == [10] * 6 + [12] + [5] * 12 + [9] * 5, f"VTK {f}: cell types {types}")
-            tags = list(vtk_to_numpy(g.GetCellData().GetArray("tag")))
-            check(tags == [0] * 7 + TAG["triangle"] + TAG["quad"], f"VTK {f}: tags")
-            check(np.array_equal(vtk_to_numpy(g.GetPoints().GetData()), ref.points), f"VTK {f}: coordinates")
-            for mode, name in ((0, "vtk_ascii.vtu"), (2, "vtk_zlib.vtu")):
-                w = vtk.vtkXMLUnstructuredGridWriter()
-                w.SetFileName(os.path.join(T, name))
-                w.SetInputData(g)
-                w.SetDataMode(mode)
-                if mode == 2:
-                    w.SetCompressorTypeToZLib()
-                    w.SetHeaderTypeToUInt64()
-                w.Write()
-                back = via_ivmesh(os.path.join(T, name), name)
-                if back is not None:
-                    same_volume_mesh(back, "ivmesh reading " + name, "medit:ref", "medit:ref", exact=(mode == 2))
-            break
+        if g.GetNumberOfCells() != 24:
+            continue
+        types = list(vtk_to_numpy(g.GetCellTypesArray()))
+        check(types == [10] * 6 + [12] + [5] * 12 + [9] * 5, f"VTK {f}: cell types {types}")
+        tags = list(vtk_to_numpy(g.GetCellData().GetArray("tag")))
+        check(tags == [0] * 7 + TAG["triangle"] + TAG["quad"], f"VTK {f}: tags")
+        check(np.array_equal(vtk_to_numpy(g.GetPoints().GetData()), ref.points), f"VTK {f}: coordinates")
+        if f != "out_mixed.vtu":
+            continue
+        for mode, name in ((0, "vtk_ascii.vtu"), (2, "vtk_zlib.vtu")):
+            w = vtk.vtkXMLUnstructuredGridWriter()
+            w.SetFileName(os.path.join(T, name))
+            w.SetInputData(g)
+            w.SetDataMode(mode)
+            if mode == 2:
+                w.SetCompressorTypeToZLib()
+                w.SetHeaderTypeToUInt64()
+            w.Write()
+            back = via_ivmesh(os.path.join(T, name), name)
+            if back is not None:
+                same_volume_mesh(back, "ivmesh reading " + name, "medit:ref", "medit:ref", exact=(mode == 2))
+    # A second PLY reader: VTK's, on the binary and the ascii file.
+    for f in ("out_mixed.ply", "out_ascii.ply"):
+        r = vtk.vtkPLYReader()
+        r.SetFileName(os.path.join(T, f))
+        r.Update()
+        p = r.GetOutput()
+        check(p.GetNumberOfPoints() == 12 and p.GetNumberOfPolys() == 17, f"VTK reads {f}: {p.GetNumberOfPolys()} faces")
+        if p.GetNumberOfPoints() == 12:
+            check(np.array_equal(vtk_to_numpy(p.GetPoints().GetData()), ref.points.astype(np.float32)) or
+                  np.array_equal(vtk_to_numpy(p.GetPoints().GetData()), ref.points), f"VTK {f}: coordinates")
 
 if failures:
     print(f"{len(failures)} check(s) failed")
     sys.exit(1)
-print("meshio accepted: vtu (raw, base64), msh, mesh, inp, off, stl, ply (ascii; binary parsed directly), obj;"
+print("meshio accepted: vtu (zlib, raw, base64), msh, mesh, inp (+ *SURFACE parsed), off, stl, ply (binary, ascii), obj;"
       " ivmesh read meshio's zlib/raw/ascii vtu and medit")

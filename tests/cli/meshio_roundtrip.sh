@@ -80,6 +80,9 @@ for f in mixed.vtu mixed.msh mixed.mesh mixed.inp mixed.stl mixed.ply mixed.obj 
   "$IVMESH" convert "$T/${f%%.*}.mesh" "$T/out_$f"
 done
 "$IVMESH" convert "$T/mixed.mesh" "$T/out_b64.vtu" --base64
+"$IVMESH" convert "$T/mixed.mesh" "$T/out_raw.vtu" --no-compress
+grep -q 'compressor="vtkZLibDataCompressor"' "$T/out_mixed.vtu"
+if grep -q 'compressor=' "$T/out_raw.vtu" "$T/out_b64.vtu"; then echo "--no-compress/--base64 wrote a compressed VTU"; exit 1; fi
 "$IVMESH" convert "$T/mixed.mesh" "$T/out_ascii.ply" --ply-ascii
 grep -q 'format="binary"' "$T/out_b64.vtu"
 grep -q 'encoding="raw"' "$T/out_mixed.vtu"
