@@ -30,6 +30,15 @@ target_include_directories(ivmesh_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(ivmesh_lib PUBLIC ZLIB::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/version.cpp PROPERTIES
   COMPILE_DEFINITIONS IVMESH_VERSION="${PROJECT_VERSION}")
+# HDF5 (Debian's serial libhdf5-dev) holds the heavy data of XDMF output, the format dolfinx reads.
+# Only src/io/mesh_xdmf.cpp sees its headers, so the rest of the library stays HDF5-free. FindHDF5
+# needs the C language.
+enable_language(C)
+set(HDF5_PREFER_PARALLEL OFF)
+find_package(HDF5 REQUIRED COMPONENTS C)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/io/mesh_xdmf.cpp PROPERTIES
+  INCLUDE_DIRECTORIES "${HDF5_C_INCLUDE_DIRS};${HDF5_INCLUDE_DIRS}" COMPILE_DEFINITIONS "${HDF5_C_DEFINITIONS}")
+target_link_libraries(ivmesh_lib PRIVATE ${HDF5_C_LIBRARIES})
 # The reference kernels must match the shaders bit for bit: no FMA contraction there (nor in the
 # Jacobi eigen-solve of core/qef.cpp, which the qef_solve twin shares).
 file(GLOB_RECURSE IVMESH_REF_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/octree/ref/*.cpp)

@@ -288,6 +288,27 @@ TEST_CASE("other formats have the expected shape", "[io][mesh]") {
   CHECK_FALSE(fs::exists(dir.file("bare.off")));
 }
 
+TEST_CASE("xdmf: one volume element type, three grids over one .h5, nothing else left", "[io][mesh]") {
+  TempDir dir;
+  write_mesh(dir.file("t.xdmf"), tet_cube());
+  const std::string x = slurp(dir.file("t.xdmf"));
+  CHECK(x.find("<Grid Name=\"mesh\"") != std::string::npos);
+  CHECK(x.find("<Grid Name=\"region\"") != std::string::npos);
+  CHECK(x.find("<Grid Name=\"tag\"") != std::string::npos);
+  CHECK(x.find("TopologyType=\"Tetrahedron\" NumberOfElements=\"6\" NodesPerElement=\"4\"") != std::string::npos);
+  CHECK(x.find("TopologyType=\"Triangle\" NumberOfElements=\"12\"") != std::string::npos);
+  CHECK(x.find(">t.h5:/tag/values<") != std::string::npos);  // relative to the .xdmf
+  CHECK(fs::file_size(dir.file("t.h5")) > 8 * 3 * 8);
+  write_mesh(dir.file("h.xdmf"), hex_pair());
+  CHECK(slurp(dir.file("h.xdmf")).find("TopologyType=\"Hexahedron\"") != std::string::npos);
+  CHECK(slurp(dir.file("h.xdmf")).find("TopologyType=\"Quadrilateral\"") != std::string::npos);
+  Mesh shell = tet_cube();
+  shell.tets.clear();
+  shell.tet_region.clear();
+  CHECK_THROWS_AS(write_mesh(dir.file("s.xdmf"), shell), Error);
+  CHECK(dir.count() == 4);  // t.xdmf t.h5 h.xdmf h.h5: no temporaries, nothing for the refused mesh
+}
+
 TEST_CASE("a failed write leaves no file; a rewrite replaces the old file", "[io][mesh]") {
   TempDir dir;
   const std::string missing = dir.file("no_such_folder/out.vtu");
@@ -299,7 +320,7 @@ TEST_CASE("a failed write leaves no file; a rewrite replaces the old file", "[io
     CHECK(std::string(e.what()).find("out.vtu") != std::string::npos);
   }
   CHECK_FALSE(fs::exists(missing));
-  for (const char* ext : {".vtu", ".msh", ".mesh", ".inp", ".off", ".stl", ".ply", ".obj"})
+  for (const char* ext : {".vtu", ".msh", ".mesh", ".inp", ".xdmf", ".off", ".stl", ".ply", ".obj"})
     CHECK_THROWS_AS(write_mesh(dir.file(std::string("no_such_folder/x") + ext), tet_cube()), Error);
   CHECK_THROWS_AS(write_mesh(dir.file("x.unknown"), tet_cube()), Error);
 

@@ -18,7 +18,7 @@ int cmd_convert(const std::vector<std::string>& argv) {
             2, 2,
             "convert IN OUT [--base64] [--no-compress] [--ply-ascii]\n"
             "  IN: .vtu, .msh (Gmsh 4.1 ASCII), .mesh (MEDIT ASCII)\n"
-            "  OUT: .vtu, .msh, .mesh, .inp, .off, .stl, .ply, .obj (surface formats get the faces)");
+            "  OUT: .vtu, .msh, .mesh, .inp, .xdmf (+ .h5), .off, .stl, .ply, .obj (surface formats get the faces)");
   if (args.help_requested()) {
     std::fputs(args.help_text().c_str(), stdout);
     return 0;
@@ -27,7 +27,7 @@ int cmd_convert(const std::vector<std::string>& argv) {
   const std::string out = args.positional()[1];
   if (!is_mesh_read_extension(in)) throw usage_error("convert: cannot read '" + in + "' (readable: .vtu, .msh, .mesh)");
   if (!is_mesh_write_extension(out))
-    throw usage_error("convert: cannot write '" + out + "' (use .vtu, .msh, .mesh, .inp, .off, .stl, .ply or .obj)");
+    throw usage_error("convert: cannot write '" + out + "' (use .vtu, .msh, .mesh, .inp, .xdmf, .off, .stl, .ply or .obj)");
   check_output_path("convert", "", out);
   const Mesh mesh = read_mesh(in);
   MeshWriteOptions options;

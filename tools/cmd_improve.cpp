@@ -29,7 +29,7 @@ int cmd_improve(const std::vector<std::string>& argv) {
   }
   const std::string in = args.positional()[0], out = args.positional()[1];
   if (!is_mesh_read_extension(in)) throw usage_error("improve: cannot read '" + in + "' (readable: .vtu, .msh, .mesh)");
-  if (!is_mesh_write_extension(out)) throw usage_error("improve: cannot write '" + out + "' (use .vtu, .msh, .mesh or .inp)");
+  if (!is_mesh_write_extension(out)) throw usage_error("improve: cannot write '" + out + "' (use .vtu, .msh, .mesh, .inp or .xdmf)");
   const std::string ext = out.substr(out.find_last_of('.') + 1);
   if (ext == "off" || ext == "stl" || ext == "ply" || ext == "obj")
     throw usage_error("improve: " + out + " is a surface format; tets need .vtu .msh .mesh or .inp");

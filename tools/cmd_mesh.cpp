@@ -189,7 +189,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   const auto region_specs = mesh_option_specs();
   spec.insert(spec.end(), region_specs.begin(), region_specs.end());
   const std::vector<OptionSpec> own = {
-      {"out", true, "output mesh: .vtu .msh .mesh .inp .off .stl .ply .obj ({tol}: the tolerance, for --tol a,b,c)",
+      {"out", true, "output mesh: .vtu .msh .mesh .inp .xdmf .off .stl .ply .obj ({tol}: the tolerance, for --tol a,b,c)",
        false, 'o'},
       {"report", true, "write a JSON report (parameters, counts, timings, quality, check; {tol} as in --out)"},
       {"base64", false, "VTU: inline base64 (uncompressed) instead of appended binary data"},
@@ -213,11 +213,11 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   if (!args.has("out")) throw usage_error("mesh: --out FILE is required");
   const std::string out = args.get("out");
   if (!is_mesh_write_extension(out))
-    throw usage_error("mesh: --out " + out + ": unknown mesh extension (use .vtu .msh .mesh .inp .off .stl .ply .obj)");
+    throw usage_error("mesh: --out " + out + ": unknown mesh extension (use .vtu .msh .mesh .inp .xdmf .off .stl .ply .obj)");
   const bool surface_elem = p.element == ElementType::tri || p.element == ElementType::quad;
   const std::string ext = out.substr(out.find_last_of('.') + 1);
   if (!surface_elem && (ext == "off" || ext == "stl" || ext == "ply" || ext == "obj"))
-    throw usage_error("mesh: --out " + out + " is a surface format; volume elements need .vtu .msh .mesh or .inp");
+    throw usage_error("mesh: --out " + out + " is a surface format; volume elements need .vtu .msh .mesh .inp or .xdmf");
   const std::vector<std::string> tol_text = tol_list_from(args);
   std::vector<double> tols;
   for (const std::string& t : tol_text) tols.push_back(parse_double(t, "--tol"));

@@ -17,6 +17,9 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   std::ostream& stream() { return out_; }
+  // The temporary's name, for a library that writes the file itself (HDF5); nothing may be written
+  // to stream() then.
+  const std::string& temp_path() const { return temp_; }
   // Flushes, checks every write succeeded, and renames into place; throws resource Error otherwise.
   void commit();
 

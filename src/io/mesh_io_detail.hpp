@@ -206,6 +206,7 @@ void write_off(const std::string& path, const Mesh& mesh);
 void write_stl(const std::string& path, const Mesh& mesh);
 void write_ply(const std::string& path, const Mesh& mesh, const MeshWriteOptions& options);
 void write_obj(const std::string& path, const Mesh& mesh);
+void write_xdmf(const std::string& path, const Mesh& mesh);
 
 // Readers.
 Mesh read_vtu(const std::string& path);

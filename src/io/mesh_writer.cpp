@@ -24,7 +24,7 @@ std::string lower_extension(const std::string& path) {
 
 bool is_mesh_write_extension(const std::string& path) {
   const std::string ext = detail::lower_extension(path);
-  for (const char* e : {".vtu", ".msh", ".mesh", ".inp", ".off", ".stl", ".ply", ".obj"})
+  for (const char* e : {".vtu", ".msh", ".mesh", ".inp", ".xdmf", ".off", ".stl", ".ply", ".obj"})
     if (ext == e) return true;
   return false;
 }
@@ -63,8 +63,9 @@ void write_mesh(const std::string& path, const Mesh& mesh, const MeshWriteOption
   if (ext == ".stl") return detail::write_stl(path, mesh);
   if (ext == ".ply") return detail::write_ply(path, mesh, options);
   if (ext == ".obj") return detail::write_obj(path, mesh);
+  if (ext == ".xdmf") return detail::write_xdmf(path, mesh);
   throw usage_error(path + ": unknown mesh format '" + ext +
-                    "' (use .vtu, .msh, .mesh, .inp, .off, .stl, .ply or .obj)");
+                    "' (use .vtu, .msh, .mesh, .inp, .xdmf, .off, .stl, .ply or .obj)");
 }
 
 }  // namespace ivmesh

@@ -1,5 +1,6 @@
 // Mesh writers, chosen by extension: .vtu (VTK XML, binary appended/base64, tags as cell data),
-// .msh (Gmsh 4.1 ASCII, physical groups), .mesh (MEDIT, references), .inp (Abaqus),
+// .msh (Gmsh 4.1 ASCII, physical groups), .mesh (MEDIT, references), .inp (Abaqus), .xdmf (XDMF 3 +
+// a .h5 beside it, for dolfinx: cell tags `region`, facet tags `tag`; see mesh_xdmf.cpp),
 // .off/.stl/.ply/.obj (surfaces). Atomic: temporary file in the same folder, renamed when complete.
 //
 // Element order in every format: tets, hexes, then boundary triangles and quads, each in Mesh order.
