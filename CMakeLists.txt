@@ -8,6 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 
 option(IVMESH_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(IVMESH_TESTS "Build the test suite" ON)
@@ -25,8 +26,9 @@ find_package(Threads REQUIRED)
 # The library: every .cpp under src/ (one responsibility per file; folders follow DESIGN.md §1).
 file(GLOB_RECURSE IVMESH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(ivmesh_lib STATIC ${IVMESH_SOURCES})
-set_target_properties(ivmesh_lib PROPERTIES OUTPUT_NAME ivmesh)
-target_include_directories(ivmesh_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+set_target_properties(ivmesh_lib PROPERTIES OUTPUT_NAME ivmesh EXPORT_NAME ivmesh)
+target_include_directories(ivmesh_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
+                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ivmesh>)
 target_link_libraries(ivmesh_lib PUBLIC ZLIB::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/version.cpp PROPERTIES
   COMPILE_DEFINITIONS IVMESH_VERSION="${PROJECT_VERSION}")
@@ -95,6 +97,29 @@ if(IVMESH_TESTS)
       SKIP_RETURN_CODE 77)
   endforeach()
 endif()
+
+# ---- Install and package: `cmake --install build [--prefix P]` installs the CLI, the static library
+# with its headers (under include/ivmesh, e.g. #include "extract/mesher.hpp") and a CMake package
+# (find_package(ivmesh) gives ivmesh::ivmesh); `cpack --config build/CPackConfig.cmake` builds a .deb.
+include(CMakePackageConfigHelpers)
+set(IVMESH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ivmesh)
+install(TARGETS ivmesh RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ivmesh_lib EXPORT ivmeshTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/src/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ivmesh
+        FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT ivmeshTargets NAMESPACE ivmesh:: DESTINATION ${IVMESH_CMAKE_DIR})
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/ivmeshConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/ivmeshConfig.cmake INSTALL_DESTINATION ${IVMESH_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/ivmeshConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/ivmeshConfig.cmake ${CMAKE_BINARY_DIR}/ivmeshConfigVersion.cmake
+        DESTINATION ${IVMESH_CMAKE_DIR})
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_CONTACT "ivmesh developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "volumetric images to tetrahedral, hexahedral and surface FE meshes")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # the run-time libraries (zlib, HDF5) from dpkg-shlibdeps
+include(CPack)
+# ---- end of the install block ------------------------------------------------------------------
 
 # ---- Hardening: fuzz targets and the soak helper (owned by the hardening work; see tools/fuzz.sh,
 # tools/soak.sh) ------------------------------------------------------------------------------------
