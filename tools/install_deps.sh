@@ -3,8 +3,7 @@
 # Sourced or run by tools/demo.sh and tools/test.sh; extra package names may be passed as arguments.
 set -euo pipefail
 pkgs=(g++ clang libclang-rt-14-dev cmake ninja-build pkg-config zlib1g-dev libvulkan-dev mesa-vulkan-drivers glslang-tools
-      libglm-dev catch2 nlohmann-json3-dev vulkan-tools python3 python3-numpy python3-meshio python3-vtk9
-      libhdf5-dev python3-dolfinx dpkg-dev "$@")
+      libglm-dev catch2 nlohmann-json3-dev vulkan-tools python3 python3-numpy python3-meshio libhdf5-dev "$@")
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
