@@ -193,7 +193,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
        false, 'o'},
       {"report", true, "write a JSON report (parameters, counts, timings, quality, check; {tol} as in --out)"},
       {"base64", false, "VTU: inline base64 (uncompressed) instead of appended binary data"},
-      {"no-compress", false, "VTU: appended data without zlib compression (faster to write, 2-4x larger)"},
+      {"no-compress", false, "VTU: appended data without zlib compression (faster to write, about 4x larger)"},
       {"ply-ascii", false, "PLY: ascii with a per-face tag instead of binary little endian (no tags)"},
       {"no-check", false, "skip the checker (no check in the report)"},
       {"quiet", false, "print nothing on success"},
