@@ -9,6 +9,7 @@
 #include "io/mesh_reader.hpp"
 #include "io/mesh_writer.hpp"
 #include "io/volume_reader.hpp"
+#include "output_paths.hpp"
 #include "quality/improve.hpp"
 #include "quality/summary.hpp"
 #include "volume_options.hpp"
@@ -28,11 +29,12 @@ int cmd_improve(const std::vector<std::string>& argv) {
   }
   const std::string in = args.positional()[0], out = args.positional()[1];
   if (!is_mesh_read_extension(in)) throw usage_error("improve: cannot read '" + in + "' (readable: .vtu, .msh, .mesh)");
-  if (!is_mesh_write_extension(out)) throw usage_error("improve: cannot write '" + out + "' (use .vtu, .msh, .mesh or .inp)");
+  if (!is_mesh_write_extension(out)) throw usage_error("improve: cannot write '" + out + "' (use .vtu, .msh, .mesh, .inp or .xdmf)");
   const std::string ext = out.substr(out.find_last_of('.') + 1);
   if (ext == "off" || ext == "stl" || ext == "ply" || ext == "obj")
     throw usage_error("improve: " + out + " is a surface format; tets need .vtu .msh .mesh or .inp");
   if (!args.has("volume") || !args.has("iso")) throw usage_error("improve: --volume V and --iso A are required");
+  check_output_path("improve", "", out);
   ImproveOptions o;
   o.iso1 = parse_double(args.get("iso"), "--iso");
   o.iso2 = args.has("iso2") ? parse_double(args.get("iso2"), "--iso2") : o.iso1;

@@ -10,10 +10,12 @@
 
 #include "backend_options.hpp"
 #include "mesh_options.hpp"
+#include "output_paths.hpp"
 #include "check/checker.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
 #include "core/memory.hpp"
+#include "core/version.hpp"
 #include "extract/mesher.hpp"
 #include "io/atomic_file.hpp"
 #include "io/mesh_writer.hpp"
@@ -131,6 +133,7 @@ nlohmann::json parameters_json(const MeshParams& p, const std::string& out) {
 int finish(const Args& args, const std::string& input, const Volume& volume, const MeshParams& p, MeshResult& r,
            const std::string& out, const std::string& report_path, double read_ms) {
   nlohmann::json report;
+  report["ivmesh_version"] = version();
   report["timings_ms"]["read"] = read_ms;
   for (auto& [k, v] : r.timings_ms) report["timings_ms"][k] = v;
   auto t0 = std::chrono::steady_clock::now();
@@ -149,6 +152,8 @@ int finish(const Args& args, const std::string& input, const Volume& volume, con
   t0 = std::chrono::steady_clock::now();
   MeshWriteOptions wo;
   wo.vtu_base64 = args.has("base64");
+  wo.ply_ascii = args.has("ply-ascii");
+  wo.vtu_compress = !args.has("no-compress");
   write_mesh(out, r.mesh, wo);
   report["timings_ms"]["write"] = ms_since(t0);
 
@@ -160,11 +165,12 @@ int finish(const Args& args, const std::string& input, const Volume& volume, con
   report["counts"] = {{"vertices", r.mesh.num_vertices()}, {"tets", r.mesh.num_tets()},
                       {"hexes", r.mesh.num_hexes()}, {"triangles", r.mesh.num_tris()},
                       {"quads", r.mesh.num_quads()}};
-  for (auto& [k, v] : r.counters) report["extraction"][k] = v;
+  // Counts as integers; the few real-valued figures (e.g. a minimum scaled Jacobian) stay numbers.
+  for (auto& [k, v] : r.counters)
+    report["counters"][k] = v == std::floor(v) && std::fabs(v) < 9e15 ? nlohmann::json(int64_t(v)) : nlohmann::json(v);
   report["backend"] = {{"requested", backend_name(p.backend)}, {"used", r.backend}, {"device", r.device}};
   if (!r.backend_note.empty()) report["backend"]["note"] = r.backend_note;
   for (auto& [k, v] : r.device_ms) report["backend"]["device_ms"][k] = v;
-  report["counters"] = report["extraction"];  // the same figures under the name scripts look for
   if (!r.quality_before.is_null()) report["quality_before"] = r.quality_before;
   if (!r.quality_after.is_null()) report["quality_after"] = r.quality_after;
   if (!check.is_null()) report["check"] = check;
@@ -198,9 +204,12 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   const auto region_specs = mesh_option_specs();
   spec.insert(spec.end(), region_specs.begin(), region_specs.end());
   const std::vector<OptionSpec> own = {
-      {"out", true, "output mesh: .vtu .msh .mesh .inp .off .stl .ply .obj ({tol}: the tolerance, for --tol a,b,c)"},
+      {"out", true, "output mesh: .vtu .msh .mesh .inp .xdmf .off .stl .ply .obj ({tol}: the tolerance, for --tol a,b,c)",
+       false, 'o'},
       {"report", true, "write a JSON report (parameters, counts, timings, quality, check; {tol} as in --out)"},
-      {"base64", false, "VTU: inline base64 instead of appended raw data"},
+      {"base64", false, "VTU: inline base64 (uncompressed) instead of appended binary data"},
+      {"no-compress", false, "VTU: appended data without zlib compression (faster to write, about 4x larger)"},
+      {"ply-ascii", false, "PLY: ascii with a per-face tag instead of binary little endian (no tags)"},
       {"no-check", false, "skip the checker (no check in the report)"},
       {"quiet", false, "print nothing on success"},
   };
@@ -219,11 +228,11 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   if (!args.has("out")) throw usage_error("mesh: --out FILE is required");
   const std::string out = args.get("out");
   if (!is_mesh_write_extension(out))
-    throw usage_error("mesh: --out " + out + ": unknown mesh extension (use .vtu .msh .mesh .inp .off .stl .ply .obj)");
+    throw usage_error("mesh: --out " + out + ": unknown mesh extension (use .vtu .msh .mesh .inp .xdmf .off .stl .ply .obj)");
   const bool surface_elem = p.element == ElementType::tri || p.element == ElementType::quad;
   const std::string ext = out.substr(out.find_last_of('.') + 1);
   if (!surface_elem && (ext == "off" || ext == "stl" || ext == "ply" || ext == "obj"))
-    throw usage_error("mesh: --out " + out + " is a surface format; volume elements need .vtu .msh .mesh or .inp");
+    throw usage_error("mesh: --out " + out + " is a surface format; volume elements need .vtu .msh .mesh .inp or .xdmf");
   const std::vector<std::string> tol_text = tol_list_from(args);
   std::vector<double> tols;
   for (const std::string& t : tol_text) tols.push_back(parse_double(t, "--tol"));
@@ -233,6 +242,10 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   for (double t : tols) {
     p.selection.tol = t;
     validate_params(p);
+  }
+  for (const std::string& t : tol_text) {
+    check_output_path("mesh", "--out", with_tol(out, t));
+    if (args.has("report")) check_output_path("mesh", "--report", with_tol(args.get("report"), t));
   }
 
   auto t0 = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 #include "cli.hpp"
 #include "core/error.hpp"
 #include "io/volume_writer.hpp"
+#include "output_paths.hpp"
 #include "synth/phantom.hpp"
 
 namespace ivmesh::cli {
@@ -13,7 +14,7 @@ namespace ivmesh::cli {
 int cmd_phantom(const std::vector<std::string>& argv) {
   Args args("phantom", argv,
             {{"size", true, "samples per axis, 9..1025 (default 65)"},
-             {"out", true, "output file (.nrrd), required"},
+             {"out", true, "output file (.nrrd), required", false, 'o'},
              {"spacing", true, "physical sample spacing a,b,c (default 1,1,1)"},
              {"raw", false, "write uncompressed data (default gzip)"}},
             0, 0, "phantom --out FILE.nrrd [--size N] [--spacing a,b,c] [--raw]");
@@ -39,6 +40,7 @@ int cmd_phantom(const std::vector<std::string>& argv) {
       spacing[size_t(a)] = s[size_t(a)];
     }
   }
+  check_output_path("phantom", "--out", out);
   Volume v = make_phantom(n);
   v.spacing = spacing;
   write_nrrd(out, v, !args.has("raw"));

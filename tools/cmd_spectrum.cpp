@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/volume_reader.hpp"
+#include "output_paths.hpp"
 #include "preprocess/spectrum.hpp"
 #include "preprocess/spectrum_svg.hpp"
 #include "volume_options.hpp"
@@ -33,6 +34,7 @@ int cmd_spectrum(const std::vector<std::string>& argv) {
     if (!(r[1] > r[0])) throw usage_error("--range A,B: B must be above A");
     p.range_set = true, p.lo = r[0], p.hi = r[1];
   }
+  if (args.has("svg")) check_output_path("spectrum", "--svg", args.get("svg"));
   const std::string path = args.positional()[0];
   const Volume v = read_volume(path, volume_options_from(args));
   const Spectrum s = contour_spectrum(v, p);

@@ -43,6 +43,8 @@ for bad in "--bins 1" "--bins x" "--range 3,1" "--range 1"; do
   [ "$rc" = 2 ] || fail "spectrum $bad: exit $rc, expected 2"
   [ "$(wc -l < "$tmp/e")" = 1 ] || fail "spectrum $bad: not one line: $(cat "$tmp/e")"
 done
+"$IVMESH" spectrum "${BALL[@]}" --svg "$tmp/no/such/dir/s.svg" > /dev/null 2>&1; rc=$?
+[ "$rc" = 2 ] || fail "spectrum --svg into a missing folder: exit $rc, expected 2"
 "$IVMESH" spectrum "$tmp/missing.nrrd" > /dev/null 2>&1; rc=$?
 [ "$rc" = 2 ] || fail "spectrum of a missing file: exit $rc, expected 2"
 
