@@ -9,6 +9,7 @@
 #include "io/mesh_reader.hpp"
 #include "io/mesh_writer.hpp"
 #include "io/volume_reader.hpp"
+#include "plots_option.hpp"
 #include "quality/improve.hpp"
 #include "quality/summary.hpp"
 #include "volume_options.hpp"
@@ -21,7 +22,8 @@ int cmd_improve(const std::vector<std::string>& argv) {
   spec.push_back({"iso", true, "isovalue α1 of the tag-1 surface (required)"});
   spec.push_back({"iso2", true, "isovalue α2 of the tag-2 surface"});
   spec.push_back({"quiet", false, "print nothing on success"});
-  Args args("improve", argv, spec, 2, 2, "improve IN OUT --volume V --iso A [--iso2 B]");
+  spec.push_back(plots_option_spec());
+  Args args("improve", argv, spec, 2, 2, "improve IN OUT --volume V --iso A [--iso2 B] [--plots DIR]");
   if (args.help_requested()) {
     std::printf("%s", args.help_text().c_str());
     return 0;
@@ -36,6 +38,7 @@ int cmd_improve(const std::vector<std::string>& argv) {
   ImproveOptions o;
   o.iso1 = parse_double(args.get("iso"), "--iso");
   o.iso2 = args.has("iso2") ? parse_double(args.get("iso2"), "--iso2") : o.iso1;
+  if (args.has("plots")) prepare_plots_dir(args.get("plots"));
   Mesh mesh = read_mesh(in);
   if (mesh.num_tets() == 0) throw input_error("improve: " + in + " has no tets");
   if (mesh.num_tris() == 0) throw input_error("improve: " + in + " stores no boundary triangles (their tags say which vertices may slide)");
@@ -51,6 +54,7 @@ int cmd_improve(const std::vector<std::string>& argv) {
   if (args.has("iso2")) co.iso2 = o.iso2;
   const nlohmann::json check = check_mesh(mesh, co);
   write_mesh(out, mesh, MeshWriteOptions{});
+  const std::vector<std::string> plots = args.has("plots") ? write_plots(args.get("plots"), before, after) : std::vector<std::string>{};
   if (!args.has("quiet")) {
     std::printf("ivmesh improve: %s -> %s (%zu vertices moved)\n", in.c_str(), out.c_str(), st.projected + st.smoothed);
     std::printf("  dihedral %.2f..%.2f -> %.2f..%.2f deg; Joe-Liu min %.4g -> %.4g; check %s\n",
@@ -58,6 +62,7 @@ int cmd_improve(const std::vector<std::string>& argv) {
                 after["dihedral_deg"]["min"].get<double>(), after["dihedral_deg"]["max"].get<double>(),
                 before["joe_liu"]["min"].get<double>(), after["joe_liu"]["min"].get<double>(),
                 check["valid"].get<bool>() ? "valid" : "INVALID");
+    print_plots(plots);
   }
   if (!check["valid"].get<bool>()) {
     std::fprintf(stderr, "ivmesh: warning: the mesh written to %s failed the checker\n", out.c_str());

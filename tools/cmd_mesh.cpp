@@ -10,6 +10,7 @@
 
 #include "backend_options.hpp"
 #include "mesh_options.hpp"
+#include "plots_option.hpp"
 #include "check/checker.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
@@ -115,7 +116,7 @@ nlohmann::json parameters_json(const MeshParams& p, const std::string& out) {
 
 // Transform, check, write and report one mesh; the exit code (1: the checker failed it).
 int finish(const Args& args, const std::string& input, const Volume& volume, const MeshParams& p, MeshResult& r,
-           const std::string& out, const std::string& report_path, double read_ms) {
+           const std::string& out, const std::string& report_path, const std::string& plots_dir, double read_ms) {
   nlohmann::json report;
   report["timings_ms"]["read"] = read_ms;
   for (auto& [k, v] : r.timings_ms) report["timings_ms"][k] = v;
@@ -161,7 +162,9 @@ int finish(const Args& args, const std::string& input, const Volume& volume, con
   // auto falling back says why only when it was asked for by name (it is the default).
   if (!r.backend_note.empty() && args.has("backend") && !args.has("quiet"))
     std::fprintf(stderr, "ivmesh: %s\n", r.backend_note.c_str());
-  if (!args.has("quiet")) print_summary(input, out, volume, report, check, r);
+  std::vector<std::string> plots;
+  if (!plots_dir.empty()) plots = write_plots(plots_dir, r.quality_before, r.quality_after);
+  if (!args.has("quiet")) print_summary(input, out, volume, report, check, r), print_plots(plots);
   if (!check.is_null() && !check["valid"].get<bool>()) {
     std::fprintf(stderr, "ivmesh: warning: the mesh written to %s failed the checker (see --report)\n", out.c_str());
     return 1;
@@ -188,6 +191,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
       {"base64", false, "VTU: inline base64 instead of appended raw data"},
       {"no-check", false, "skip the checker (no check in the report)"},
       {"quiet", false, "print nothing on success"},
+      plots_option_spec(),
   };
   spec.insert(spec.end(), own.begin(), own.end());
   const auto backend_specs = backend_option_specs("auto");
@@ -219,6 +223,12 @@ int cmd_mesh(const std::vector<std::string>& argv) {
     p.selection.tol = t;
     validate_params(p);
   }
+  if (args.has("plots")) {
+    if (p.element != ElementType::tet) throw usage_error("mesh: --plots is for --element tet (dihedral angles and Joe-Liu)");
+    if (tols.size() > 1 && args.get("plots").find("{tol}") == std::string::npos)
+      throw usage_error("mesh: several tolerances need {tol} in --plots too");
+    for (const std::string& t : tol_text) prepare_plots_dir(with_tol(args.get("plots"), t));
+  }
 
   auto t0 = std::chrono::steady_clock::now();
   const Volume volume = read_volume(input, volume_options_from(args));
@@ -228,7 +238,9 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   for (size_t i = 0; i < results.size(); ++i) {
     p.selection.tol = tols[i];
     const std::string report = args.has("report") ? with_tol(args.get("report"), tol_text[i]) : "";
-    rc = std::max(rc, finish(args, input, volume, p, results[i], with_tol(out, tol_text[i]), report, i == 0 ? read_ms : 0));
+    rc = std::max(rc, finish(args, input, volume, p, results[i], with_tol(out, tol_text[i]), report,
+                             args.has("plots") ? with_tol(args.get("plots"), tol_text[i]) : "",
+                             i == 0 ? read_ms : 0));
     results[i] = MeshResult{};  // written: free it before the next
   }
   return rc;

@@ -3,7 +3,8 @@
 # Sourced or run by tools/demo.sh and tools/test.sh; extra package names may be passed as arguments.
 set -euo pipefail
 pkgs=(g++ clang libclang-rt-14-dev cmake ninja-build pkg-config zlib1g-dev libvulkan-dev mesa-vulkan-drivers glslang-tools
-      libglm-dev catch2 nlohmann-json3-dev vulkan-tools python3 python3-numpy python3-meshio "$@")
+      libglm-dev catch2 nlohmann-json3-dev vulkan-tools python3 python3-numpy python3-meshio
+      librsvg2-bin "$@")  # rsvg-convert: to look at the --plots SVGs as PNG
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -21,6 +21,8 @@ struct Worst {
 struct Part {
   Stats edge_ratio, joe_liu, dihedral, radius_ratio, scaled_jacobian;
   size_t below[3] = {0, 0, 0};
+  // For the --plots histograms: each tet's smallest and largest dihedral angle, and its Joe-Liu.
+  Histogram dihedral_hist{0, 180, 36}, joe_liu_hist{0, 1, 20};
   std::vector<Worst> worst;
   void keep_worst(size_t n) {
     n = std::min(n, worst.size());
@@ -64,6 +66,9 @@ void add_tet(Part& p, const Corners& c, size_t t) {
   p.dihedral.sum += q.min_dihedral;
   ++p.dihedral.count;
   for (int k = 0; k < 3; ++k) p.below[k] += q.min_dihedral < kBelowDeg[k];
+  // The top bins take 180° and the regular tet's 1 (the histograms' ends are exclusive).
+  p.dihedral_hist.add(std::min(q.min_dihedral, 179.999)), p.dihedral_hist.add(std::min(q.max_dihedral, 179.999));
+  p.joe_liu_hist.add(std::min(q.joe_liu, 0.99999));
   p.worst.push_back({q.min_dihedral, t});
 }
 
@@ -78,6 +83,10 @@ nlohmann::json stats_json(const Stats& s) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   if (!s.count) return {{"min", nullptr}, {"max", nullptr}, {"mean", nullptr}, {"count", 0}};
   return {{"min", num(s.min)}, {"max", num(s.max)}, {"mean", num(s.mean())}, {"count", s.count}};
+}
+
+nlohmann::json histogram_json(const Histogram& h) {
+  return {{"lo", h.lo}, {"hi", h.hi}, {"counts", h.counts}, {"below", h.below}, {"above", h.above}};
 }
 
 nlohmann::json worst_json(const Corners& c, const Worst& w, size_t nt) {
@@ -113,13 +122,17 @@ nlohmann::json quality_summary(const Mesh& m, const Volume& volume, size_t worst
     all.edge_ratio.merge(p.edge_ratio), all.joe_liu.merge(p.joe_liu), all.dihedral.merge(p.dihedral);
     all.radius_ratio.merge(p.radius_ratio), all.scaled_jacobian.merge(p.scaled_jacobian);
     for (int k = 0; k < 3; ++k) all.below[k] += p.below[k];
+    all.dihedral_hist.merge(p.dihedral_hist), all.joe_liu_hist.merge(p.joe_liu_hist);
     all.worst.insert(all.worst.end(), p.worst.begin(), p.worst.end());
   }
   all.keep_worst(worst);
   nlohmann::json j = {{"edge_ratio", stats_json(all.edge_ratio)},     {"joe_liu", stats_json(all.joe_liu)},
                       {"dihedral_deg", stats_json(all.dihedral)},     {"radius_ratio", stats_json(all.radius_ratio)},
                       {"scaled_jacobian", stats_json(all.scaled_jacobian)}};
-  if (nt) j["tets_below_deg"] = {{"5", all.below[0]}, {"10", all.below[1]}, {"15", all.below[2]}};
+  if (nt) {
+    j["tets_below_deg"] = {{"5", all.below[0]}, {"10", all.below[1]}, {"15", all.below[2]}};
+    j["histograms"] = {{"dihedral_deg", histogram_json(all.dihedral_hist)}, {"joe_liu", histogram_json(all.joe_liu_hist)}};
+  }
   j["worst"] = nlohmann::json::array();
   for (const Worst& w : all.worst) j["worst"].push_back(worst_json(c, w, nt));
   return j;
