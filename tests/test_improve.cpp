@@ -4,6 +4,7 @@
 // margin, its boundary stays on the isosurface, cap vertices stay on their plane, and the output
 // is the same for 1 and 2 threads.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -59,7 +60,10 @@ void check_improved(const RawAndImproved& r, double margin_deg, double iso_bound
   CHECK(b["inverted"] == 0);
   CHECK(genus_list(b) == genus_list(a));
   CHECK(b["boundary"]["components"].size() == a["boundary"]["components"].size());
-  CHECK(b["counts"] == a["counts"]);  // vertices move; nothing is added or removed yet
+  // Vertices move, flips change tets and contraction removes vertices (and boundary faces).
+  CHECK(b["counts"]["vertices"] <= a["counts"]["vertices"]);
+  CHECK(b["counts"]["triangles"] <= a["counts"]["triangles"]);
+  CHECK(b["counts"]["vertices"].get<double>() >= 0.97 * a["counts"]["vertices"].get<double>());  // grading kept
   CHECK(q(b, "dihedral_deg", "min") >= q(a, "dihedral_deg", "min") + margin_deg);
   CHECK(q(b, "dihedral_deg", "max") < q(a, "dihedral_deg", "max"));
   CHECK(q(b, "joe_liu", "min") > q(a, "joe_liu", "min"));
@@ -91,7 +95,10 @@ TEST_CASE("improve: genus-3 plate 49^3 and nested spheres (interval, tags 1 and 
   check_improved(run(make_genus3(49)), 2.0, 0.5);
   const RawAndImproved shell = run(make_shell(49, 0.15 * 48, 0.35 * 48));
   check_improved(shell, 2.0, 0.25);
-  CHECK(shell.improved.mesh.tri_tag == shell.raw.mesh.tri_tag);
+  for (const int32_t tag : {1, 2}) {  // both surfaces keep their faces (contraction stays on one)
+    const auto n = [&](const Mesh& m) { return std::count(m.tri_tag.begin(), m.tri_tag.end(), tag); };
+    CHECK(n(shell.improved.mesh) > 0.9 * double(n(shell.raw.mesh)));
+  }
 }
 
 TEST_CASE("improve: cap vertices (tag 4) stay on the image extent's plane", "[improve]") {
@@ -127,6 +134,7 @@ TEST_CASE("improve: the same mesh for 1 and 2 threads", "[improve]") {
   const MeshResult two = mesh_volume(c.volume, p);
   keep ? ::setenv("IVMESH_THREADS", keep->c_str(), 1) : ::unsetenv("IVMESH_THREADS");
   CHECK(one.counters.at("improve_smoothed") > 0);
+  CHECK(one.counters.at("improve_flips23") + one.counters.at("improve_edge_removals") > 0);
   CHECK(one.mesh.x == two.mesh.x);
   CHECK(one.mesh.y == two.mesh.y);
   CHECK(one.mesh.z == two.mesh.z);

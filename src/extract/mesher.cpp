@@ -73,7 +73,9 @@ void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region
   const ImproveStats is = improve_tets(r.mesh, volume, o);
   const std::pair<const char*, double> counters[] = {
       {"projected", double(is.projected)},         {"smoothed", double(is.smoothed)},
-      {"passes", double(is.passes)},               {"budget_spent", double(is.budget_spent)},
+      {"passes", double(is.passes)},               {"flips23", double(is.flips23)},
+      {"edge_removals", double(is.edge_removals)}, {"contracted", double(is.contracted)},
+      {"topo_evaluations", double(is.topo_evaluations)},               {"budget_spent", double(is.budget_spent)},
       {"evaluations", double(is.evaluations)},     {"fixed_features", double(is.fixed_features)},
       {"bad_before", double(is.bad_before)},       {"bad_after", double(is.bad_after)},
       {"worst_before", is.worst_before},           {"worst_after", is.worst_after}};

@@ -5,6 +5,8 @@
 
 #include "core/field.hpp"
 #include "core/parallel.hpp"
+#include "quality/contract.hpp"
+#include "quality/flips.hpp"
 #include "quality/improve_context.hpp"
 
 namespace ivmesh {
@@ -13,10 +15,15 @@ using namespace improve_detail;
 
 namespace {
 
-constexpr int kPasses = 4;
+constexpr int kCycles = 3;  // smoothing, then contraction and flips, this many times
+constexpr double kSmoothShare[kCycles] = {0.6, 0.8, 1.0};  // of the smoothing budget, by the end of each cycle
+constexpr int kPassesPerCycle = 2;
+constexpr int kFlipRounds = 3;    // per cycle, while they change something
 // The sequential steps' work, in tet evaluations per tet of the mesh: the bound that keeps the
 // stage within the extraction's time where many tets are bad (real images).
 constexpr double kBudgetPerTet = 16;
+// The same for contractions and flips, apart: smoothing may spend its own first.
+constexpr double kTopoBudgetPerTet = 8;
 
 // Each tet's quality (slabs in parallel; each value depends on its tet alone), and the worst
 // squared edge ratio into c.ratio2_cap.
@@ -41,6 +48,33 @@ std::vector<size_t> refresh(const Context& c, std::vector<float>& q, const std::
   for (size_t t : tets)
     if ((q[t] = float(c.tet_q(t))) < kTargetQuality) bad.push_back(t);
   return bad;
+}
+
+// The tets below the target, worst first (ties by index).
+std::vector<size_t> bad_worst_first(const std::vector<float>& q) {
+  std::vector<size_t> bad;
+  for (size_t t = 0; t < q.size(); ++t)
+    if (q[t] < kTargetQuality) bad.push_back(t);
+  std::sort(bad.begin(), bad.end(), [&](size_t a, size_t b) { return q[a] < q[b] || (q[a] == q[b] && a < b); });
+  return bad;
+}
+
+// Contraction then flip rounds, each while it changes something and `budget` (of
+// st.topo_evaluations) lasts.
+void topology_rounds(Context& c, std::vector<float>& q, size_t budget, ImproveStats& st) {
+  for (int round = 0; round < kFlipRounds && st.topo_evaluations < budget; ++round) {
+    const ContractCounts n = contract_round(c, q, bad_worst_first(q), budget - st.topo_evaluations);
+    st.topo_evaluations += n.evaluations;
+    st.contracted += n.contracted;
+    if (n.contracted == 0) break;
+  }
+  for (int round = 0; round < kFlipRounds && st.topo_evaluations < budget; ++round) {
+    const FlipCounts n = flip_round(c, q, bad_worst_first(q), budget - st.topo_evaluations);
+    st.topo_evaluations += n.evaluations;
+    st.flips23 += n.flips23;
+    st.edge_removals += n.removals;
+    if (n.flips23 + n.removals == 0) break;
+  }
 }
 
 // The surface (1 or 2) a boundary vertex goes onto in step 1, 0 if none: a sliding vertex farther
@@ -159,15 +193,22 @@ ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
   st.projected = projected.size();
   refresh(c, q, items_around(c.tets, projected));
   c.take_levels();
-  std::vector<size_t> bad;
-  for (size_t t = 0; t < q.size(); ++t)
-    if (q[t] < kTargetQuality) bad.push_back(t);
-  // Step 2: passes over the vertices of the bad tets; later passes look only around what moved.
-  for (int pass = 0; pass < kPasses && !bad.empty() && !st.budget_spent; ++pass) {
-    ++st.passes;
-    const std::vector<uint32_t> moved = smooth_pass(c, worst_first(c, q, bad), budget, st);
-    st.smoothed += moved.size();
-    bad = refresh(c, q, items_around(c.tets, moved));
+  // Step 2: cycles of smoothing passes over the vertices of the bad tets (later passes look only
+  // around what moved), then flips, which free vertices the smoothing could not move far.
+  // Each cycle may spend its share of both budgets (what an earlier one left, too); the first
+  // smooths most, so topology changes come where smoothing could not help.
+  const size_t topo_budget = size_t(kTopoBudgetPerTet * double(m.num_tets()));
+  for (int cycle = 1; cycle <= kCycles; ++cycle) {
+    const size_t smooth_until = size_t(double(budget) * kSmoothShare[cycle - 1]);
+    const size_t topo_until = topo_budget / kCycles * size_t(cycle);
+    std::vector<size_t> bad = bad_worst_first(q);
+    for (int pass = 0; pass < kPassesPerCycle && !bad.empty() && st.evaluations <= smooth_until; ++pass) {
+      ++st.passes;
+      const std::vector<uint32_t> moved = smooth_pass(c, worst_first(c, q, bad), smooth_until, st);
+      st.smoothed += moved.size();
+      bad = refresh(c, q, items_around(c.tets, moved));
+    }
+    topology_rounds(c, q, topo_until, st);
   }
 
   const std::vector<uint32_t> again = project_boundary(c);  // what the smoothing made room for
@@ -175,6 +216,7 @@ ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
   refresh(c, q, items_around(c.tets, again));
   st.worst_after = *std::min_element(q.begin(), q.end());
   st.bad_after = size_t(std::count_if(q.begin(), q.end(), [](float x) { return x < kTargetQuality; }));
+  if (st.contracted) drop_unused_vertices(m);
   return st;
 }
 

@@ -43,8 +43,12 @@ double tet_objective(const Frame& f, const Mesh& m, size_t t) {
 }
 
 double tet_edge_ratio2(const Frame& f, const Mesh& m, size_t t) {
-  Vec3 p[4];
-  for (int k = 0; k < 4; ++k) p[k] = f.apply(vpos(m, m.tets[4 * t + size_t(k)]));
+  const uint32_t* q = &m.tets[4 * t];
+  return tet_edge_ratio2(f, vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]));
+}
+
+double tet_edge_ratio2(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+  const Vec3 p[4] = {f.apply(a), f.apply(b), f.apply(c), f.apply(d)};
   double lo = 1e300, hi = 0;
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) {

@@ -30,5 +30,7 @@ double tet_objective(const Frame& f, const Mesh& m, size_t t);
 // The square of tet t's edge ratio (longest / shortest edge), in physical space: moves may not
 // raise a star's worst edge ratio (the objective alone trades short edges for angles).
 double tet_edge_ratio2(const Frame& f, const Mesh& m, size_t t);
+// The same for the tet with index-space corners a..d (a flip's new tets).
+double tet_edge_ratio2(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d);
 
 }  // namespace ivmesh

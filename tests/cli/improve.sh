@@ -20,7 +20,8 @@ done
 import json, sys
 raw, imp, default = (json.load(open(f)) for f in sys.argv[1:4])
 assert imp["valid"] and imp["inverted"] == 0, imp.get("problems")
-assert imp["boundary"]["components"] == raw["boundary"]["components"]
+topo = lambda r: [(c["tag"], c["closed"], c["euler"], c["genus"]) for c in r["boundary"]["components"]]
+assert topo(imp) == topo(raw), (topo(imp), topo(raw))  # contraction removes faces, not topology
 assert imp["quality"]["dihedral_deg"]["min"] > raw["quality"]["dihedral_deg"]["min"] + 3, (imp["quality"], raw["quality"])
 assert imp["iso_distance_vox"]["max"] <= 0.5, imp["iso_distance_vox"]
 # The same stage on the same mesh: what mesh writes by default (up to the file's float rounding).

@@ -122,7 +122,8 @@ assert "improve" not in raw["timings_ms"] and "improve" in imp["timings_ms"], (r
 assert raw["quality_before"] == raw["quality_after"], "no improvement, yet before and after differ"
 assert imp["quality_before"]["dihedral_deg"] == raw["quality_after"]["dihedral_deg"], "before is not the raw mesh"
 assert imp["quality_after"]["dihedral_deg"]["min"] > raw["quality_after"]["dihedral_deg"]["min"] + 1, (imp["quality_after"], raw["quality_after"])
-assert imp["check"]["boundary"]["components"] == raw["check"]["boundary"]["components"]
+topo = lambda r: [(c["tag"], c["closed"], c["euler"], c["genus"]) for c in r["check"]["boundary"]["components"]]
+assert topo(imp) == topo(raw), (topo(imp), topo(raw))  # contraction removes faces, not topology
 PYCODE
 
 # --- Bad parameters: exit 2, one line "ivmesh: ..." naming the fault, no output file. ---
