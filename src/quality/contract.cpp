@@ -111,28 +111,44 @@ Vec3 tri_normal(const Context& c, const uint32_t* v, uint32_t k, uint32_t r) {
   return cross(corner(c, v[1], k, r) - a, corner(c, v[2], k, r) - a);
 }
 
-// No boundary face of r turns over, and no two edge-adjacent faces around k fold past kFoldCos.
-bool faces_ok(const Context& c, uint32_t k, uint32_t r) {
-  std::vector<std::array<uint32_t, 3>> fan;
-  std::vector<Vec3> normal;
-  for (const uint32_t* f = c.tris.begin(r); f != c.tris.end(r); ++f) {
-    const uint32_t* v = tri_of(c, *f);
-    if (holds(v, 3, k)) continue;
-    const Vec3 n = tri_normal(c, v, k, r);
-    if (!(dot(n, tri_normal(c, v, r, r)) > 0)) return false;
-    fan.push_back({v[0] == r ? k : v[0], v[1] == r ? k : v[1], v[2] == r ? k : v[2]}), normal.push_back(n);
-  }
-  const size_t changed = fan.size();
-  for (const uint32_t* f = c.tris.begin(k); f != c.tris.end(k); ++f)
-    if (!holds(tri_of(c, *f), 3, r)) fan.push_back({tri_of(c, *f)[0], tri_of(c, *f)[1], tri_of(c, *f)[2]}),
-                                      normal.push_back(tri_normal(c, tri_of(c, *f), k, r));
-  for (size_t i = 0; i < changed; ++i)
-    for (size_t j = i + 1; j < fan.size(); ++j) {
-      int shared = 0;
-      for (uint32_t x : fan[i]) shared += holds(fan[j].data(), 3, x);
-      const double l = norm(normal[i]) * norm(normal[j]);
-      if (shared == 2 && !(l > 0 && dot(normal[i], normal[j]) >= kFoldCos * l)) return false;
+// The faces that may border a face of r's fan after the contraction: those at r, k and the fan's
+// other corners (original indices, each once).
+std::vector<uint32_t> faces_near(const Context& c, uint32_t k, uint32_t r) {
+  std::vector<uint32_t> near;
+  for (const uint32_t* f = c.tris.begin(r); f != c.tris.end(r); ++f)
+    for (int j = 0; j < 3; ++j) {
+      const uint32_t x = tri_of(c, *f)[j];
+      near.insert(near.end(), c.tris.begin(x), c.tris.end(x));
     }
+  near.insert(near.end(), c.tris.begin(k), c.tris.end(k));
+  sort_unique(near);
+  return near;
+}
+
+// No boundary face of r turns over, and no face of its fan folds past kFoldCos against any face
+// it shares an edge with afterwards (at k, or across its far edge).
+bool faces_ok(const Context& c, uint32_t k, uint32_t r) {
+  const std::vector<uint32_t> near = faces_near(c, k, r);
+  std::vector<std::array<uint32_t, 3>> now(near.size());
+  std::vector<Vec3> normal(near.size());
+  std::vector<uint8_t> alive(near.size(), 1);
+  for (size_t i = 0; i < near.size(); ++i) {
+    const uint32_t* v = tri_of(c, near[i]);
+    alive[i] = !(holds(v, 3, k) && holds(v, 3, r));  // the faces at the edge die
+    for (int j = 0; j < 3; ++j) now[i][size_t(j)] = v[j] == r ? k : v[j];
+    normal[i] = tri_normal(c, v, k, r);
+    if (alive[i] && holds(v, 3, r) && !(dot(normal[i], tri_normal(c, v, r, r)) > 0)) return false;
+  }
+  for (size_t i = 0; i < near.size(); ++i) {
+    if (!alive[i] || !holds(tri_of(c, near[i]), 3, r)) continue;  // pairs with a changed face
+    for (size_t j = 0; j < near.size(); ++j) {
+      if (j == i || !alive[j]) continue;
+      int shared = 0;
+      for (uint32_t x : now[i]) shared += holds(now[j].data(), 3, x);
+      const double l = norm(normal[i]) * norm(normal[j]);
+      if (shared >= 2 && !(shared == 2 && l > 0 && dot(normal[i], normal[j]) >= kFoldCos * l)) return false;
+    }
+  }
   return true;
 }
 
