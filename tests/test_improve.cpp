@@ -122,6 +122,27 @@ TEST_CASE("improve: cap vertices (tag 4) stay on the image extent's plane", "[im
   CHECK(q(r.improved_check, "dihedral_deg", "min") > q(r.raw_check, "dihedral_deg", "min"));
 }
 
+TEST_CASE("improve: --improve-effort high brings the adaptive torus 65^3 above 15 degrees", "[improve]") {
+  // Measured 5.1 deg at normal effort, 16.5 at high (the raw mesh: 3.0).
+  const AnalyticCase c = make_torus(65, 0.25 * 64, 0.1 * 64);
+  MeshParams p;
+  p.region.iso1 = c.iso;
+  const MeshResult normal = mesh_volume(c.volume, p);
+  p.improve_effort = ImproveEffort::high;
+  const MeshResult high = mesh_volume(c.volume, p);
+  CheckOptions o;
+  o.volume = &c.volume;
+  o.iso1 = c.iso;
+  const json check = check_mesh(high.mesh, o);
+  check_valid_mesh(check);
+  CHECK(genus_list(check) == std::vector<int>{1});
+  CHECK(check["iso_distance_vox"]["max"].get<double>() <= 0.25);
+  CHECK(q(check, "dihedral_deg", "min") >= 15.0);
+  CHECK(q(check, "dihedral_deg", "max") <= 165.0);
+  CHECK(q(check, "joe_liu", "min") >= 0.16);
+  CHECK(q(check, "dihedral_deg", "min") > normal.quality_after["dihedral_deg"]["min"].get<double>() + 5);
+}
+
 TEST_CASE("improve: the same mesh for 1 and 2 threads", "[improve]") {
   const AnalyticCase c = make_torus(49, 0.25 * 48, 0.1 * 48);
   MeshParams p;

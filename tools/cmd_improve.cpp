@@ -23,6 +23,7 @@ int cmd_improve(const std::vector<std::string>& argv) {
   spec.push_back({"iso2", true, "isovalue α2 of the tag-2 surface"});
   spec.push_back({"quiet", false, "print nothing on success"});
   spec.push_back(plots_option_spec());
+  spec.push_back({"improve-effort", true, "normal (default) or high (4x the work budgets, passes and rounds)"});
   Args args("improve", argv, spec, 2, 2, "improve IN OUT --volume V --iso A [--iso2 B] [--plots DIR]");
   if (args.help_requested()) {
     std::printf("%s", args.help_text().c_str());
@@ -37,6 +38,8 @@ int cmd_improve(const std::vector<std::string>& argv) {
   if (!args.has("volume") || !args.has("iso")) throw usage_error("improve: --volume V and --iso A are required");
   ImproveOptions o;
   o.iso1 = parse_double(args.get("iso"), "--iso");
+  o.effort = args.get_choice("improve-effort", "normal", {"normal", "high"}) == "high" ? ImproveEffort::high
+                                                                                     : ImproveEffort::normal;
   o.iso2 = args.has("iso2") ? parse_double(args.get("iso2"), "--iso2") : o.iso1;
   if (args.has("plots")) prepare_plots_dir(args.get("plots"));
   Mesh mesh = read_mesh(in);

@@ -105,6 +105,7 @@ nlohmann::json parameters_json(const MeshParams& p, const std::string& out) {
                       {"topology_subdivision", p.topology_subdivision}, {"output", out},
                       {"tol", p.selection.tol}, {"tol_unit", "voxel"}, {"error", to_string(p.selection.error)}};
   if (p.region.mode == MeshMode::interval) j["iso2"] = p.region.iso2;
+  if (p.element == ElementType::tet) j["improve_effort"] = !p.improve ? "off" : p.improve_effort == ImproveEffort::high ? "high" : "normal";
   if (p.region.mode == MeshMode::exterior) j["outer"] = p.region.outer == OuterKind::box ? "box" : "sphere";
   if (p.selection.max_size > 0) j["max_size_voxels"] = p.selection.max_size;
   if (p.selection.min_size > 0) j["min_size_voxels"] = p.selection.min_size;

@@ -29,6 +29,7 @@ std::vector<OptionSpec> mesh_option_specs() {
       {"refine", true, "X0,Y0,Z0,X1,Y1,Z1[:S] physical box meshed at most S voxels fine (default 1); repeatable"},
       {"size-field", true, "volume on the same grid: the largest cell edge, voxels, at each sample"},
       {"no-improve", false, "tets: skip the quality improvement (the raw, untangled mesh)"},
+      {"improve-effort", true, "tets: normal (default) or high (4x the improvement's work budgets, passes and rounds)"},
   };
 }
 
@@ -110,6 +111,10 @@ MeshParams mesh_params_from(const Args& args, const std::string& command, std::o
   p.improve = !args.has("no-improve");
   if (args.has("no-improve") && p.element != ElementType::tet)
     throw usage_error(command + ": --no-improve is only for --element tet (hexes and surfaces have no improvement stage)");
+  p.improve_effort = args.get_choice("improve-effort", "normal", {"normal", "high"}) == "high" ? ImproveEffort::high
+                                                                                            : ImproveEffort::normal;
+  if (args.has("improve-effort") && (p.element != ElementType::tet || !p.improve))
+    throw usage_error(command + ": --improve-effort is only for --element tet with the improvement on");
   if (args.has("max-splits")) p.max_splits = size_t(args.get_double("max-splits", 0, 1, 1e15));
   parse_selection(args, p);
   return p;

@@ -66,8 +66,9 @@ static RefineBox to_index_box(const MeshParams::PhysicalBox& b, const Volume& v)
 
 namespace {
 
-void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region) {
+void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region, ImproveEffort effort) {
   ImproveOptions o;
+  o.effort = effort;
   o.iso1 = region.iso1;
   o.iso2 = region.mode == MeshMode::interval ? region.iso2 : region.iso1;
   const ImproveStats is = improve_tets(r.mesh, volume, o);
@@ -202,7 +203,7 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
     r.quality_before = quality_summary(r.mesh, volume);
     clk.lap("quality_before");
     if (params.improve && params.element == ElementType::tet) {
-      improve_stage(r, volume, params.region);
+      improve_stage(r, volume, params.region, params.improve_effort);
       clk.lap("improve");
     }
     r.quality_after = quality_summary(r.mesh, volume);

@@ -12,6 +12,7 @@
 #include "core/mesh.hpp"
 #include "core/volume.hpp"
 #include "core/region.hpp"
+#include "quality/improve.hpp"
 #include "octree/backend.hpp"
 #include "octree/leaf_selection.hpp"
 
@@ -48,6 +49,7 @@ struct MeshParams {
   Backend backend = Backend::cpu;
   int device = -1;  // explicit Vulkan device index; −1: IVMESH_DEVICE, else by type
   bool improve = true;  // tets: the quality stage after untangle (quality/improve.hpp)
+  ImproveEffort improve_effort = ImproveEffort::normal;
 };
 
 struct MeshResult {

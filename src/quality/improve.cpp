@@ -16,14 +16,18 @@ using namespace improve_detail;
 namespace {
 
 constexpr int kCycles = 3;  // smoothing, then contraction and flips, this many times
-constexpr double kSmoothShare[kCycles] = {0.6, 0.8, 1.0};  // of the smoothing budget, by the end of each cycle
+constexpr double kSmoothShare[kCycles] = {0.5, 0.75, 1.0};  // of the smoothing budget, by the end of each cycle
 constexpr int kPassesPerCycle = 2;
+// Batches are taken from this many of the worst vertices left, so the budget, checked between
+// batches, goes to the worst first (from the whole order, a tet's four vertices, neighbours,
+// fell in four batches each as long as the pass, and the last was often cut off by the budget).
+constexpr size_t kWindow = 8192;
 constexpr int kFlipRounds = 3;    // per cycle, while they change something
 // The sequential steps' work, in tet evaluations per tet of the mesh: the bound that keeps the
 // stage within the extraction's time where many tets are bad (real images).
 constexpr double kBudgetPerTet = 16;
 // The same for contractions and flips, apart: smoothing may spend its own first.
-constexpr double kTopoBudgetPerTet = 8;
+constexpr double kTopoBudgetPerTet = 16;
 
 // Each tet's quality (slabs in parallel; each value depends on its tet alone), and the worst
 // squared edge ratio into c.ratio2_cap.
@@ -61,14 +65,14 @@ std::vector<size_t> bad_worst_first(const std::vector<float>& q) {
 
 // Contraction then flip rounds, each while it changes something and `budget` (of
 // st.topo_evaluations) lasts.
-void topology_rounds(Context& c, std::vector<float>& q, size_t budget, ImproveStats& st) {
-  for (int round = 0; round < kFlipRounds && st.topo_evaluations < budget; ++round) {
+void topology_rounds(Context& c, std::vector<float>& q, size_t budget, int rounds, ImproveStats& st) {
+  for (int round = 0; round < rounds && st.topo_evaluations < budget; ++round) {
     const ContractCounts n = contract_round(c, q, bad_worst_first(q), budget - st.topo_evaluations);
     st.topo_evaluations += n.evaluations;
     st.contracted += n.contracted;
     if (n.contracted == 0) break;
   }
-  for (int round = 0; round < kFlipRounds && st.topo_evaluations < budget; ++round) {
+  for (int round = 0; round < rounds && st.topo_evaluations < budget; ++round) {
     const FlipCounts n = flip_round(c, q, bad_worst_first(q), budget - st.topo_evaluations);
     st.topo_evaluations += n.evaluations;
     st.flips23 += n.flips23;
@@ -103,15 +107,16 @@ std::vector<uint32_t> worst_first(const Context& c, const std::vector<float>& q,
   return order;
 }
 
-// The next batch from `order`: in order, each vertex that is no neighbour of one already taken,
+// The next batch from `order`'s first kWindow vertices: in order, each vertex that is no neighbour of one already taken,
 // nor (for boundary vertices) a corner of a boundary face touching its faces (the fold guard looks
 // at those): so a batch's vertices can move at once, none seeing another move. The others stay in
 // `order`, in order, for the next batch.
 std::vector<uint32_t> next_batch(const Context& c, std::vector<uint32_t>& order, std::vector<uint32_t>& stamp,
                                  uint32_t id) {
   std::vector<uint32_t> batch, rest;
-  for (uint32_t v : order) {
-    if (stamp[v] == id) {
+  for (size_t i = 0; i < order.size(); ++i) {
+    const uint32_t v = order[i];
+    if (i >= kWindow || stamp[v] == id) {
       rest.push_back(v);
       continue;
     }
@@ -188,7 +193,8 @@ ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
   std::vector<float> q = all_qualities(c);
   st.worst_before = *std::min_element(q.begin(), q.end());
   st.bad_before = size_t(std::count_if(q.begin(), q.end(), [](float x) { return x < kTargetQuality; }));
-  const size_t budget = size_t(kBudgetPerTet * double(m.num_tets()));
+  const int effort = o.effort == ImproveEffort::high ? kHighEffort : 1;
+  const size_t budget = size_t(kBudgetPerTet * effort * double(m.num_tets()));
   const std::vector<uint32_t> projected = project_boundary(c);
   st.projected = projected.size();
   refresh(c, q, items_around(c.tets, projected));
@@ -197,18 +203,18 @@ ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
   // around what moved), then flips, which free vertices the smoothing could not move far.
   // Each cycle may spend its share of both budgets (what an earlier one left, too); the first
   // smooths most, so topology changes come where smoothing could not help.
-  const size_t topo_budget = size_t(kTopoBudgetPerTet * double(m.num_tets()));
+  const size_t topo_budget = size_t(kTopoBudgetPerTet * effort * double(m.num_tets()));
   for (int cycle = 1; cycle <= kCycles; ++cycle) {
     const size_t smooth_until = size_t(double(budget) * kSmoothShare[cycle - 1]);
     const size_t topo_until = topo_budget / kCycles * size_t(cycle);
     std::vector<size_t> bad = bad_worst_first(q);
-    for (int pass = 0; pass < kPassesPerCycle && !bad.empty() && st.evaluations <= smooth_until; ++pass) {
+    for (int pass = 0; pass < kPassesPerCycle * effort && !bad.empty() && st.evaluations <= smooth_until; ++pass) {
       ++st.passes;
       const std::vector<uint32_t> moved = smooth_pass(c, worst_first(c, q, bad), smooth_until, st);
       st.smoothed += moved.size();
       bad = refresh(c, q, items_around(c.tets, moved));
     }
-    topology_rounds(c, q, topo_until, st);
+    topology_rounds(c, q, topo_until, kFlipRounds * effort, st);
   }
 
   const std::vector<uint32_t> again = project_boundary(c);  // what the smoothing made room for

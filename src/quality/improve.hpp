@@ -30,8 +30,14 @@ namespace ivmesh {
 
 inline constexpr double kTargetQuality = 0.3;  // a 16.5° dihedral angle, or Joe-Liu 0.3
 
+// How much work the stage may do: high multiplies both budgets and the passes and rounds per cycle
+// by kHighEffort (more degrees for more time, `--improve-effort high`).
+enum class ImproveEffort { normal, high };
+inline constexpr int kHighEffort = 4;
+
 struct ImproveOptions {
   double iso1 = 0, iso2 = 0;  // the isovalues of tags 1 and 2
+  ImproveEffort effort = ImproveEffort::normal;
 };
 
 struct ImproveStats {

@@ -41,5 +41,6 @@ bad() {  # $1 what, then arguments: exit 2, one line, no output file
 bad "no --volume" "$tmp/raw.vtu" "$tmp/bad.vtu" --iso 0
 bad "surface output" "$tmp/raw.vtu" "$tmp/bad.stl" --volume "$tmp/ph.nrrd" --iso 0
 bad "unreadable input" "$tmp/ph.nrrd" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --iso 0
+bad "unknown effort" "$tmp/raw.vtu" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --iso 0 --improve-effort max
 bad "missing input" "$tmp/none.vtu" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --iso 0
 cli_finish
