@@ -66,14 +66,17 @@ static RefineBox to_index_box(const MeshParams::PhysicalBox& b, const Volume& v)
 
 namespace {
 
-void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region) {
+void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region, ImproveEffort effort) {
   ImproveOptions o;
+  o.effort = effort;
   o.iso1 = region.iso1;
   o.iso2 = region.mode == MeshMode::interval ? region.iso2 : region.iso1;
   const ImproveStats is = improve_tets(r.mesh, volume, o);
   const std::pair<const char*, double> counters[] = {
       {"projected", double(is.projected)},         {"smoothed", double(is.smoothed)},
-      {"passes", double(is.passes)},               {"budget_spent", double(is.budget_spent)},
+      {"passes", double(is.passes)},               {"flips23", double(is.flips23)},
+      {"edge_removals", double(is.edge_removals)}, {"contracted", double(is.contracted)},
+      {"topo_evaluations", double(is.topo_evaluations)},               {"budget_spent", double(is.budget_spent)},
       {"evaluations", double(is.evaluations)},     {"fixed_features", double(is.fixed_features)},
       {"bad_before", double(is.bad_before)},       {"bad_after", double(is.bad_after)},
       {"worst_before", is.worst_before},           {"worst_after", is.worst_after}};
@@ -200,7 +203,7 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
     r.quality_before = quality_summary(r.mesh, volume);
     clk.lap("quality_before");
     if (params.improve && params.element == ElementType::tet) {
-      improve_stage(r, volume, params.region);
+      improve_stage(r, volume, params.region, params.improve_effort);
       clk.lap("improve");
     }
     r.quality_after = quality_summary(r.mesh, volume);
