@@ -162,7 +162,13 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
   r.adaptive = is_adaptive(params) && o.octree.ran;
   LeafSelection selection;
   if (r.adaptive) {
-    selection = select_leaves(sampler, o.octree.octree, params.selection, o.octree.out1_surface);
+    // The backend the octree used (so --backend vulkan merges on the device); a fallback there
+    // means the CPU here too. A copy: each stage's run resets its choice's timings and note.
+    BackendChoice backend = o.backend;
+    if (o.backend.used == Backend::cpu) backend.requested = Backend::cpu;
+    selection = select_leaves(sampler, o.octree.octree, params.selection, o.octree.out1_surface, backend);
+    for (const auto& [k, v] : backend.device_ms) r.device_ms[k] += v;
+    if (!backend.note.empty()) r.backend_note += (r.backend_note.empty() ? "" : "; ") + backend.note;
     for (size_t m = 1; m < selection.chosen.size(); ++m)
       if (selection.chosen[m]) r.counters["selected_level" + std::to_string(m)] = double(selection.chosen[m]);
     clk.lap("select");

@@ -9,7 +9,8 @@
 //           or when the device fails (no loader, no device, out of memory, device lost), the CPU
 //           path, with the one-line reason in BackendChoice::note
 // An explicit device (--device N, or IVMESH_DEVICE when N is not given) is used with vulkan and
-// auto alike, lavapipe included. Both backends give identical arrays.
+// auto alike, lavapipe included. Both backends give identical arrays. Leaf selection's merge stage
+// (select_device.hpp) runs through the same choice.
 #pragma once
 #include <array>
 #include <cstdint>

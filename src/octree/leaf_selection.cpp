@@ -11,16 +11,10 @@
 #include "core/parallel.hpp"
 #include "octree/ref/morton.hpp"
 #include "octree/ref/qef_leaf.hpp"
+#include "octree/ref/select_merge.hpp"
 
 namespace ivmesh {
 namespace {
-
-constexpr uint8_t kBlocked = 0x80;      // in a per-cell state mask: the cell may not merge
-constexpr uint8_t kStates = 0x1F;       // bits 1 << PointState
-constexpr uint8_t kSafe1 = 1, kSafe2 = 2, kErrOk = 4;  // octree flags per cell
-
-// One state bit set (no kBlocked): every sample of the cell has that state.
-inline bool single_state(uint8_t states) { return states != 0 && (states & (states - 1)) == 0; }
 
 // Whether the dual contour of a cube with these in-corners is one disk (Ju's collapse test on 8
 // corners, the test LeafSet::needs_split makes on a leaf's boundary).
@@ -32,10 +26,11 @@ bool cube_manifold(unsigned in) {
       [&](int e) { return ((in >> ref::kCellEdge[e][0]) & 1) != ((in >> ref::kCellEdge[e][1]) & 1); });
 }
 
-const std::array<bool, 256>& manifold_table() {
-  static const std::array<bool, 256> t = [] {
-    std::array<bool, 256> r{};
-    for (unsigned m = 0; m < 256; ++m) r[m] = cube_manifold(m);
+// The 256 corner-in masks' manifold bits, as select_merge reads them (both backends).
+const std::array<uint32_t, 8>& manifold_bits() {
+  static const std::array<uint32_t, 8> t = [] {
+    std::array<uint32_t, 8> r{};
+    for (unsigned m = 0; m < 256; ++m) r[m >> 5] |= uint32_t(cube_manifold(m)) << (m & 31);
     return r;
   }();
   return t;
@@ -48,10 +43,12 @@ struct Grid {
   size_t size() const { return size_t(d[0] * d[1] * d[2]); }
 };
 
+// The host's part of selection: the per-cell flags select_merge reads. The error terms (QEF
+// residual, iso offset, chord estimate: double arithmetic over the octree's arrays and the
+// trilinear field) and the size limits stay here; the merge rules are ref/select_merge's.
 class Selector {
  public:
-  Selector(const FieldSampler& s, const SelectionParams& p, int out1_surface)
-      : s_(s), p_(p), out1_surface_(out1_surface) {
+  Selector(const FieldSampler& s, const SelectionParams& p, int out1_surface) : s_(s), p_(p) {
     for (int a = 0; a < 3; ++a) nv_[a] = s.volume().dims[a] - 1;
     top_ = ref::octree_levels(nv_[0], nv_[1], nv_[2]);
     for (int m = 0; m <= top_; ++m) {
@@ -59,56 +56,32 @@ class Selector {
       for (int a = 0; a < 3; ++a) g.d[a] = (nv_[a] + (int64_t(1) << m) - 1) >> m;
       grids_.push_back(g);
     }
+    in_.params.manifold = manifold_bits();
+    for (int a = 0; a < 3; ++a) in_.params.nv[a] = uint32_t(nv_[a]);
+    in_.params.out1_surface = uint32_t(out1_surface);
+    in_.states = {s.sample_states(), size_t(s.ext(0) * s.ext(1) * s.ext(2))};
+    in_.top = top_;
+    in_.below_min.resize(size_t(top_ + 1));
+    for (int m = 0; m <= top_; ++m) in_.below_min[size_t(m)] = double(int64_t(1) << m) <= p.min_size;
   }
 
   void set_octree_flags(const OctreeResult& o);
-  void bottom_up();
-  LeafSelection top_down();
+  void set_size_flags();
+  SelectMergeInput take_input() { return std::move(in_); }
 
  private:
-  uint8_t sample_state(int64_t i, int64_t j, int64_t k) const {  // volume sample (i, j, k)
-    return s_.sample_states()[size_t((i + 1) + s_.ext(0) * ((j + 1) + s_.ext(1) * (k + 1)))];
-  }
-  // Voxel cell i of the rows (j, k), (j+1, k), (j, k+1), (j+1, k+1) of extended sample states.
-  uint8_t level0(const uint8_t* const row[4], int64_t i) const;
-  uint8_t merge(int m, int64_t a, int64_t b, int64_t c) const;
-  bool boundary_merges(int m, int64_t a, int64_t b, int64_t c, uint8_t states) const;
   double size_limit(int m, int64_t a, int64_t b, int64_t c) const;
-  unsigned corner_in_mask(int m, int64_t a, int64_t b, int64_t c) const;
   double iso_offset(int m, uint32_t key, const double x[3]) const;
+  void set_field_min();
 
   const FieldSampler& s_;
   const SelectionParams& p_;
-  int out1_surface_;
   int64_t nv_[3];
   int top_;
   std::vector<Grid> grids_;
-  std::vector<std::vector<uint8_t>> mask_;   // [m]: state bits | kBlocked per cell
-  std::vector<std::vector<uint8_t>> flags_;  // [m ≥ 1]: octree flags per cell
+  SelectMergeInput in_;                        // in_.flags[m ≥ 1]: flags per cell
   std::vector<std::vector<float>> field_min_;  // [m]: least size-field value over the cell's samples
 };
-
-uint8_t Selector::level0(const uint8_t* const row[4], int64_t i) const {
-  uint8_t states = 0;
-  unsigned in = 0;
-  for (int c = 0; c < 8; ++c) {
-    const uint8_t st = row[c >> 1][i + (c & 1)];
-    states |= uint8_t(1u << st);
-    in |= unsigned(st == st_in) << c;
-  }
-  if (single_state(states)) return states;
-  const uint8_t outs = states & uint8_t(~(1u << st_in));
-  const bool one_surface = outs == (1u << st_out1) || outs == (1u << st_out2);
-  return one_surface && manifold_table()[in] ? states : uint8_t(states | kBlocked);
-}
-
-unsigned Selector::corner_in_mask(int m, int64_t a, int64_t b, int64_t c) const {
-  const int64_t s = int64_t(1) << m;
-  unsigned in = 0;
-  for (int q = 0; q < 8; ++q)
-    in |= unsigned(sample_state((a + (q & 1)) * s, (b + ((q >> 1) & 1)) * s, (c + ((q >> 2) & 1)) * s) == st_in) << q;
-  return in;
-}
 
 // First-order distance (voxels) of a cell's minimiser from the nearest of the region's isosurfaces.
 // Tangent planes can all pass near a point that is off the surface (a saddle), which the QEF
@@ -139,44 +112,12 @@ double Selector::size_limit(int m, int64_t a, int64_t b, int64_t c) const {
   return limit;
 }
 
-bool Selector::boundary_merges(int m, int64_t a, int64_t b, int64_t c, uint8_t states) const {
-  const uint8_t outs = states & uint8_t(~(1u << st_in));
-  int surface;
-  if (outs == (1u << st_out1)) surface = out1_surface_;
-  else if (outs == (1u << st_out2)) surface = 2;
-  else return false;  // both surfaces, or an outer or volume-edge boundary
-  const uint8_t f = flags_[size_t(m)][grids_[size_t(m)].at(a, b, c)];
-  if (!(f & (surface == 1 ? kSafe1 : kSafe2))) return false;
-  if (!manifold_table()[corner_in_mask(m, a, b, c)]) return false;
-  const double s = double(int64_t(1) << m);
-  return (f & kErrOk) || s <= p_.min_size;
-}
-
-uint8_t Selector::merge(int m, int64_t a, int64_t b, int64_t c) const {
-  const int64_t s = int64_t(1) << m;
-  if ((a + 1) * s > nv_[0] || (b + 1) * s > nv_[1] || (c + 1) * s > nv_[2]) return kBlocked;
-  const Grid& g = grids_[size_t(m - 1)];
-  const std::vector<uint8_t>& child = mask_[size_t(m - 1)];
-  uint8_t states = 0;
-  for (int q = 0; q < 8; ++q) states |= child[g.at(2 * a + (q & 1), 2 * b + ((q >> 1) & 1), 2 * c + ((q >> 2) & 1))];
-  if (states & kBlocked) return kBlocked;
-  const bool uniform = single_state(states);
-  if (uniform && !(states & (1u << st_in))) return states;  // empty: no elements, no limit
-  if (double(s) > size_limit(m, a, b, c)) return uint8_t(states | kBlocked);
-  if (uniform) return states;
-  // Boundary cells on the volume's outer cell layer stay small: there the surface meets the cap
-  // (tag 4) and the voxel cells' minimisers keep the rim on the clamped field's isosurface.
-  if (a == 0 || b == 0 || c == 0 || (a + 1) * s == nv_[0] || (b + 1) * s == nv_[1] || (c + 1) * s == nv_[2])
-    return uint8_t(states | kBlocked);
-  return boundary_merges(m, a, b, c, states) ? states : uint8_t(states | kBlocked);
-}
-
 void Selector::set_octree_flags(const OctreeResult& o) {
-  flags_.assign(size_t(top_ + 1), {});
+  in_.flags.assign(size_t(top_ + 1), {});
   const double* sp = s_.volume().spacing.data();
   std::vector<double> child_err, err;  // QEF E* of the level below and this one, by octree index
   for (int m = 1; m <= top_; ++m) {
-    flags_[size_t(m)].assign(grids_[size_t(m)].size(), 0);
+    in_.flags[size_t(m)].assign(grids_[size_t(m)].size(), 0);
     if (size_t(m) >= o.levels.size()) continue;
     const OctreeLevel& L = o.levels[size_t(m)];
     const size_t n = L.key.size();
@@ -207,77 +148,80 @@ void Selector::set_octree_flags(const OctreeResult& o) {
       uint32_t a, b, c;
       ref::morton_decode(L.key[i], a, b, c);
       if (int64_t(a) >= g.d[0] || int64_t(b) >= g.d[1] || int64_t(c) >= g.d[2]) continue;
-      flags_[size_t(m)][g.at(a, b, c)] = uint8_t((L.safe[i] & 3u) | (err[i] <= p_.tol ? kErrOk : 0));
+      in_.flags[size_t(m)][g.at(a, b, c)] = uint8_t((L.safe[i] & 3u) | (err[i] <= p_.tol ? ref::kSelErrOk : 0u));
     }
     child_err.swap(err);
   }
 }
 
-void Selector::bottom_up() {
-  mask_.assign(size_t(top_ + 1), {});
+// Least size-field value over each cell's samples, level by level.
+void Selector::set_field_min() {
+  const Volume& f = *p_.size_field;
   const Grid& g0 = grids_[0];
-  mask_[0].resize(g0.size());
-  parallel_slabs(size_t(g0.d[2]), thread_count(), [&](int, size_t kb, size_t ke) {
-    const int64_t sx = s_.ext(0), sxy = s_.ext(0) * s_.ext(1);
-    for (int64_t k = int64_t(kb); k < int64_t(ke); ++k)
-      for (int64_t j = 0; j < g0.d[1]; ++j) {
-        const uint8_t* r0 = s_.sample_states() + (1 + (j + 1) * sx + (k + 1) * sxy);  // volume sample (0, j, k)
-        const uint8_t* const row[4] = {r0, r0 + sx, r0 + sxy, r0 + sx + sxy};
-        uint8_t* out = &mask_[0][g0.at(0, j, k)];
-        for (int64_t i = 0; i < g0.d[0]; ++i) out[i] = level0(row, i);
+  field_min_.assign(size_t(top_ + 1), {});
+  field_min_[0].resize(g0.size());
+  for (int64_t k = 0; k < g0.d[2]; ++k)
+    for (int64_t j = 0; j < g0.d[1]; ++j)
+      for (int64_t i = 0; i < g0.d[0]; ++i) {
+        float v = 1e30f;
+        for (int q = 0; q < 8; ++q)
+          v = std::min(v, f.data[size_t((i + (q & 1)) + f.dims[0] * ((j + ((q >> 1) & 1)) + f.dims[1] * (k + (q >> 2))))]);
+        field_min_[0][g0.at(i, j, k)] = v;
       }
-  });
-  if (p_.size_field) {  // least size-field value per cell, level by level
-    const Volume& f = *p_.size_field;
-    field_min_.assign(size_t(top_ + 1), {});
-    field_min_[0].resize(g0.size());
-    for (int64_t k = 0; k < g0.d[2]; ++k)
-      for (int64_t j = 0; j < g0.d[1]; ++j)
-        for (int64_t i = 0; i < g0.d[0]; ++i) {
-          float v = 1e30f;
-          for (int q = 0; q < 8; ++q)
-            v = std::min(v, f.data[size_t((i + (q & 1)) + f.dims[0] * ((j + ((q >> 1) & 1)) + f.dims[1] * (k + (q >> 2))))]);
-          field_min_[0][g0.at(i, j, k)] = v;
-        }
-    for (int m = 1; m <= top_; ++m) {
-      const Grid &g = grids_[size_t(m)], &gc = grids_[size_t(m - 1)];
-      field_min_[size_t(m)].assign(g.size(), 1e30f);
-      for (int64_t c = 0; c < gc.d[2]; ++c)
-        for (int64_t b = 0; b < gc.d[1]; ++b)
-          for (int64_t a = 0; a < gc.d[0]; ++a) {
-            float& v = field_min_[size_t(m)][g.at(a >> 1, b >> 1, c >> 1)];
-            v = std::min(v, field_min_[size_t(m - 1)][gc.at(a, b, c)]);
-          }
-    }
-  }
   for (int m = 1; m <= top_; ++m) {
+    const Grid &g = grids_[size_t(m)], &gc = grids_[size_t(m - 1)];
+    field_min_[size_t(m)].assign(g.size(), 1e30f);
+    for (int64_t c = 0; c < gc.d[2]; ++c)
+      for (int64_t b = 0; b < gc.d[1]; ++b)
+        for (int64_t a = 0; a < gc.d[0]; ++a) {
+          float& v = field_min_[size_t(m)][g.at(a >> 1, b >> 1, c >> 1)];
+          v = std::min(v, field_min_[size_t(m - 1)][gc.at(a, b, c)]);
+        }
+  }
+}
+
+// kSelTooBig where a level-m cell is larger than --max-size, a --refine box or the size field
+// allow (after set_octree_flags).
+void Selector::set_size_flags() {
+  if (p_.size_field) set_field_min();
+  for (int m = 1; m <= top_; ++m) {
+    const double s = double(int64_t(1) << m);
+    if (p_.refine.empty() && !p_.size_field && !(p_.max_size > 0 && s > p_.max_size)) continue;
     const Grid& g = grids_[size_t(m)];
-    mask_[size_t(m)].resize(g.size());
     parallel_slabs(size_t(g.d[2]), thread_count(), [&](int, size_t cb, size_t ce) {
       for (int64_t c = int64_t(cb); c < int64_t(ce); ++c)
         for (int64_t b = 0; b < g.d[1]; ++b)
-          for (int64_t a = 0; a < g.d[0]; ++a) mask_[size_t(m)][g.at(a, b, c)] = merge(m, a, b, c);
+          for (int64_t a = 0; a < g.d[0]; ++a)
+            if (s > size_limit(m, a, b, c)) in_.flags[size_t(m)][g.at(a, b, c)] |= uint8_t(ref::kSelTooBig);
     });
   }
 }
 
-LeafSelection Selector::top_down() {
+// The leaf level of every extended voxel cell: each voxel cell lies in the largest unblocked cell
+// whose parent is blocked (or that is the root).
+LeafSelection top_down(const SelectMasks& mask, const FieldSampler& s, int top) {
   LeafSelection r;
-  const int64_t ex = s_.ext(0) - 1, ey = s_.ext(1) - 1, ez = s_.ext(2) - 1;  // extended cells
+  const int64_t ex = s.ext(0) - 1, ey = s.ext(1) - 1, ez = s.ext(2) - 1;  // extended cells
   r.levels.assign(size_t(ex * ey * ez), uint8_t(kDepth));
-  r.chosen.assign(size_t(top_ + 1), 0);
-  for (int m = top_; m >= 1; --m) {
-    const Grid& g = grids_[size_t(m)];
-    const int64_t s = int64_t(1) << m;
+  r.chosen.assign(size_t(top + 1), 0);
+  std::vector<Grid> grids;
+  for (int m = 0; m <= top; ++m) {
+    Grid g;
+    for (int a = 0; a < 3; ++a) g.d[a] = (s.volume().dims[a] - 1 + (int64_t(1) << m) - 1) >> m;
+    grids.push_back(g);
+  }
+  for (int m = top; m >= 1; --m) {
+    const Grid& g = grids[size_t(m)];
+    const int64_t sz = int64_t(1) << m;
     for (int64_t c = 0; c < g.d[2]; ++c)
       for (int64_t b = 0; b < g.d[1]; ++b)
         for (int64_t a = 0; a < g.d[0]; ++a) {
-          if (mask_[size_t(m)][g.at(a, b, c)] & kBlocked) continue;
-          if (m < top_ && !(mask_[size_t(m + 1)][grids_[size_t(m + 1)].at(a >> 1, b >> 1, c >> 1)] & kBlocked)) continue;
+          if (mask[size_t(m)][g.at(a, b, c)] & ref::kSelBlocked) continue;
+          if (m < top && !(mask[size_t(m + 1)][grids[size_t(m + 1)].at(a >> 1, b >> 1, c >> 1)] & ref::kSelBlocked)) continue;
           ++r.chosen[size_t(m)];
-          for (int64_t k = c * s + 1; k <= (c + 1) * s; ++k)
-            for (int64_t j = b * s + 1; j <= (b + 1) * s; ++j)
-              std::fill_n(&r.levels[size_t((a * s + 1) + ex * (j + ey * k))], s, uint8_t(kDepth + m));
+          for (int64_t k = c * sz + 1; k <= (c + 1) * sz; ++k)
+            for (int64_t j = b * sz + 1; j <= (b + 1) * sz; ++j)
+              std::fill_n(&r.levels[size_t((a * sz + 1) + ex * (j + ey * k))], sz, uint8_t(kDepth + m));
         }
   }
   return r;
@@ -321,8 +265,8 @@ bool LevelMinimizers::find(const Leaf& l, Vec3& x) const {
   return true;
 }
 
-LeafSelection select_leaves(const FieldSampler& sampler, const OctreeResult& octree, const SelectionParams& params,
-                            int out1_surface) {
+SelectMergeInput select_merge_input(const FieldSampler& sampler, const OctreeResult& octree,
+                                    const SelectionParams& params, int out1_surface) {
   if (params.size_field) {
     for (int a = 0; a < 3; ++a)
       if (params.size_field->dims[a] != sampler.volume().dims[a])
@@ -330,8 +274,14 @@ LeafSelection select_leaves(const FieldSampler& sampler, const OctreeResult& oct
   }
   Selector sel(sampler, params, out1_surface);
   sel.set_octree_flags(octree);
-  sel.bottom_up();
-  LeafSelection r = sel.top_down();
+  sel.set_size_flags();
+  return sel.take_input();
+}
+
+LeafSelection select_leaves(const FieldSampler& sampler, const OctreeResult& octree, const SelectionParams& params,
+                            int out1_surface, BackendChoice& backend) {
+  const SelectMergeInput in = select_merge_input(sampler, octree, params, out1_surface);
+  LeafSelection r = top_down(run_select_merge(in, backend), sampler, in.top);
   r.minimizers.levels.resize(octree.levels.size());
   for (size_t m = 1; m < octree.levels.size(); ++m) {
     const OctreeLevel& L = octree.levels[m];

@@ -13,6 +13,10 @@
 // boundary cell merges whatever its error (the topology tests still hold).
 // The result is the leaf level of every voxel cell, which LeafSet balances 2:1 and subdivides; the
 // minimisers of coarse leaves are their octree cells' (LevelMinimizers).
+// Stages: the host computes each level's per-cell flags (the error measure and the size limits,
+// in double); the bottom-up merge is the select_merge backend stage (select_device.hpp: the
+// shader shaders/select_merge.comp and its CPU twin ref/select_merge, where the rules live); the
+// top-down fill of the voxel cells' levels runs on the host.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -22,6 +26,7 @@
 #include "core/volume.hpp"
 #include "octree/lattice.hpp"
 #include "octree/octree.hpp"
+#include "octree/select_device.hpp"
 #include "octree/sampler.hpp"
 
 namespace ivmesh {
@@ -63,9 +68,14 @@ struct LeafSelection {
 
 // `octree`: all levels of run_octree for the region's surfaces (one build serves any number of
 // selections); `out1_surface`: the octree surface (1 or 2) whose crossings the sampler's st_out1
-// states are.
+// states are. The merge runs on `backend` (run_select_merge; auto falls back to the CPU twin).
 LeafSelection select_leaves(const FieldSampler& sampler, const OctreeResult& octree, const SelectionParams& params,
-                            int out1_surface);
+                            int out1_surface, BackendChoice& backend);
+
+// What select_leaves hands the merge: the sampler's states and the host's per-level flags (tests
+// compare the backends' masks on it). Throws a usage Error when the size field's grid differs.
+SelectMergeInput select_merge_input(const FieldSampler& sampler, const OctreeResult& octree,
+                                    const SelectionParams& params, int out1_surface);
 
 // How far the surface in a cell of `size` voxels bows away from the chords between its vertices,
 // estimated from the spread of its Hermite normals (qef_leaf.hpp sums): on a patch of curvature κ

@@ -1,0 +1,106 @@
+#include "octree/ref/select_merge.hpp"
+
+#include "core/parallel.hpp"
+#include "core/region.hpp"
+
+namespace ivmesh::ref {
+
+static_assert(kSelIn == st_in && kSelOut1 == st_out1 && kSelOut2 == st_out2, "shaders/select_merge.comp's states");
+
+namespace {
+
+// One state bit set (no kSelBlocked): every sample of the cell has that state.
+bool single_state(uint32_t states) { return states != 0u && (states & (states - 1u)) == 0u; }
+
+bool manifold(uint32_t in, const SelectParams& p) { return ((p.manifold[in >> 5u] >> (in & 31u)) & 1u) != 0u; }
+
+}  // namespace
+
+uint32_t level0_rule(uint32_t states, uint32_t in, const SelectParams& p) {
+  if (single_state(states)) return states;
+  const uint32_t outs = states & ~(1u << kSelIn);
+  const bool one_surface = outs == (1u << kSelOut1) || outs == (1u << kSelOut2);
+  return one_surface && manifold(in, p) ? states : (states | kSelBlocked);
+}
+
+uint32_t merge_rule(uint32_t states, uint32_t in, uint32_t flags, bool rim, bool below_min, const SelectParams& p) {
+  if ((states & kSelBlocked) != 0u) return kSelBlocked;
+  const bool one_state = single_state(states);
+  if (one_state && (states & (1u << kSelIn)) == 0u) return states;  // empty: no elements, no limit
+  if ((flags & kSelTooBig) != 0u) return states | kSelBlocked;
+  if (one_state) return states;
+  // Boundary cells on the volume's outer cell layer stay small: there the surface meets the cap
+  // (tag 4) and the voxel cells' minimisers keep the rim on the clamped field's isosurface.
+  if (rim) return states | kSelBlocked;
+  // One surface only: no outer or volume-edge boundary, not both surfaces.
+  const uint32_t outs = states & ~(1u << kSelIn);
+  uint32_t surface = 0u;
+  if (outs == (1u << kSelOut1)) surface = p.out1_surface;
+  if (outs == (1u << kSelOut2)) surface = 2u;
+  if (surface == 0u) return states | kSelBlocked;
+  if ((flags & (surface == 1u ? kSelSafe1 : kSelSafe2)) == 0u) return states | kSelBlocked;
+  if (!manifold(in, p)) return states | kSelBlocked;
+  return (flags & kSelErrOk) != 0u || below_min ? states : (states | kSelBlocked);
+}
+
+namespace {
+
+// Level-0 cell (i, j, k): its 8 corner states, at extended sample (i+1+dx, j+1+dy, k+1+dz).
+uint32_t level0_cell(const uint8_t* states, uint32_t ex, uint32_t ey, uint32_t i, uint32_t j, uint32_t k,
+                     const SelectParams& p) {
+  uint32_t st = 0u, in = 0u;
+  for (uint32_t q = 0u; q < 8u; ++q) {
+    const uint32_t x = i + 1u + (q & 1u), y = j + 1u + ((q >> 1u) & 1u), z = k + 1u + (q >> 2u);
+    const uint32_t s = states[x + ex * (y + uint64_t(ey) * z)];
+    st |= 1u << s;
+    in |= uint32_t(s == kSelIn) << q;
+  }
+  return level0_rule(st, in, p) | (in << 8u);
+}
+
+// Level-m cell (a, b, c): its 8 children in the child grid of cx·cy·… cells.
+uint32_t merge_cell(const uint32_t* child, uint32_t cx, uint32_t cy, uint32_t a, uint32_t b, uint32_t c, uint32_t s,
+                    uint8_t flags, bool below_min, const SelectParams& p) {
+  if ((a + 1u) * uint64_t(s) > p.nv[0] || (b + 1u) * uint64_t(s) > p.nv[1] || (c + 1u) * uint64_t(s) > p.nv[2])
+    return kSelBlocked;  // not inside the volume's cells
+  uint32_t st = 0u, in = 0u;
+  for (uint32_t q = 0u; q < 8u; ++q) {
+    const uint32_t x = 2u * a + (q & 1u), y = 2u * b + ((q >> 1u) & 1u), z = 2u * c + (q >> 2u);
+    const uint32_t w = child[x + cx * (y + uint64_t(cy) * z)];
+    st |= w & 0xFFu;
+    in |= ((w >> (8u + q)) & 1u) << q;  // corner q of the cell is corner q of child q
+  }
+  const bool rim = a == 0u || b == 0u || c == 0u || (a + 1u) * s == p.nv[0] || (b + 1u) * s == p.nv[1] ||
+                   (c + 1u) * s == p.nv[2];
+  return merge_rule(st, in, flags, rim, below_min, p) | (in << 8u);
+}
+
+}  // namespace
+
+void select_level0(std::span<const uint8_t> states, const SelectParams& p, std::span<uint32_t> out, int slabs) {
+  const uint32_t ex = p.nv[0] + 3u, ey = p.nv[1] + 3u;
+  parallel_slabs(p.nv[2], slabs, [&](int, size_t kb, size_t ke) {
+    for (uint32_t k = uint32_t(kb); k < uint32_t(ke); ++k)
+      for (uint32_t j = 0; j < p.nv[1]; ++j) {
+        uint32_t* row = &out[p.nv[0] * (j + uint64_t(p.nv[1]) * k)];
+        for (uint32_t i = 0; i < p.nv[0]; ++i) row[i] = level0_cell(states.data(), ex, ey, i, j, k, p);
+      }
+  });
+}
+
+void select_merge(std::span<const uint32_t> child, std::span<const uint8_t> flags, int m, bool below_min,
+                  const SelectParams& p, std::span<uint32_t> out, int slabs) {
+  const uint32_t dx = select_cells(p.nv[0], m), dy = select_cells(p.nv[1], m), dz = select_cells(p.nv[2], m);
+  const uint32_t cx = select_cells(p.nv[0], m - 1), cy = select_cells(p.nv[1], m - 1);
+  const uint32_t s = 1u << m;
+  parallel_slabs(dz, slabs, [&](int, size_t cb, size_t ce) {
+    for (uint32_t c = uint32_t(cb); c < uint32_t(ce); ++c)
+      for (uint32_t b = 0; b < dy; ++b)
+        for (uint32_t a = 0; a < dx; ++a) {
+          const size_t g = a + dx * (b + uint64_t(dy) * c);
+          out[g] = merge_cell(child.data(), cx, cy, a, b, c, s, flags[g], below_min, p);
+        }
+  });
+}
+
+}  // namespace ivmesh::ref
