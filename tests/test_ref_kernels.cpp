@@ -13,6 +13,7 @@
 #include "octree/ref/compact.hpp"
 #include "octree/ref/decimate.hpp"
 #include "octree/ref/scan.hpp"
+#include "octree/ref/select_merge.hpp"
 
 using namespace ivmesh;
 
@@ -199,4 +200,117 @@ TEST_CASE("ref::decimate: view l holds the sample at min(v * 2^(l-1), n-1), the 
           REQUIRE(view[size_t(i + m[0] * (j + m[1] * k))] == volume[size_t(x + n[0] * (y + n[1] * z))]);
         }
   }
+}
+
+namespace {
+
+// Sample states of a ball of radius r in an n³-cell volume (extended by one sample all round, as
+// FieldSampler's are): st_in inside, st_out1 outside, noise flips in the shell when `noisy`.
+std::vector<uint8_t> ball_states(uint32_t n, double r, bool noisy) {
+  const uint32_t e = n + 3;
+  std::vector<uint8_t> st(size_t(e) * e * e);
+  std::mt19937 rng(11);
+  for (uint32_t k = 0; k < e; ++k)
+    for (uint32_t j = 0; j < e; ++j)
+      for (uint32_t i = 0; i < e; ++i) {
+        const double d = std::sqrt(double((i - 1.0 - n / 2.0) * (i - 1.0 - n / 2.0) + (j - 1.0 - n / 2.0) * (j - 1.0 - n / 2.0) +
+                                          (k - 1.0 - n / 2.0) * (k - 1.0 - n / 2.0)));
+        uint8_t s = d < r ? 0 : 1;
+        if (noisy && std::abs(d - r) < 2) s = uint8_t(rng() % 5);
+        st[i + e * (j + size_t(e) * k)] = s;
+      }
+  return st;
+}
+
+ref::SelectParams select_params(uint32_t n) {
+  ref::SelectParams p;
+  p.manifold.fill(0xFFFFFFFFu);  // every corner mask a disk: the corner test is exercised apart
+  p.nv[0] = p.nv[1] = p.nv[2] = n;
+  return p;
+}
+
+std::vector<std::vector<uint32_t>> select_all(const std::vector<uint8_t>& st, const ref::SelectParams& p, uint8_t flags,
+                                              int slabs) {
+  std::vector<std::vector<uint32_t>> w;
+  for (int m = 0; m <= 4; ++m) {
+    const uint32_t d = ref::select_cells(p.nv[0], m);
+    w.emplace_back(size_t(d) * d * d, 0xDEADBEEFu);
+    if (m == 0) ref::select_level0(st, p, w[0], slabs);
+    else ref::select_merge(w[size_t(m - 1)], std::vector<uint8_t>(w.back().size(), flags), m, false, p, w.back(), slabs);
+  }
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("ref::select_merge: corner-in bits are the samples at each cell's corners, blocking propagates up, "
+          "slab count ignored", "[ref][selection]") {
+  const uint32_t n = 29;  // odd: the top cells of levels ≥ 1 lie partly outside
+  const ref::SelectParams p = select_params(n);
+  const std::vector<uint8_t> st = ball_states(n, 9.5, true);
+  const auto w = select_all(st, p, ref::kSelSafe1 | ref::kSelErrOk, 1);
+  CHECK(w == select_all(st, p, ref::kSelSafe1 | ref::kSelErrOk, 3));
+  const uint32_t e = n + 3;
+  size_t checked = 0, merged = 0;
+  for (int m = 0; m <= 4; ++m) {
+    const uint32_t d = ref::select_cells(n, m), s = 1u << m;
+    for (uint32_t c = 0; c < d; ++c)
+      for (uint32_t b = 0; b < d; ++b)
+        for (uint32_t a = 0; a < d; ++a) {
+          const uint32_t word = w[size_t(m)][a + d * (b + d * c)];
+          if ((a + 1) * s > n || (b + 1) * s > n || (c + 1) * s > n) {
+            CHECK(word == ref::kSelBlocked);
+            continue;
+          }
+          uint32_t in = 0;
+          for (uint32_t q = 0; q < 8; ++q) {
+            const uint32_t x = (a + (q & 1)) * s + 1, y = (b + ((q >> 1) & 1)) * s + 1, z = (c + (q >> 2)) * s + 1;
+            in |= uint32_t(st[x + e * (y + size_t(e) * z)] == 0) << q;
+          }
+          REQUIRE((word >> 8) == in);
+          ++checked;
+          if (m > 0 && !(word & ref::kSelBlocked)) {
+            ++merged;
+            const uint32_t cd = ref::select_cells(n, m - 1);
+            for (uint32_t q = 0; q < 8; ++q)
+              REQUIRE(!(w[size_t(m - 1)][2 * a + (q & 1) + cd * (2 * b + ((q >> 1) & 1) + cd * (2 * c + (q >> 2)))] &
+                        ref::kSelBlocked));
+          }
+        }
+  }
+  CHECK(checked > 20000);
+  CHECK(merged > 100);
+}
+
+TEST_CASE("ref::merge_rule: the selection rules one by one", "[ref][selection]") {
+  ref::SelectParams p = select_params(8);
+  const uint32_t in = 1u << ref::kSelIn, out1 = 1u << ref::kSelOut1, out2 = 1u << ref::kSelOut2, outer = 1u << 3;
+  const uint32_t half = 0x0F;  // corners 0–3 in: a planar cut, one disk
+  const uint32_t ok = ref::kSelSafe1 | ref::kSelErrOk;
+  auto merge = [&](uint32_t st, uint32_t flags, bool rim = false, bool below_min = false) {
+    return ref::merge_rule(st, half, flags, rim, below_min, p);
+  };
+  CHECK(merge(in | out1, ok) == (in | out1));                           // a boundary cell within tolerance
+  CHECK(merge(in | out1, ref::kSelSafe1) & ref::kSelBlocked);           // error over the tolerance
+  CHECK(merge(in | out1, ref::kSelSafe1, false, true) == (in | out1));  // ... but below --min-size
+  CHECK(merge(in | out1, ref::kSelErrOk) & ref::kSelBlocked);           // topology-unsafe
+  CHECK(merge(in | out1, ok, true) & ref::kSelBlocked);                 // on the outer cell layer
+  CHECK(merge(in | out1 | out2, ok | ref::kSelSafe2) & ref::kSelBlocked);  // two surfaces
+  CHECK(merge(in | outer, ok) & ref::kSelBlocked);                         // an outer boundary
+  CHECK(merge(in | out2, ok) & ref::kSelBlocked);                          // surface 2 needs safe2
+  CHECK(merge(in | out2, ref::kSelSafe2 | ref::kSelErrOk) == (in | out2));
+  p.out1_surface = 2;  // st_out1 crossings are surface 2's
+  CHECK(merge(in | out1, ok) & ref::kSelBlocked);
+  CHECK(merge(in | out1, ref::kSelSafe2 | ref::kSelErrOk) == (in | out1));
+  CHECK(merge(in, ref::kSelTooBig) == (in | ref::kSelBlocked));  // interior: only the size limit
+  CHECK(merge(in, 0) == in);
+  CHECK(merge(out1, ref::kSelTooBig) == out1);                                      // empty: no limit
+  CHECK(merge(in | ref::kSelBlocked, ok) == ref::kSelBlocked);                      // a blocked child
+  p.manifold.fill(0);
+  CHECK(merge(in | out2, ref::kSelSafe2 | ref::kSelErrOk) & ref::kSelBlocked);  // corners not one disk
+  CHECK(ref::level0_rule(in | out1, half, p) == (in | out1 | ref::kSelBlocked));
+  CHECK(ref::level0_rule(in, 0xFF, p) == in);
+  p.manifold.fill(0xFFFFFFFFu);
+  CHECK(ref::level0_rule(in | out1, half, p) == (in | out1));
+  CHECK(ref::level0_rule(in | out1 | out2, half, p) & ref::kSelBlocked);
 }

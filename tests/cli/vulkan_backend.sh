@@ -49,6 +49,7 @@ import json, sys
 b = json.load(open(sys.argv[1]))["backend"]
 assert b["requested"] == "vulkan" and b["used"] == "vulkan" and b["device"], b
 assert "hermite" in b["device_ms"] and "qef_solve" in b["device_ms"], b
+assert b["device_ms"]["select_merge"] > 0, b  # leaf selection's merge ran on the device
 PYCODE
 
 # --- compare: agreement, JSON, bad input. ---
