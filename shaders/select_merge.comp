@@ -1,12 +1,13 @@
-// select_merge: leaf selection's bottom-up merge, one 32-bit word per cell of a level's dense
-// grid. Twin of ivmesh::ref::select_level0 (phase 0) and ivmesh::ref::select_merge (phase 1) in
-// src/octree/ref/select_merge.cpp; the words, flags and rules are defined in select_merge.hpp.
-// phase 0: level 0 from the extended sample-state bytes (4 per word, little-endian).
-// phase 1: level m from the child level's words and one flags byte per cell (4 per word).
-// Chunked dispatch (select_device.cpp) over whole z planes of cells: invocation t computes cell
-// first + t (global index in the level's grid) into element first + t − out_base of the output
-// window; input byte or word e (global) is element e − in_base of its window, flags byte g is
-// g − flag_base of its window.
+// select_merge: leaf selection's bottom-up merge, one byte per cell of a level's dense grid,
+// packed 4 to a word. Twin of ivmesh::ref::select_level0 (phase 0) and ivmesh::ref::select_merge
+// (phase 1) in src/octree/ref/select_merge.cpp; the bytes, flags and rules are defined in
+// select_merge.hpp.
+// phase 0: level 0 from the extended sample-state bytes.
+// phase 1: level m from the child level's bytes and one flags byte per cell.
+// Byte arrays are read 4 to a word, little-endian. Chunked dispatch (select_device.cpp) over
+// ranges of output words: invocation t writes word first + t (global index; cells 4w … 4w+3 that
+// are below `cells`) as element first + t − out_base of the output window; input byte e (global)
+// is byte e − in_base of its window, flags byte g is g − flag_base of its window.
 #version 450
 layout(local_size_x_id = 0) in;
 
@@ -21,10 +22,11 @@ layout(push_constant) uniform Params {
   uint cx, cy;         // phase 0: extended samples per row, rows per plane; phase 1: the child grid's
   uint s;              // cell edge 2^m, voxels
   uint phase, out1_surface, below_min;
+  uint cells;  // this level's cells
   uint n, first, in_base, flag_base, out_base;
 } p;
 
-const uint kSelBlocked = 0x80u;
+const uint kSelBlocked = 0x80u, kSelCornerIn = 0x20u;
 const uint kSelSafe1 = 1u, kSelSafe2 = 2u, kSelErrOk = 4u, kSelTooBig = 8u;
 const uint kSelIn = 0u, kSelOut1 = 1u, kSelOut2 = 2u;  // PointState (core/region.hpp)
 
@@ -59,6 +61,10 @@ uint merge_rule(uint states, uint in_, uint flags, bool rim, bool below_min) {
 uint byte_at(uint e) { return (win[e >> 2u] >> (8u * (e & 3u))) & 0xFFu; }
 uint flag_at(uint e) { return (wflags[e >> 2u] >> (8u * (e & 3u))) & 0xFFu; }
 
+uint corner_bit(uint in_, uint a, uint b, uint c) {
+  return ((in_ >> ((a & 1u) | ((b & 1u) << 1u) | ((c & 1u) << 2u))) & 1u) != 0u ? kSelCornerIn : 0u;
+}
+
 uint level0_cell(uint i, uint j, uint k) {
   uint st = 0u, in_ = 0u;
   for (uint q = 0u; q < 8u; ++q) {
@@ -67,7 +73,7 @@ uint level0_cell(uint i, uint j, uint k) {
     st |= 1u << s;
     in_ |= uint(s == kSelIn) << q;
   }
-  return level0_rule(st, in_) | (in_ << 8u);
+  return level0_rule(st, in_) | corner_bit(in_, i, j, k);
 }
 
 uint merge_cell(uint a, uint b, uint c, uint flags) {
@@ -75,23 +81,25 @@ uint merge_cell(uint a, uint b, uint c, uint flags) {
   uint st = 0u, in_ = 0u;
   for (uint q = 0u; q < 8u; ++q) {
     const uint x = 2u * a + (q & 1u), y = 2u * b + ((q >> 1u) & 1u), z = 2u * c + (q >> 2u);
-    const uint w = win[x + p.cx * (y + p.cy * z) - p.in_base];
-    st |= w & 0xFFu;
-    in_ |= ((w >> (8u + q)) & 1u) << q;
+    const uint w = byte_at(x + p.cx * (y + p.cy * z) - p.in_base);
+    st |= w & (kSelBlocked | 0x1Fu);
+    in_ |= ((w & kSelCornerIn) != 0u ? 1u : 0u) << q;
   }
   const bool rim = a == 0u || b == 0u || c == 0u || (a + 1u) * p.s == p.nvx || (b + 1u) * p.s == p.nvy ||
                    (c + 1u) * p.s == p.nvz;
-  return merge_rule(st, in_, flags, rim, p.below_min != 0u) | (in_ << 8u);
+  return merge_rule(st, in_, flags, rim, p.below_min != 0u) | corner_bit(in_, a, b, c);
 }
 
 void main() {
   const uint t = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * gl_WorkGroupSize.x;
   if (t >= p.n) return;
-  const uint g = p.first + t;
-  const uint a = g % p.dx, r = g / p.dx, b = r % p.dy, c = r / p.dy;
-  if (p.phase == 0u) {
-    wout[g - p.out_base] = level0_cell(a, b, c);
-  } else {
-    wout[g - p.out_base] = merge_cell(a, b, c, flag_at(g - p.flag_base));
+  const uint w = p.first + t;
+  uint word = 0u;
+  for (uint e = 0u; e < 4u && 4u * w + e < p.cells; ++e) {
+    const uint g = 4u * w + e;
+    const uint a = g % p.dx, r = g / p.dx, b = r % p.dy, c = r / p.dy;
+    const uint v = p.phase == 0u ? level0_cell(a, b, c) : merge_cell(a, b, c, flag_at(g - p.flag_base));
+    word |= v << (8u * e);
   }
+  wout[w - p.out_base] = word;
 }

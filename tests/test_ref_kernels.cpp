@@ -229,12 +229,12 @@ ref::SelectParams select_params(uint32_t n) {
   return p;
 }
 
-std::vector<std::vector<uint32_t>> select_all(const std::vector<uint8_t>& st, const ref::SelectParams& p, uint8_t flags,
-                                              int slabs) {
-  std::vector<std::vector<uint32_t>> w;
+std::vector<std::vector<uint8_t>> select_all(const std::vector<uint8_t>& st, const ref::SelectParams& p, uint8_t flags,
+                                             int slabs) {
+  std::vector<std::vector<uint8_t>> w;
   for (int m = 0; m <= 4; ++m) {
     const uint32_t d = ref::select_cells(p.nv[0], m);
-    w.emplace_back(size_t(d) * d * d, 0xDEADBEEFu);
+    w.emplace_back(size_t(d) * d * d, uint8_t(0xEF));
     if (m == 0) ref::select_level0(st, p, w[0], slabs);
     else ref::select_merge(w[size_t(m - 1)], std::vector<uint8_t>(w.back().size(), flags), m, false, p, w.back(), slabs);
   }
@@ -243,7 +243,8 @@ std::vector<std::vector<uint32_t>> select_all(const std::vector<uint8_t>& st, co
 
 }  // namespace
 
-TEST_CASE("ref::select_merge: corner-in bits are the samples at each cell's corners, blocking propagates up, "
+TEST_CASE("ref::select_merge: a cell's corner bit is its sample at the corner it shares with its parent, blocking "
+          "propagates up, "
           "slab count ignored", "[ref][selection]") {
   const uint32_t n = 29;  // odd: the top cells of levels ≥ 1 lie partly outside
   const ref::SelectParams p = select_params(n);
@@ -258,6 +259,7 @@ TEST_CASE("ref::select_merge: corner-in bits are the samples at each cell's corn
       for (uint32_t b = 0; b < d; ++b)
         for (uint32_t a = 0; a < d; ++a) {
           const uint32_t word = w[size_t(m)][a + d * (b + d * c)];
+          const uint32_t own = (a & 1) | ((b & 1) << 1) | ((c & 1) << 2);
           if ((a + 1) * s > n || (b + 1) * s > n || (c + 1) * s > n) {
             CHECK(word == ref::kSelBlocked);
             continue;
@@ -267,7 +269,8 @@ TEST_CASE("ref::select_merge: corner-in bits are the samples at each cell's corn
             const uint32_t x = (a + (q & 1)) * s + 1, y = (b + ((q >> 1) & 1)) * s + 1, z = (c + (q >> 2)) * s + 1;
             in |= uint32_t(st[x + e * (y + size_t(e) * z)] == 0) << q;
           }
-          REQUIRE((word >> 8) == in);
+          REQUIRE(((word & ref::kSelCornerIn) != 0) == (((in >> own) & 1) != 0));
+          REQUIRE((word & 0x40) == 0);
           ++checked;
           if (m > 0 && !(word & ref::kSelBlocked)) {
             ++merged;

@@ -1,6 +1,6 @@
 // Leaf selection's bottom-up merge (select_merge) on a Vulkan device against its CPU twin: every
-// level's words bitwise equal, with outputs poisoned with 0xDEADBEEF and with forced small
-// windows, and select_leaves' leaf levels equal on both backends. On lavapipe (forced through
+// level's bytes bitwise equal, with outputs poisoned with 0xDEADBEEF and with forced small
+// windows (chunk boundaries inside a plane and inside a word of 4 cells), and select_leaves' leaf levels equal on both backends. On lavapipe (forced through
 // VK_DRIVER_FILES unless the environment names a driver); skips (WARN) without a Vulkan device.
 #include <catch2/catch.hpp>
 
@@ -30,11 +30,11 @@ struct Case {
   SelectionParams params;
 };
 
-// Blocked and merged cells above level 0, so a comparison is not of trivial words.
+// Blocked and merged cells above level 0, so a comparison is not of trivial bytes.
 void require_mixed(const SelectMasks& m) {
   size_t blocked = 0, merged = 0;
   for (size_t l = 1; l < m.size(); ++l)
-    for (uint32_t w : m[l]) ((w & ref::kSelBlocked) ? blocked : merged) += 1;
+    for (uint8_t w : m[l]) ((w & ref::kSelBlocked) ? blocked : merged) += 1;
   INFO("blocked " << blocked << " merged " << merged);
   CHECK(blocked > 0);
   CHECK(merged > 0);
@@ -43,7 +43,7 @@ void require_mixed(const SelectMasks& m) {
 void require_same(const SelectMasks& got, const SelectMasks& want) {
   REQUIRE(got.size() == want.size());
   for (size_t l = 0; l < got.size(); ++l) {
-    INFO("level " << l << ": " << got[l].size() << " vs " << want[l].size() << " words");
+    INFO("level " << l << ": " << got[l].size() << " vs " << want[l].size() << " cells");
     REQUIRE(got[l].size() == want[l].size());
     size_t first = got[l].size();
     for (size_t i = 0; i < got[l].size() && first == got[l].size(); ++i)
@@ -115,10 +115,11 @@ TEST_CASE("vulkan select_merge equals the CPU twin on analytic volumes, with siz
 
 TEST_CASE("vulkan select_merge in small forced windows equals the CPU twin", "[vulkan][selection]") {
   if (!have_vulkan()) return;
-  const Volume v = make_phantom(65);  // level 0: 64x64 cells, 16 KiB of words per plane
+  // 65^3 cells: planes of 65x65 and 33x33 cells, so chunk boundaries fall inside words of 4 cells.
+  const Volume v = make_phantom(66);
   size_t chunks = 0;
-  compare({v, RegionSpec{}, tol(MeshParams::kDefaultTol)}, 40 << 10, &chunks);
-  CHECK(chunks > 32);  // level 0 alone in 2-plane chunks
+  compare({v, RegionSpec{}, tol(MeshParams::kDefaultTol)}, 20 << 10, &chunks);
+  CHECK(chunks > 48);  // levels 0 and 1 in chunks of 2 and 1 planes
 }
 
 TEST_CASE("vulkan select_merge: a window smaller than one plane is a device Error, auto falls back",

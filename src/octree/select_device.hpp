@@ -1,8 +1,8 @@
 // The select_merge stage: leaf selection's bottom-up merge over the dense level grids, on the
 // backend of BackendChoice (DESIGN §2–4). cpu runs the twin ref::select_level0 / ref::select_merge
 // split over slabs; vulkan runs shaders/select_merge.comp (phase 0, then phase 1 per level, in
-// chunks of whole z planes whose windows fit one storage buffer); auto falls back to the CPU path
-// on a device Error. Both give identical words (ref/select_merge.hpp).
+// chunks of output words whose windows fit one storage buffer); auto falls back to the CPU path
+// on a device Error. Both give identical bytes (ref/select_merge.hpp).
 #pragma once
 #include <cstdint>
 #include <span>
@@ -22,8 +22,8 @@ struct SelectMergeInput {
   std::vector<uint8_t> below_min;           // [m]: 2^m ≤ --min-size
 };
 
-// [m]: one word per cell of level m's grid, m = 0 … top.
-using SelectMasks = std::vector<std::vector<uint32_t>>;
+// [m]: one byte per cell of level m's grid, m = 0 … top (ref/select_merge.hpp).
+using SelectMasks = std::vector<std::vector<uint8_t>>;
 
 SelectMasks run_select_merge(const SelectMergeInput& in, BackendChoice& choice);
 

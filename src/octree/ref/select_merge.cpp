@@ -45,60 +45,72 @@ uint32_t merge_rule(uint32_t states, uint32_t in, uint32_t flags, bool rim, bool
 
 namespace {
 
-// Level-0 cell (i, j, k): its 8 corner states, at extended sample (i+1+dx, j+1+dy, k+1+dz).
-uint32_t level0_cell(const uint8_t* states, uint32_t ex, uint32_t ey, uint32_t i, uint32_t j, uint32_t k,
-                     const SelectParams& p) {
+// The cell's own corner bit: corner (a&1, b&1, c&1) of its in-mask.
+uint32_t corner_bit(uint32_t in, uint32_t a, uint32_t b, uint32_t c) {
+  return ((in >> ((a & 1u) | ((b & 1u) << 1u) | ((c & 1u) << 2u))) & 1u) != 0u ? kSelCornerIn : 0u;
+}
+
+// Level-0 cell (i, j, k): its 8 corner states, at extended sample (i+1+dx, j+1+dy, k+1+dz);
+// `corner0` points at corner 0 and off[q] is corner q's offset from it (the shader computes the
+// same index per corner; the offsets spare the CPU 16 multiplications a cell).
+uint8_t level0_cell(const uint8_t* corner0, const uint64_t off[8], uint32_t i, uint32_t j, uint32_t k,
+                    const SelectParams& p) {
   uint32_t st = 0u, in = 0u;
   for (uint32_t q = 0u; q < 8u; ++q) {
-    const uint32_t x = i + 1u + (q & 1u), y = j + 1u + ((q >> 1u) & 1u), z = k + 1u + (q >> 2u);
-    const uint32_t s = states[x + ex * (y + uint64_t(ey) * z)];
+    const uint32_t s = corner0[off[q]];
     st |= 1u << s;
     in |= uint32_t(s == kSelIn) << q;
   }
-  return level0_rule(st, in, p) | (in << 8u);
+  return uint8_t(level0_rule(st, in, p) | corner_bit(in, i, j, k));
 }
 
-// Level-m cell (a, b, c): its 8 children in the child grid of cx·cy·… cells.
-uint32_t merge_cell(const uint32_t* child, uint32_t cx, uint32_t cy, uint32_t a, uint32_t b, uint32_t c, uint32_t s,
-                    uint8_t flags, bool below_min, const SelectParams& p) {
+// Level-m cell (a, b, c): its 8 children (2a+dx, 2b+dy, 2c+dz) in the child grid of cx·cy·…
+// cells; off[q] is child q's offset from child 0 (as in level0_cell).
+uint8_t merge_cell(const uint8_t* child, uint64_t cx, uint64_t cxy, const uint64_t off[8], uint32_t a, uint32_t b,
+                   uint32_t c, uint32_t s, uint8_t flags, bool below_min, const SelectParams& p) {
   if ((a + 1u) * uint64_t(s) > p.nv[0] || (b + 1u) * uint64_t(s) > p.nv[1] || (c + 1u) * uint64_t(s) > p.nv[2])
-    return kSelBlocked;  // not inside the volume's cells
+    return uint8_t(kSelBlocked);  // not inside the volume's cells
+  const uint8_t* child0 = &child[2u * a + cx * (2u * b) + cxy * (2u * c)];
   uint32_t st = 0u, in = 0u;
   for (uint32_t q = 0u; q < 8u; ++q) {
-    const uint32_t x = 2u * a + (q & 1u), y = 2u * b + ((q >> 1u) & 1u), z = 2u * c + (q >> 2u);
-    const uint32_t w = child[x + cx * (y + uint64_t(cy) * z)];
-    st |= w & 0xFFu;
-    in |= ((w >> (8u + q)) & 1u) << q;  // corner q of the cell is corner q of child q
+    const uint32_t w = child0[off[q]];
+    st |= w & (kSelBlocked | 0x1Fu);
+    in |= ((w & kSelCornerIn) != 0u ? 1u : 0u) << q;  // corner q of the cell is child q's own corner
   }
   const bool rim = a == 0u || b == 0u || c == 0u || (a + 1u) * s == p.nv[0] || (b + 1u) * s == p.nv[1] ||
                    (c + 1u) * s == p.nv[2];
-  return merge_rule(st, in, flags, rim, below_min, p) | (in << 8u);
+  return uint8_t(merge_rule(st, in, flags, rim, below_min, p) | corner_bit(in, a, b, c));
 }
 
 }  // namespace
 
-void select_level0(std::span<const uint8_t> states, const SelectParams& p, std::span<uint32_t> out, int slabs) {
-  const uint32_t ex = p.nv[0] + 3u, ey = p.nv[1] + 3u;
+void select_level0(std::span<const uint8_t> states, const SelectParams& p, std::span<uint8_t> out, int slabs) {
+  const uint64_t ex = p.nv[0] + 3u, exy = ex * (p.nv[1] + 3u);
+  uint64_t off[8];
+  for (uint32_t q = 0u; q < 8u; ++q) off[q] = (q & 1u) + ex * ((q >> 1u) & 1u) + exy * (q >> 2u);
   parallel_slabs(p.nv[2], slabs, [&](int, size_t kb, size_t ke) {
     for (uint32_t k = uint32_t(kb); k < uint32_t(ke); ++k)
       for (uint32_t j = 0; j < p.nv[1]; ++j) {
-        uint32_t* row = &out[p.nv[0] * (j + uint64_t(p.nv[1]) * k)];
-        for (uint32_t i = 0; i < p.nv[0]; ++i) row[i] = level0_cell(states.data(), ex, ey, i, j, k, p);
+        uint8_t* row = &out[p.nv[0] * (j + uint64_t(p.nv[1]) * k)];
+        const uint8_t* c0 = &states[1 + ex * (j + 1) + exy * (k + 1)];  // corner 0 of cell (0, j, k)
+        for (uint32_t i = 0; i < p.nv[0]; ++i) row[i] = level0_cell(c0 + i, off, i, j, k, p);
       }
   });
 }
 
-void select_merge(std::span<const uint32_t> child, std::span<const uint8_t> flags, int m, bool below_min,
-                  const SelectParams& p, std::span<uint32_t> out, int slabs) {
+void select_merge(std::span<const uint8_t> child, std::span<const uint8_t> flags, int m, bool below_min,
+                  const SelectParams& p, std::span<uint8_t> out, int slabs) {
   const uint32_t dx = select_cells(p.nv[0], m), dy = select_cells(p.nv[1], m), dz = select_cells(p.nv[2], m);
-  const uint32_t cx = select_cells(p.nv[0], m - 1), cy = select_cells(p.nv[1], m - 1);
+  const uint64_t cx = select_cells(p.nv[0], m - 1), cxy = cx * select_cells(p.nv[1], m - 1);
+  uint64_t off[8];
+  for (uint32_t q = 0u; q < 8u; ++q) off[q] = (q & 1u) + cx * ((q >> 1u) & 1u) + cxy * (q >> 2u);
   const uint32_t s = 1u << m;
   parallel_slabs(dz, slabs, [&](int, size_t cb, size_t ce) {
     for (uint32_t c = uint32_t(cb); c < uint32_t(ce); ++c)
       for (uint32_t b = 0; b < dy; ++b)
         for (uint32_t a = 0; a < dx; ++a) {
           const size_t g = a + dx * (b + uint64_t(dy) * c);
-          out[g] = merge_cell(child.data(), cx, cy, a, b, c, s, flags[g], below_min, p);
+          out[g] = merge_cell(child.data(), cx, cxy, off, a, b, c, s, flags[g], below_min, p);
         }
   });
 }
