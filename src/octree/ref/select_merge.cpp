@@ -1,5 +1,7 @@
 #include "octree/ref/select_merge.hpp"
 
+#include <algorithm>
+
 #include "core/parallel.hpp"
 #include "core/region.hpp"
 
@@ -89,11 +91,14 @@ void select_level0(std::span<const uint8_t> states, const SelectParams& p, std::
   uint64_t off[8];
   for (uint32_t q = 0u; q < 8u; ++q) off[q] = (q & 1u) + ex * ((q >> 1u) & 1u) + exy * (q >> 2u);
   parallel_slabs(p.nv[2], slabs, [&](int, size_t kb, size_t ke) {
+    uint64_t o[8];  // a local copy: the byte stores below cannot alias it, so it stays in registers
+    std::copy(off, off + 8, o);
+    const uint32_t nx = p.nv[0], ny = p.nv[1];
     for (uint32_t k = uint32_t(kb); k < uint32_t(ke); ++k)
-      for (uint32_t j = 0; j < p.nv[1]; ++j) {
-        uint8_t* row = &out[p.nv[0] * (j + uint64_t(p.nv[1]) * k)];
+      for (uint32_t j = 0; j < ny; ++j) {
+        uint8_t* row = &out[nx * (j + uint64_t(ny) * k)];
         const uint8_t* c0 = &states[1 + ex * (j + 1) + exy * (k + 1)];  // corner 0 of cell (0, j, k)
-        for (uint32_t i = 0; i < p.nv[0]; ++i) row[i] = level0_cell(c0 + i, off, i, j, k, p);
+        for (uint32_t i = 0; i < nx; ++i) row[i] = level0_cell(c0 + i, o, i, j, k, p);
       }
   });
 }
