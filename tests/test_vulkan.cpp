@@ -213,7 +213,9 @@ void expect_cpu_fallback(const Volume& v, const ref::ClassifyParams& p, BackendC
   require_equal(got, want);
 }
 
-TEST_CASE("vulkan: forced device failures: an Error for vulkan, a one-line CPU fallback for auto", "[vulkan]") {
+TEST_CASE("vulkan: forced device failures: an Error for vulkan, a one-line CPU fallback for auto, also when "
+          "auto's probe child fails or dies",
+          "[vulkan]") {
   if (!have_vulkan()) return;
   const Volume v = sphere(19, 21, 23, 7.5f);
   const ref::ClassifyParams p{0.f, 0.f, false};
@@ -241,29 +243,16 @@ TEST_CASE("vulkan: forced device failures: an Error for vulkan, a one-line CPU f
     BackendChoice aut;
     aut.device = 0;  // lavapipe explicitly, so auto would otherwise use it
     expect_cpu_fallback(v, p, aut, text, want);
+    // Plain auto (no device named) opens the context in a child first (host/probe.hpp): a failure
+    // there comes back with its kind and one-line message.
+    if (std::string(mode) == "noloader" || std::string(mode) == "nodevice") expect_cpu_fallback(v, p, {}, text, want);
+  }
+  {  // a driver that kills the process opening the device takes the probe's child only
+    ForcedFailure forced("crash");
+    expect_cpu_fallback(v, p, {}, "the driver crashed (signal 9)", want);
   }
   // After the forced failures the device works again.
   compare(v, p);
-}
-
-TEST_CASE("vulkan: auto asks a child process first; a driver that fails or dies there is a CPU fallback",
-          "[vulkan]") {
-  if (!have_vulkan()) return;
-  const Volume v = sphere(19, 21, 23, 7.5f);
-  const ref::ClassifyParams p{0.f, 0.f, false};
-  BackendChoice cpu;
-  cpu.requested = Backend::cpu;
-  const ClassifyResult want = run_classify(v, p, cpu);
-  // Plain auto (no device named): the failure happens in the probe's child, and its kind and
-  // one-line message come back as the in-process ones would.
-  const std::pair<const char*, const char*> modes[] = {{"noloader", "cannot load the Vulkan loader"},
-                                                       {"nodevice", "no Vulkan device"},
-                                                       {"crash", "the driver crashed (signal 9)"}};
-  for (const auto& [mode, text] : modes) {
-    INFO("IVMESH_FORCE_DEVICE_FAILURE=" << mode);
-    ForcedFailure forced(mode);
-    expect_cpu_fallback(v, p, BackendChoice{}, text, want);
-  }
 }
 
 TEST_CASE("vulkan backend choice: auto skips CPU devices, --device and IVMESH_DEVICE choose", "[vulkan]") {
