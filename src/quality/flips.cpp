@@ -124,20 +124,9 @@ void drop_dead_tets(Mesh& m, std::vector<float>& q) {
 }
 
 FlipCounts flip_round(Context& c, std::vector<float>& q, const std::vector<size_t>& bad, size_t budget) {
-  constexpr size_t kBlock = 4096, kTask = 64;
   FlipCounts n;
-  std::vector<Flip> found;
-  for (size_t b0 = 0; b0 < bad.size() && n.evaluations <= budget; b0 += kBlock) {
-    const size_t b1 = std::min(bad.size(), b0 + kBlock);
-    found.resize(b1);
-    std::vector<size_t> used((b1 - b0 + kTask - 1) / kTask, 0);
-    parallel_tasks(used.size(), thread_count(), [&](int, size_t task) {
-      const size_t e0 = Context::evals;
-      for (size_t i = b0 + task * kTask; i < std::min(b1, b0 + (task + 1) * kTask); ++i) found[i] = best_flip(c, bad[i]);
-      used[task] = Context::evals - e0;
-    });
-    for (size_t u : used) n.evaluations += u;
-  }
+  // A flip round may start a block with the budget exactly spent (budget + 1: "at most budget").
+  const std::vector<Flip> found = search_in_blocks(c, bad, budget + 1, n.evaluations, best_flip);
   std::vector<uint8_t> taken(c.m.num_vertices(), 0);
   for (const Flip& f : found) {
     if (f.made.empty()) continue;

@@ -1,9 +1,11 @@
 // What the improvement steps share (internal to src/quality/improve*.cpp, smooth.cpp): the mesh,
 // the field, each vertex's role and stars, and the checks every move passes.
 #pragma once
+#include <algorithm>
 #include <vector>
 
 #include "core/mesh.hpp"
+#include "core/parallel.hpp"
 #include "core/volume.hpp"
 #include "quality/objective.hpp"
 #include "quality/star.hpp"
@@ -61,6 +63,28 @@ struct Context {
   std::vector<Vec3> face_normals(uint32_t v) const;
   bool faces_kept(uint32_t v, const std::vector<Vec3>& before) const;
 };
+
+// Each tet of `bad`'s best candidate change, best(c, tet), searched in parallel blocks of 4096
+// tets while `evaluations` (tet_q calls, added per block) stays below `budget`. Tasks of 64 tets
+// are fixed, so neither the result nor the count depends on the thread count. Returns the
+// candidates of the tets searched, in `bad`'s order (flip_round and contract_round).
+template <class Best>
+auto search_in_blocks(Context& c, const std::vector<size_t>& bad, size_t budget, size_t& evaluations, Best best) {
+  constexpr size_t kBlock = 4096, kTask = 64;
+  std::vector<decltype(best(c, size_t(0)))> found;
+  for (size_t b0 = 0; b0 < bad.size() && evaluations < budget; b0 += kBlock) {
+    const size_t b1 = std::min(bad.size(), b0 + kBlock);
+    found.resize(b1);
+    std::vector<size_t> used((b1 - b0 + kTask - 1) / kTask, 0);
+    parallel_tasks(used.size(), thread_count(), [&](int, size_t task) {
+      const size_t e0 = Context::evals;
+      for (size_t i = b0 + task * kTask; i < std::min(b1, b0 + (task + 1) * kTask); ++i) found[i] = best(c, bad[i]);
+      used[task] = Context::evals - e0;
+    });
+    for (size_t u : used) evaluations += u;
+  }
+  return found;
+}
 
 // Smart Laplacian then ascent for one vertex; true when it moved.
 bool smooth_vertex(Context& c, uint32_t v);
