@@ -3,6 +3,10 @@
 // Orientation: every tet has det(b−a, c−a, d−a) > 0; hexes use VTK_HEXAHEDRON order; boundary
 // faces point outward from the meshed region.
 // Boundary tags: 1 surface F = α1, 2 surface F = α2, 3 outer boundary (exterior mode), 4 volume edge.
+// Labels mode (multi-material, DESIGN §4 "Labels"): tet_region is the tet's label; every interface
+// triangle (between two labels, or a label and the outside 0) has its label pair in tri_labels
+// (A < B) and, as tri_tag, the pair's interface number: 1, 2, ... in (A, B) order, so writers that
+// know tags only still separate the interfaces.
 // A surface mesh (element tri/quad) keeps its faces in tris/quads with no volume elements.
 #pragma once
 #include <cstddef>
@@ -23,6 +27,7 @@ struct Mesh {
   std::vector<uint32_t> quads;   // 4 per face, outward
   std::vector<int32_t> tet_region, hex_region;  // one per element
   std::vector<int32_t> tri_tag, quad_tag;       // one per face
+  std::vector<int32_t> tri_labels;              // labels mode: 2 per triangle (A < B); else empty
 
   size_t num_vertices() const { return x.size(); }
   size_t num_tets() const { return tets.size() / 4; }
@@ -30,6 +35,7 @@ struct Mesh {
   size_t num_tris() const { return tris.size() / 3; }
   size_t num_quads() const { return quads.size() / 4; }
   bool has_volume_elements() const { return !tets.empty() || !hexes.empty(); }
+  bool has_label_pairs() const { return !tri_labels.empty(); }
 
   uint32_t add_vertex(double px, double py, double pz) {
     x.push_back(px);
