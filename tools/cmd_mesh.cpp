@@ -94,6 +94,10 @@ void print_summary(const std::string& input, const std::string& out, const Volum
                   fmt(check["iso_distance_vox"]["max"]).c_str(), fmt(check["iso_distance_vox"]["mean"]).c_str());
   }
   print_quality_change(r.quality_before, r.quality_after);
+  if (!r.labels.is_null())
+    std::printf("  labels    %zu region(s) meshed, %zu interface(s)%s\n", r.labels["meshed"].size(),
+                size_t(r.counters.count("interfaces") ? r.counters.at("interfaces") : 0),
+                r.labels["dropped"].empty() ? "" : ("; dropped (under --min-voxels) " + r.labels["dropped"].dump()).c_str());
   double total = 0;
   std::string stages;
   for (auto& [k, v] : report["timings_ms"].items()) {
@@ -116,6 +120,11 @@ double auto_isovalue(const Volume& volume) {
 }
 
 nlohmann::json parameters_json(const MeshParams& p, const std::string& out) {
+  if (p.region.mode == MeshMode::labels) {
+    nlohmann::json j = {{"mode", "labels"}, {"element", to_string(p.element)}, {"output", out}, {"min_voxels", p.labels.min_voxels}};
+    if (!p.labels.keep.empty()) j["labels"] = p.labels.keep;
+    return j;
+  }
   nlohmann::json j = {{"mode", to_string(p.region.mode)}, {"iso", p.region.iso1},
                       {"element", to_string(p.element)}, {"below", p.region.below},
                       {"topology_subdivision", p.topology_subdivision}, {"output", out},
@@ -145,8 +154,7 @@ int finish(const Args& args, const std::string& input, const Volume& volume, con
   if (!args.has("no-check")) {
     t0 = std::chrono::steady_clock::now();
     CheckOptions co;
-    co.volume = &volume;
-    co.iso1 = p.region.iso1;
+    if (p.region.mode != MeshMode::labels) co.volume = &volume, co.iso1 = p.region.iso1;
     if (p.region.mode == MeshMode::interval) co.iso2 = p.region.iso2;
     check = check_mesh(r.mesh, co);
     report["timings_ms"]["check"] = ms_since(t0);
@@ -176,12 +184,16 @@ int finish(const Args& args, const std::string& input, const Volume& volume, con
   if (!r.quality_before.is_null()) report["quality_before"] = r.quality_before;
   if (!r.quality_after.is_null()) report["quality_after"] = r.quality_after;
   if (!check.is_null()) report["check"] = check;
+  if (!r.labels.is_null()) report["labels"] = r.labels;
   if (!report_path.empty()) {
     AtomicFile f(report_path, false);
     f.stream() << report.dump(2) << "\n";
     f.commit();
   }
   // auto falling back says why only when it was asked for by name (it is the default).
+  if (!r.labels.is_null() && !r.labels["dropped"].empty())
+    std::fprintf(stderr, "ivmesh: --min-voxels %s: dropped labels %s (fewer samples)\n", args.get("min-voxels").c_str(),
+                 r.labels["dropped"].dump().c_str());
   if (!r.backend_note.empty() && args.has("backend") && !args.has("quiet"))
     std::fprintf(stderr, "ivmesh: %s\n", r.backend_note.c_str());
   std::vector<std::string> plots;

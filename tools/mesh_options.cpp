@@ -13,7 +13,7 @@ namespace ivmesh::cli {
 
 std::vector<OptionSpec> mesh_option_specs() {
   return {
-      {"mode", true, "interior|exterior|interval|surface (default interior)"},
+      {"mode", true, "interior|exterior|interval|surface|labels (default interior; labels: an integer image, a region per label)"},
       {"iso", true, "isovalue α (the lower one in interval mode); mesh: auto picks the contour spectrum's strongest suggestion"},
       {"iso2", true, "upper isovalue (interval mode)"},
       {"below", false, "interior is F <= iso instead of F >= iso"},
@@ -29,6 +29,8 @@ std::vector<OptionSpec> mesh_option_specs() {
       {"refine", true, "X0,Y0,Z0,X1,Y1,Z1[:S] physical box meshed at most S voxels fine (default 1); repeatable"},
       {"size-field", true, "volume on the same grid: the largest cell edge, voxels, at each sample"},
       {"no-improve", false, "tets: skip the quality improvement (the raw, untangled mesh)"},
+      {"labels", true, "labels mode: mesh only these labels, e.g. 1,3,7 (default: every nonzero label)"},
+      {"min-voxels", true, "labels mode: drop regions of fewer samples, and say which (default 1: keep all)"},
       {"improve-effort", true, "tets: normal (default) or high (4x the improvement's work budgets, passes and rounds)"},
   };
 }
@@ -78,15 +80,41 @@ void parse_selection(const Args& args, MeshParams& p) {
   }
 }
 
+// --mode labels: no isovalue; tets or the interfaces alone; the label selection.
+MeshParams label_params_from(const Args& args, const std::string& command, MeshParams p) {
+  for (const char* o : {"iso", "iso2", "below", "outer", "radius", "no-topology", "max-splits", "improve-effort", "error",
+                        "refine", "size-field", "max-size", "min-size"})
+    if (args.has(o)) throw usage_error(command + ": --" + o + " is not for --mode labels");
+  const std::string el = args.get_choice("element", "tet", {"tet", "tri"});
+  p.element = el == "tri" ? ElementType::tri : ElementType::tet;
+  p.improve = false;
+  p.tol_explicit = args.has("tol");
+  if (args.has("labels")) {
+    std::string item;
+    std::istringstream in(args.get("labels"));
+    while (std::getline(in, item, ',')) {
+      const double l = parse_double(item, "--labels");
+      if (l != std::floor(l) || l < 1) throw usage_error("--labels: " + args.get("labels") + ": labels are positive integers");
+      p.labels.keep.push_back(int64_t(l));
+    }
+    if (p.labels.keep.empty() || args.get("labels").back() == ',') throw usage_error("--labels: expected L1,L2,...");
+  }
+  p.labels.min_voxels = args.get_int("min-voxels", 1, 1, int64_t(1) << 50);
+  return p;
+}
+
 }  // namespace
 
 MeshParams mesh_params_from(const Args& args, const std::string& command, std::optional<double> default_iso) {
   MeshParams p;
-  const std::string mode = args.get_choice("mode", "interior", {"interior", "exterior", "interval", "surface"});
+  const std::string mode = args.get_choice("mode", "interior", {"interior", "exterior", "interval", "surface", "labels"});
   p.region.mode = mode == "interior"   ? MeshMode::interior
                   : mode == "exterior" ? MeshMode::exterior
                   : mode == "interval" ? MeshMode::interval
+                  : mode == "labels"   ? MeshMode::labels
                                        : MeshMode::surface;
+  if (p.region.mode == MeshMode::labels) return label_params_from(args, command, p);
+  if (args.has("labels") || args.has("min-voxels")) throw usage_error(command + ": --labels and --min-voxels are for --mode labels");
   if (!args.has("iso") && !default_iso) throw usage_error(command + ": --iso is required");
   if (args.get("iso") == "auto") {  // mesh: chosen from the volume's contour spectrum once it is read
     if (command != "mesh") throw usage_error(command + ": --iso auto is for ivmesh mesh only");

@@ -14,12 +14,14 @@ std::string to_string(MeshMode m) {
     case MeshMode::exterior: return "exterior";
     case MeshMode::interval: return "interval";
     case MeshMode::surface: return "surface";
+    case MeshMode::labels: return "labels";
   }
   return "?";
 }
 
 RegionSpec validate_region(RegionSpec spec, const Volume& volume) {
   if (volume.data.empty()) throw input_error("volume has no samples");
+  if (spec.mode == MeshMode::labels) return spec;  // labels: checked by make_label_volume
   const auto [lo_it, hi_it] = std::minmax_element(volume.data.begin(), volume.data.end());
   const double lo = *lo_it, hi = *hi_it;
   auto range = [&] {

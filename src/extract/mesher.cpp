@@ -9,6 +9,7 @@
 #include "extract/dual_context.hpp"
 #include "extract/hex_untangle.hpp"
 #include "extract/hexahedralize.hpp"
+#include "extract/labels/label_pipeline.hpp"
 #include "extract/regular_minimizers.hpp"
 #include "extract/tetrahedralize.hpp"
 #include "extract/untangle.hpp"
@@ -42,6 +43,13 @@ void validate_params(const MeshParams& p) {
   if (p.element == ElementType::hex && ((p.tol_explicit && s.tol > 0) || has_size_option(p)))
     throw usage_error("adaptive hexahedral meshes are not supported yet: --element hex takes no --tol or size option");
   if (s.max_size > 0 && s.min_size > s.max_size) throw usage_error("--min-size must not exceed --max-size");
+  if (p.region.mode == MeshMode::labels) {
+    if (p.element != ElementType::tet && p.element != ElementType::tri)
+      throw usage_error("--mode labels makes tets (--element tet) or the interfaces alone (--element tri)");
+    if (p.tol_explicit || has_size_option(p))
+      throw usage_error("--mode labels takes no --tol or size option yet: interfaces stay at voxel resolution and "
+                        "uniform regions are coarse cells");
+  }
 }
 
 // Whether the mesh is adaptive (leaf selection runs): tets and surfaces with a tolerance or a size
@@ -224,6 +232,13 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
 
 std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams params, const std::vector<double>& tols) {
   if (tols.empty()) throw usage_error("--tol: no tolerance given");
+  if (params.region.mode == MeshMode::labels) {
+    if (tols.size() > 1) throw usage_error("--mode labels takes no --tol list");
+    validate_params(params);
+    std::vector<MeshResult> out;
+    out.push_back(mesh_label_volume(volume, params));
+    return out;
+  }
   bool adaptive = false;
   for (double t : tols) {
     params.selection.tol = t;

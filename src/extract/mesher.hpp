@@ -12,6 +12,7 @@
 #include "core/mesh.hpp"
 #include "core/volume.hpp"
 #include "core/region.hpp"
+#include "extract/labels/label_volume.hpp"
 #include "quality/improve.hpp"
 #include "octree/backend.hpp"
 #include "octree/leaf_selection.hpp"
@@ -50,6 +51,7 @@ struct MeshParams {
   int device = -1;  // explicit Vulkan device index; −1: IVMESH_DEVICE, else by type
   bool improve = true;  // tets: the quality stage after untangle (quality/improve.hpp)
   ImproveEffort improve_effort = ImproveEffort::normal;
+  LabelOptions labels;  // --mode labels: --labels, --min-voxels
 };
 
 struct MeshResult {
@@ -63,6 +65,7 @@ struct MeshResult {
   // quality/summary.hpp, physical space: the mesh before improvement (after untangle) and as
   // returned; null for surface meshes.
   nlohmann::json quality_before, quality_after;
+  nlohmann::json labels;  // labels mode: {meshed: [label...], dropped: [label...], voxels: {label: n}}
 };
 
 // Throws usage Error for an impossible parameter combination.

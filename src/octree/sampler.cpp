@@ -36,6 +36,8 @@ uint8_t FieldSampler::state_of_value(double f) const {
       return f < spec_.iso1 ? st_out1 : (f > spec_.iso2 ? st_out2 : st_in);
     case MeshMode::exterior:
       return (spec_.below ? f <= spec_.iso1 : f >= spec_.iso1) ? st_out1 : st_in;
+    case MeshMode::labels:  // meshed by extract/labels/, never sampled
+      break;
   }
   return st_out1;
 }

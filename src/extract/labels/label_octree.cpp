@@ -1,0 +1,170 @@
+#include "extract/labels/label_octree.hpp"
+
+#include <algorithm>
+
+namespace ivmesh {
+
+namespace {
+
+uint16_t combine(uint16_t a, uint16_t b) {
+  if (a == b) return a;
+  return kLabelMixed;
+}
+
+}  // namespace
+
+LabelOctree::LabelOctree(const LabelVolume& labels) : v_(&labels) {
+  std::array<int64_t, 3> c{};
+  for (int a = 0; a < 3; ++a) c[size_t(a)] = std::max<int64_t>(labels.dims[size_t(a)] - 1, 1);
+  cells_.push_back(c);
+  while (c[0] > 1 || c[1] > 1 || c[2] > 1 || cells_.size() < 2) {  // at least one level above voxels
+    for (auto& n : c) n = (n + 1) / 2;
+    cells_.push_back(c);
+  }
+  top_ = int(cells_.size()) - 1;
+  label_.resize(cells_.size());
+  state_.resize(cells_.size());
+  build_labels();
+  choose_leaves();
+  balance();
+}
+
+uint16_t LabelOctree::voxel_label(int64_t i, int64_t j, int64_t k) const {
+  const auto& d = v_->dims;
+  if (i + 1 >= d[0] || j + 1 >= d[1] || k + 1 >= d[2]) return kLabelVoid;
+  const uint16_t l0 = v_->at(i, j, k);
+  for (int c = 1; c < 8; ++c)
+    if (v_->at(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)) != l0) return kLabelMixed;
+  return l0;
+}
+
+uint16_t LabelOctree::label(int l, int64_t i, int64_t j, int64_t k) const {
+  if (l == 0) return voxel_label(i, j, k);
+  return label_[size_t(l)][at(l, i, j, k)];
+}
+
+bool LabelOctree::leaf(int l, int64_t i, int64_t j, int64_t k) const {
+  if (l == 0) return l < top_ && state(1, i / 2, j / 2, k / 2) == kInternal;
+  return state(l, i, j, k) == kLeaf;
+}
+
+// Bottom-up: a parent is uniform when its children are all void or all one label.
+void LabelOctree::build_labels() {
+  for (int l = 1; l <= top_; ++l) {
+    const auto& c = cells_[size_t(l)];
+    auto& lab = label_[size_t(l)];
+    lab.assign(size_t(c[0] * c[1] * c[2]), kLabelVoid);
+    for (int64_t k = 0; k < c[2]; ++k)
+      for (int64_t j = 0; j < c[1]; ++j)
+        for (int64_t i = 0; i < c[0]; ++i) {
+          uint16_t r = 0;
+          bool first = true;
+          for (int ch = 0; ch < 8; ++ch) {
+            const int64_t ci = 2 * i + (ch & 1), cj = 2 * j + ((ch >> 1) & 1), ck = 2 * k + ((ch >> 2) & 1);
+            const uint16_t x = inside(l - 1, ci, cj, ck) ? label(l - 1, ci, cj, ck) : kLabelVoid;
+            r = first ? x : combine(r, x);
+            first = false;
+          }
+          lab[at(l, i, j, k)] = r;
+        }
+  }
+}
+
+// Top-down: a cell is a leaf when it is uniform (or void); mixed cells are split to level 0.
+void LabelOctree::choose_leaves() {
+  for (int l = 1; l <= top_; ++l) state_[size_t(l)].assign(label_[size_t(l)].size(), kCovered);
+  state_[size_t(top_)][0] = label_[size_t(top_)][0] == kLabelMixed && top_ > 0 ? kInternal : kLeaf;
+  for (int l = top_; l >= 2; --l) {
+    const auto& c = cells_[size_t(l)];
+    for (int64_t k = 0; k < c[2]; ++k)
+      for (int64_t j = 0; j < c[1]; ++j)
+        for (int64_t i = 0; i < c[0]; ++i) {
+          if (state(l, i, j, k) != kInternal) continue;
+          for (int ch = 0; ch < 8; ++ch) {
+            const int64_t ci = 2 * i + (ch & 1), cj = 2 * j + ((ch >> 1) & 1), ck = 2 * k + ((ch >> 2) & 1);
+            if (!inside(l - 1, ci, cj, ck)) continue;
+            state_[size_t(l - 1)][at(l - 1, ci, cj, ck)] = label(l - 1, ci, cj, ck) == kLabelMixed ? kInternal : kLeaf;
+          }
+        }
+  }
+}
+
+// Splits the leaf at level m holding `cell` (given at level down_to) until the leaf holding it is
+// at level down_to + 1... i.e. its children along the way become leaves.
+void LabelOctree::split_towards(int m, std::array<int64_t, 3> cell, int down_to) {
+  for (int l = m; l > down_to + 1; --l) {
+    const int sh = l - down_to;
+    const std::array<int64_t, 3> p{cell[0] >> sh, cell[1] >> sh, cell[2] >> sh};
+    state_[size_t(l)][at(l, p[0], p[1], p[2])] = kInternal;
+    for (int ch = 0; ch < 8; ++ch) {
+      const int64_t ci = 2 * p[0] + (ch & 1), cj = 2 * p[1] + ((ch >> 1) & 1), ck = 2 * p[2] + ((ch >> 2) & 1);
+      if (inside(l - 1, ci, cj, ck) && l - 1 >= 1) state_[size_t(l - 1)][at(l - 1, ci, cj, ck)] = kLeaf;
+    }
+  }
+}
+
+// The leaf holding level-l cell n must be at level ≤ l + 1.
+void LabelOctree::balance_neighbour(int l, const std::array<int64_t, 3>& n) {
+  if (!inside(l, n[0], n[1], n[2])) return;
+  if (l == 0 ? leaf(0, n[0], n[1], n[2]) : state(l, n[0], n[1], n[2]) != kCovered) return;
+  for (int m = l + 1; m <= top_; ++m) {
+    const int sh = m - l;
+    const uint8_t s = state(m, n[0] >> sh, n[1] >> sh, n[2] >> sh);
+    if (s == kCovered) continue;
+    if (s == kLeaf && m >= l + 2) split_towards(m, n, l);
+    return;
+  }
+}
+
+void LabelOctree::balance() {
+  static const int kOff[18][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},  {0, -1, 0}, {0, 0, 1},  {0, 0, -1},
+                                  {1, 1, 0},  {1, -1, 0}, {-1, 1, 0}, {-1, -1, 0}, {1, 0, 1},  {1, 0, -1},
+                                  {-1, 0, 1}, {-1, 0, -1}, {0, 1, 1},  {0, 1, -1}, {0, -1, 1}, {0, -1, -1}};
+  for (int l = 0; l + 2 <= top_; ++l) {
+    const int pl = l == 0 ? 1 : l;  // level-0 leaves are found through their internal parents
+    const auto& c = cells_[size_t(pl)];
+    for (int64_t k = 0; k < c[2]; ++k)
+      for (int64_t j = 0; j < c[1]; ++j)
+        for (int64_t i = 0; i < c[0]; ++i) {
+          const uint8_t s = state(pl, i, j, k);
+          if (l == 0 ? s != kInternal : s != kLeaf) continue;
+          for (int ch = 0; ch < (l == 0 ? 8 : 1); ++ch) {
+            const std::array<int64_t, 3> cell = l == 0 ? std::array<int64_t, 3>{2 * i + (ch & 1), 2 * j + ((ch >> 1) & 1), 2 * k + ((ch >> 2) & 1)}
+                                                       : std::array<int64_t, 3>{i, j, k};
+            if (!inside(l, cell[0], cell[1], cell[2])) continue;
+            for (const auto& o : kOff) balance_neighbour(l, {cell[0] + o[0], cell[1] + o[1], cell[2] + o[2]});
+          }
+        }
+  }
+}
+
+bool LabelOctree::edge_split(int l, const std::array<int64_t, 3>& c, int axis, int sb, int sc) const {
+  const int b = (axis + 1) % 3, d = (axis + 2) % 3;
+  for (int db = -1; db <= 0; ++db)
+    for (int dd = -1; dd <= 0; ++dd) {
+      std::array<int64_t, 3> n = c;
+      n[size_t(b)] += sb + db;
+      n[size_t(d)] += sc + dd;
+      if (n == c || !inside(l, n[0], n[1], n[2])) continue;
+      if (state(l, n[0], n[1], n[2]) == kInternal) return true;
+    }
+  return false;
+}
+
+bool LabelOctree::face_split(int l, const std::array<int64_t, 3>& c, int axis, int s) const {
+  std::array<int64_t, 3> n = c;
+  n[size_t(axis)] += s ? 1 : -1;
+  return inside(l, n[0], n[1], n[2]) && state(l, n[0], n[1], n[2]) == kInternal;
+}
+
+std::vector<size_t> LabelOctree::leaf_counts() const {
+  std::vector<size_t> r(cells_.size(), 0);
+  for (int l = 1; l <= top_; ++l)
+    for (uint8_t s : state_[size_t(l)]) {
+      if (s == kLeaf) ++r[size_t(l)];
+      if (s == kInternal && l == 1) r[0] += 8;  // an upper bound at the data's far edge
+    }
+  return r;
+}
+
+}  // namespace ivmesh

@@ -1,0 +1,64 @@
+// The labels mesher's octree (issue 19): a cell is uniform when every sample of its closed cube has
+// one label, and uniform cells are leaves at any level; only voxel cells (level 0) hold several
+// labels. Leaves are then 2:1 balanced across faces and edges, all leaves alike (empty ones too),
+// so that a leaf's faces and edges carry at most their midpoints and face centres, and those
+// follow from the level-l cells' states alone (edge_split, face_split): the face rule's input.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "extract/labels/label_volume.hpp"
+
+namespace ivmesh {
+
+constexpr uint16_t kLabelVoid = 0xFFFE;   // a cell beyond the samples
+constexpr uint16_t kLabelMixed = 0xFFFF;  // a cell whose samples carry several labels
+
+class LabelOctree {
+ public:
+  explicit LabelOctree(const LabelVolume& labels);
+
+  int levels() const { return top_ + 1; }
+  // Cells per axis at level l (level 0: one per voxel cell).
+  const std::array<int64_t, 3>& cells(int l) const { return cells_[size_t(l)]; }
+  bool inside(int l, int64_t i, int64_t j, int64_t k) const {
+    const auto& c = cells_[size_t(l)];
+    return i >= 0 && j >= 0 && k >= 0 && i < c[0] && j < c[1] && k < c[2];
+  }
+  // The cell's label: a label, kLabelVoid or kLabelMixed.
+  uint16_t label(int l, int64_t i, int64_t j, int64_t k) const;
+  bool leaf(int l, int64_t i, int64_t j, int64_t k) const;
+  bool internal(int l, int64_t i, int64_t j, int64_t k) const { return l > 0 && state(l, i, j, k) == kInternal; }
+
+  // For a leaf at level l ≥ 1: whether the midpoint of its edge along `axis` at sides (sb, sc) of
+  // the two other axes (in axis order) is a vertex of a finer leaf; whether its face normal to
+  // `axis` at side s is split into four by finer leaves across it.
+  bool edge_split(int l, const std::array<int64_t, 3>& c, int axis, int sb, int sc) const;
+  bool face_split(int l, const std::array<int64_t, 3>& c, int axis, int s) const;
+
+  // Leaves per level (for reports).
+  std::vector<size_t> leaf_counts() const;
+
+ private:
+  enum : uint8_t { kCovered = 0, kLeaf = 1, kInternal = 2 };
+  size_t at(int l, int64_t i, int64_t j, int64_t k) const {
+    const auto& c = cells_[size_t(l)];
+    return size_t(i) + size_t(c[0]) * (size_t(j) + size_t(c[1]) * size_t(k));
+  }
+  uint8_t state(int l, int64_t i, int64_t j, int64_t k) const { return state_[size_t(l)][at(l, i, j, k)]; }
+  uint16_t voxel_label(int64_t i, int64_t j, int64_t k) const;
+  void build_labels();
+  void choose_leaves();
+  void balance();
+  void balance_neighbour(int l, const std::array<int64_t, 3>& n);
+  void split_towards(int m, std::array<int64_t, 3> cell, int down_to);
+
+  const LabelVolume* v_;
+  int top_ = 0;
+  std::vector<std::array<int64_t, 3>> cells_;
+  std::vector<std::vector<uint16_t>> label_;  // levels ≥ 1 (index 0 unused)
+  std::vector<std::vector<uint8_t>> state_;   // levels ≥ 1 (level-0 leaves: children of internal cells)
+};
+
+}  // namespace ivmesh

@@ -1,0 +1,11 @@
+// `mesh --mode labels` as a pipeline stage (issue 19): the labelled image → label volume
+// (selection, minimum size) → labels mesher → quality summaries, as a MeshResult like every mode's.
+// --element tri keeps the interfaces alone: one non-manifold triangle surface with label pairs.
+#pragma once
+#include "extract/mesher.hpp"
+
+namespace ivmesh {
+
+MeshResult mesh_label_volume(const Volume& volume, const MeshParams& params);
+
+}  // namespace ivmesh

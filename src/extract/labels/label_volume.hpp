@@ -1,0 +1,43 @@
+// A labelled image as the labels mesher reads it (issue 19): one integer label per sample, 0 the
+// outside. Built from a Volume whose samples are integers (any integer sample type; a float volume
+// is refused), with the user's label selection and minimum region size applied.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/volume.hpp"
+
+namespace ivmesh {
+
+struct LabelOptions {
+  std::vector<int64_t> keep;  // --labels: only these are meshed (empty: every nonzero label)
+  int64_t min_voxels = 1;     // --min-voxels: smaller regions count as outside
+};
+
+struct LabelVolume {
+  std::array<int64_t, 3> dims{0, 0, 0};
+  std::vector<uint16_t> label;          // x fastest, like Volume::data
+  std::vector<int64_t> voxels;          // samples per label value (index = label), after selection
+  std::vector<uint16_t> dropped;        // labels removed by min_voxels, ascending
+  std::vector<uint16_t> present() const;  // labels with samples, ascending, without 0
+
+  size_t index(int64_t i, int64_t j, int64_t k) const {
+    return size_t(i) + size_t(dims[0]) * (size_t(j) + size_t(dims[1]) * size_t(k));
+  }
+  uint16_t at(int64_t i, int64_t j, int64_t k) const { return label[index(i, j, k)]; }
+};
+
+// The largest label value the mesher accepts (labels are stored as uint16; 0xFFFE/0xFFFF mark
+// void and mixed octree cells).
+constexpr int64_t kMaxLabel = 0xFFFD;
+
+// Throws an input Error naming the fault for a float volume, a non-integer, negative or too large
+// sample, and a usage Error for a --labels value that is not in the image or impossible options.
+LabelVolume make_label_volume(const Volume& volume, const LabelOptions& options);
+
+// "3, 7 and 12" style list for messages.
+std::string label_list(const std::vector<uint16_t>& labels);
+
+}  // namespace ivmesh
