@@ -1,0 +1,319 @@
+// Tests of the labels mesher (src/extract/labels/, issue 19) on labelled volumes with a known
+// answer: two balls touching inside a slab, three- and four-material junctions, a one-voxel label,
+// nested shells, and the frog of shared/data (skipped when missing). Each region is cut out as its
+// own mesh and handed to the independent checker (valid, closed, manifold, components, genus); the
+// union is checked with its outer interfaces as the stored boundary; every interface triangle must
+// be a face of a tet of each of its two labels (0: of one tet only), which rules out cracks; the
+// volumes are compared with the voxel counts.
+#include <algorithm>
+#include <array>
+#include <catch2/catch.hpp>
+#include <functional>
+#include <set>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "check/checker.hpp"
+#include "core/error.hpp"
+#include "extract/labels/label_mesher.hpp"
+#include "extract/mesher.hpp"
+#include "io/volume_reader.hpp"
+#include "mesh_validity.hpp"
+
+using namespace ivmesh;
+
+namespace {
+
+using LabelFn = std::function<int(int, int, int)>;
+
+Volume label_image(int n, const LabelFn& f) {
+  Volume v = make_volume(n, n, n);
+  v.sample_type = "uint8";
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) v.at(i, j, k) = float(f(i, j, k));
+  return v;
+}
+
+double tet_volume(const Mesh& m, size_t t) {
+  const uint32_t* q = &m.tets[4 * t];
+  double a[3], b[3], c[3];
+  for (int r = 0; r < 3; ++r) {
+    const auto& x = r == 0 ? m.x : r == 1 ? m.y : m.z;
+    a[r] = x[q[1]] - x[q[0]], b[r] = x[q[2]] - x[q[0]], c[r] = x[q[3]] - x[q[0]];
+  }
+  return (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6;
+}
+
+// The tets of one region as a mesh of its own (only the vertices they use).
+Mesh region_mesh(const Mesh& m, int label) {
+  Mesh r;
+  std::vector<uint32_t> map(m.num_vertices(), ~0u);
+  for (size_t t = 0; t < m.num_tets(); ++t) {
+    if (m.tet_region[t] != label) continue;
+    for (int k = 0; k < 4; ++k) {
+      uint32_t& v = map[m.tets[4 * t + size_t(k)]];
+      if (v == ~0u) v = r.add_vertex(m.x[m.tets[4 * t + size_t(k)]], m.y[m.tets[4 * t + size_t(k)]], m.z[m.tets[4 * t + size_t(k)]]);
+      r.tets.push_back(v);
+    }
+    r.tet_region.push_back(label);
+  }
+  return r;
+}
+
+struct RegionFacts {
+  double volume = 0;
+  nlohmann::json check;
+};
+
+// Faces of the tets as sorted vertex triples with the region of their tet, sorted.
+struct TetFace {
+  std::array<uint32_t, 3> v;
+  int region;
+  bool operator<(const TetFace& o) const { return v != o.v ? v < o.v : region < o.region; }
+};
+std::vector<TetFace> tet_faces(const Mesh& m) {
+  std::vector<TetFace> f;
+  f.reserve(4 * m.num_tets());
+  static const int kFace[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+  for (size_t t = 0; t < m.num_tets(); ++t)
+    for (const auto& fi : kFace) {
+      std::array<uint32_t, 3> k{m.tets[4 * t + size_t(fi[0])], m.tets[4 * t + size_t(fi[1])], m.tets[4 * t + size_t(fi[2])]};
+      std::sort(k.begin(), k.end());
+      f.push_back({k, m.tet_region[t]});
+    }
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+// Validity of the union (with the outer interfaces as its stored boundary) and the interfaces:
+// every interface triangle is a face of one tet of each of its labels (only one tet when 0 is one
+// side), and every face between two regions is an interface: no crack, no unmatched interface.
+void check_union_and_interfaces(const Mesh& m) {
+  REQUIRE(m.has_label_pairs());
+  REQUIRE(m.tri_labels.size() == 2 * m.num_tris());
+  // The union: its boundary is the interfaces with 0, stored outward.
+  Mesh u = m;
+  u.tris.clear(), u.tri_tag.clear(), u.tri_labels.clear();
+  for (size_t f = 0; f < m.num_tris(); ++f)
+    if (m.tri_labels[2 * f] == 0) {
+      u.tris.insert(u.tris.end(), &m.tris[3 * f], &m.tris[3 * f + 3]);
+      u.tri_tag.push_back(m.tri_tag[f]);
+    }
+  const auto uj = check_mesh(u);
+  INFO("union: " << uj["problems"].dump());
+  check_valid_mesh(uj);
+  CHECK(uj["boundary"]["stored_faces_match"] == true);
+  const auto faces = tet_faces(m);
+  size_t between = 0, wrong = 0, inner_tris = 0;
+  for (size_t i = 0; i + 1 < faces.size(); ++i) between += faces[i].v == faces[i + 1].v && faces[i].region != faces[i + 1].region;
+  for (size_t f = 0; f < m.num_tris(); ++f) {
+    std::array<uint32_t, 3> k{m.tris[3 * f], m.tris[3 * f + 1], m.tris[3 * f + 2]};
+    std::sort(k.begin(), k.end());
+    auto it = std::lower_bound(faces.begin(), faces.end(), TetFace{k, -1});
+    std::vector<int> got;
+    for (; it != faces.end() && it->v == k; ++it) got.push_back(it->region);
+    std::vector<int> want{m.tri_labels[2 * f + 1]};
+    if (m.tri_labels[2 * f] != 0) want.insert(want.begin(), m.tri_labels[2 * f]), ++inner_tris;
+    wrong += got != want;
+  }
+  CHECK(wrong == 0);
+  CHECK(inner_tris == between);
+}
+
+// check_union_and_interfaces, then every region cut out and checked on its own; per-region facts.
+std::map<int, RegionFacts> check_labels_mesh(const Mesh& m) {
+  check_union_and_interfaces(m);
+  std::map<int, RegionFacts> out;
+  for (size_t t = 0; t < m.num_tets(); ++t) out[m.tet_region[t]].volume += tet_volume(m, t);
+  for (auto& [label, facts] : out) {
+    facts.check = check_mesh(region_mesh(m, label));
+    INFO("region " << label << ": " << facts.check["problems"].dump());
+    check_valid_mesh(facts.check);
+  }
+  return out;
+}
+
+std::vector<int> genera(const nlohmann::json& check) {
+  std::vector<int> g;
+  for (const auto& c : check["boundary"]["components"]) g.push_back(c["genus"].get<int>());
+  std::sort(g.begin(), g.end());
+  return g;
+}
+
+Mesh mesh_of(const Volume& v, const LabelOptions& o = {}) { return mesh_labels(make_label_volume(v, o)); }
+
+}  // namespace
+
+TEST_CASE("labels: two balls touching inside a slab", "[labels]") {
+  const int n = 32;
+  const Volume v = label_image(n, [&](int i, int j, int k) {
+    const double c = 15.5, r = 6;
+    if (std::hypot(i - (c - r), j - c, k - c) < r) return 1;
+    if (std::hypot(i - (c + r), j - c, k - c) < r) return 2;
+    return (i > 2 && i < n - 3 && j > 2 && j < n - 3 && k > 5 && k < n - 6) ? 3 : 0;
+  });
+  const LabelVolume lv = make_label_volume(v, {});
+  LabelMeshStats stats;
+  const Mesh m = mesh_labels(lv, &stats);
+  const auto facts = check_labels_mesh(m);
+  REQUIRE(facts.size() == 3);
+  // Uniform parts are coarse cells (leaves above the voxel).
+  CHECK(stats.counters["leaves_level_1"] > 0);
+  for (int l : {1, 2, 3}) {
+    INFO("label " << l);
+    CHECK(std::abs(facts.at(l).volume - double(lv.voxels[size_t(l)])) <= 0.03 * double(lv.voxels[size_t(l)]));
+  }
+  CHECK(genera(facts.at(1).check) == std::vector<int>{0});
+  CHECK(genera(facts.at(2).check) == std::vector<int>{0});
+  // The slab: its outer box and the cavity of the two touching balls.
+  CHECK(genera(facts.at(3).check) == std::vector<int>{0, 0});
+  // The balls touch: an interface 1|2 exists.
+  bool touch = false;
+  for (size_t f = 0; f < m.num_tris(); ++f) touch = touch || (m.tri_labels[2 * f] == 1 && m.tri_labels[2 * f + 1] == 2);
+  CHECK(touch);
+  // Interfaces are numbered in (A, B) order from 1.
+  std::map<std::pair<int, int>, int> tag;
+  for (size_t f = 0; f < m.num_tris(); ++f) tag[{m.tri_labels[2 * f], m.tri_labels[2 * f + 1]}] = m.tri_tag[f];
+  int want = 1;
+  for (const auto& [pair, t] : tag) CHECK(t == want++);
+}
+
+TEST_CASE("labels: three materials meeting along a line, four at a point", "[labels]") {
+  const int n = 24;
+  SECTION("three sectors of a cylinder") {
+    const Volume v = label_image(n, [&](int i, int j, int k) {
+      const double x = i - 11.7, y = j - 11.3;
+      if (std::hypot(x, y) > 9 || k < 3 || k > n - 4) return 0;
+      const double a = std::atan2(y, x);
+      return a < -1.0 ? 1 : a < 1.1 ? 2 : 3;
+    });
+    const auto facts = check_labels_mesh(mesh_of(v));
+    REQUIRE(facts.size() == 3);
+    for (const auto& [l, f] : facts) CHECK(genera(f.check) == std::vector<int>{0});
+  }
+  SECTION("four octant-like blocks") {
+    const Volume v = label_image(n, [&](int i, int j, int k) {
+      if (i < 3 || j < 3 || k < 3 || i > n - 4 || j > n - 4 || k > n - 4) return 0;
+      return 1 + (i > 11 ? 1 : 0) + (j > 12 ? 2 : 0) * (k > 10 ? 1 : 0);
+    });
+    const auto facts = check_labels_mesh(mesh_of(v));
+    REQUIRE(facts.size() == 4);
+    for (const auto& [l, f] : facts) CHECK(genera(f.check) == std::vector<int>{0});
+  }
+}
+
+TEST_CASE("labels: a one-voxel label keeps a closed region", "[labels]") {
+  const Volume v = label_image(12, [](int i, int j, int k) {
+    if (i == 5 && j == 6 && k == 5) return 7;
+    return (i > 1 && j > 1 && k > 1 && i < 10 && j < 10 && k < 10) ? 1 : 0;
+  });
+  const auto facts = check_labels_mesh(mesh_of(v));
+  REQUIRE(facts.size() == 2);
+  CHECK(genera(facts.at(7).check) == std::vector<int>{0});
+  CHECK(genera(facts.at(1).check) == std::vector<int>{0, 0});
+  // kuhn_split.hpp: a lone sample keeps the half of its voxel nearer to it than to its neighbours.
+  CHECK(facts.at(7).volume == Approx(0.5).epsilon(1e-12));
+  CHECK(facts.at(7).volume + facts.at(1).volume == Approx(8.0 * 8 * 8).epsilon(0.03));
+}
+
+TEST_CASE("labels: nested shells", "[labels]") {
+  const int n = 33;
+  const Volume v = label_image(n, [](int i, int j, int k) {
+    const double r = std::hypot(i - 16.2, j - 15.9, k - 16.1);
+    return r < 5 ? 1 : r < 9 ? 2 : r < 14 ? 3 : 0;
+  });
+  const LabelVolume lv = make_label_volume(v, {});
+  const auto facts = check_labels_mesh(mesh_labels(lv));
+  REQUIRE(facts.size() == 3);
+  CHECK(genera(facts.at(1).check) == std::vector<int>{0});
+  CHECK(genera(facts.at(2).check) == std::vector<int>{0, 0});
+  CHECK(genera(facts.at(3).check) == std::vector<int>{0, 0});
+  for (int l : {1, 2, 3}) {
+    INFO("label " << l);
+    CHECK(std::abs(facts.at(l).volume - double(lv.voxels[size_t(l)])) <= 0.03 * double(lv.voxels[size_t(l)]));
+  }
+}
+
+TEST_CASE("labels: selection, minimum size, determinism and refusals", "[labels]") {
+  const Volume v = label_image(16, [](int i, int j, int k) {
+    if (i == 3 && j == 3 && k == 3) return 9;
+    return i < 8 ? (j < 8 ? 2 : 4) : (k < 2 ? 0 : 5);
+  });
+  SECTION("--labels keeps only those") {
+    const Mesh m = mesh_of(v, {{2, 9}, 1});
+    std::set<int> regions(m.tet_region.begin(), m.tet_region.end());
+    CHECK(regions == std::set<int>{2, 9});
+    check_labels_mesh(m);
+  }
+  SECTION("--min-voxels drops and reports") {
+    const LabelVolume lv = make_label_volume(v, {{}, 2});
+    CHECK(lv.dropped == std::vector<uint16_t>{9});
+    const Mesh m = mesh_labels(lv);
+    CHECK(std::count(m.tet_region.begin(), m.tet_region.end(), 9) == 0);
+  }
+  SECTION("the same input gives the same mesh") {
+    const Mesh a = mesh_of(v), b = mesh_of(v);
+    CHECK(a.x == b.x);
+    CHECK(a.y == b.y);
+    CHECK(a.z == b.z);
+    CHECK(a.tets == b.tets);
+    CHECK(a.tris == b.tris);
+    CHECK(a.tri_labels == b.tri_labels);
+  }
+  SECTION("refusals") {
+    Volume f = v;
+    f.sample_type = "float32";
+    CHECK_THROWS_AS(make_label_volume(f, {}), Error);
+    Volume frac = v;
+    frac.data[5] = 1.5f;
+    CHECK_THROWS_WITH(make_label_volume(frac, {}), Catch::Contains("integers"));
+    CHECK_THROWS_WITH(make_label_volume(v, {{3}, 1}), Catch::Contains("not a label"));
+    CHECK_THROWS_WITH(make_label_volume(v, {{}, 100000}), Catch::Contains("no label left"));
+  }
+}
+
+TEST_CASE("labels: the frog, every tissue a closed region", "[labels][data]") {
+  const char* shared = std::getenv("SHARED");
+  const std::string path = std::string(shared ? shared : "../shared") + "/data/frog_tissue_labels.nrrd";
+  if (!std::ifstream(path)) {
+    WARN("skipped: " << path << " not found");
+    return;
+  }
+  const Volume v = read_volume(path, {});
+  const LabelVolume lv = make_label_volume(v, {});
+  CHECK(lv.present().size() == 25);
+  LabelMeshStats stats;
+  const Mesh m = mesh_labels(lv, &stats);
+  CHECK(stats.counters["leaves_level_4"] > 0);  // the frog's uniform inside is coarse
+  check_union_and_interfaces(m);
+  // Each region's boundary (the faces of its tets not shared by two of them) is closed: every edge
+  // of it in exactly two of its faces. (The per-region checker runs are for the small volumes.)
+  std::set<int> regions(m.tet_region.begin(), m.tet_region.end());
+  CHECK(regions.size() == 25);
+  const auto faces = tet_faces(m);
+  std::map<int, std::vector<std::array<uint32_t, 2>>> edges;
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const bool twin = (i + 1 < faces.size() && faces[i + 1].v == faces[i].v && faces[i + 1].region == faces[i].region) ||
+                      (i > 0 && faces[i - 1].v == faces[i].v && faces[i - 1].region == faces[i].region);
+    if (twin) continue;
+    const auto& f = faces[i].v;
+    for (int e = 0; e < 3; ++e) edges[faces[i].region].push_back({std::min(f[size_t(e)], f[size_t((e + 1) % 3)]), std::max(f[size_t(e)], f[size_t((e + 1) % 3)])});
+  }
+  for (auto& [label, es] : edges) {
+    std::sort(es.begin(), es.end());
+    size_t odd = 0;
+    for (size_t i = 0; i < es.size();) {
+      size_t j = i;
+      while (j < es.size() && es[j] == es[i]) ++j;
+      odd += (j - i) % 2 != 0;
+      i = j;
+    }
+    INFO("label " << label);
+    CHECK(odd == 0);
+  }
+}
