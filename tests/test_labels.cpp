@@ -317,3 +317,30 @@ TEST_CASE("labels: the frog, every tissue a closed region", "[labels][data]") {
     CHECK(odd == 0);
   }
 }
+
+TEST_CASE("labels: --smooth-labels keeps volumes and every region", "[labels]") {
+  const int n = 40;
+  const Volume v = label_image(n, [&](int i, int j, int k) {
+    if (i == 5 && j == 5 && k == 5) return 9;
+    const double c = 19.5, r = 7;
+    if (std::hypot(i - (c - r), j - c, k - c) < r) return 1;
+    if (std::hypot(i - (c + r), j - c, k - c) < r) return 2;
+    return (i > 3 && i < n - 4 && j > 3 && j < n - 4 && k > 6 && k < n - 7) ? 3 : 0;
+  });
+  const LabelVolume raw = make_label_volume(v, {});
+  LabelOptions o;
+  o.smooth = 1;
+  const LabelVolume lv = make_label_volume(v, o);
+  LabelMeshStats stats;
+  const Mesh m = mesh_labels(lv, &stats);
+  const auto facts = check_labels_mesh(m);
+  REQUIRE(facts.size() == 4);  // the one-voxel label survives the smoothing
+  for (int l : {1, 2, 3}) {
+    INFO("label " << l << " volume " << facts.at(l).volume << " voxels " << raw.voxels[size_t(l)]);
+    CHECK(std::abs(facts.at(l).volume - double(raw.voxels[size_t(l)])) <= 0.01 * double(raw.voxels[size_t(l)]));
+  }
+  // The interfaces left the voxel midpoints: some cut point is off the half-integer lattice.
+  size_t off = 0;
+  for (size_t i = 0; i < m.num_vertices(); ++i) off += std::fmod(m.x[i] * 2, 1.0) != 0 || std::fmod(m.y[i] * 2, 1.0) != 0;
+  CHECK(off > 0);
+}

@@ -123,6 +123,7 @@ nlohmann::json parameters_json(const MeshParams& p, const std::string& out) {
   if (p.region.mode == MeshMode::labels) {
     nlohmann::json j = {{"mode", "labels"}, {"element", to_string(p.element)}, {"output", out}, {"min_voxels", p.labels.min_voxels}};
     if (!p.labels.keep.empty()) j["labels"] = p.labels.keep;
+    if (p.labels.smooth > 0) j["smooth_labels_voxels"] = p.labels.smooth;
     return j;
   }
   nlohmann::json j = {{"mode", to_string(p.region.mode)}, {"iso", p.region.iso1},

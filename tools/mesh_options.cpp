@@ -31,6 +31,7 @@ std::vector<OptionSpec> mesh_option_specs() {
       {"no-improve", false, "tets: skip the quality improvement (the raw, untangled mesh)"},
       {"labels", true, "labels mode: mesh only these labels, e.g. 1,3,7 (default: every nonzero label)"},
       {"min-voxels", true, "labels mode: drop regions of fewer samples, and say which (default 1: keep all)"},
+      {"smooth-labels", true, "labels mode: smooth each label's indicator with a Gaussian of S voxels, so interfaces are smooth, not voxel steps"},
       {"improve-effort", true, "tets: normal (default) or high (4x the improvement's work budgets, passes and rounds)"},
   };
 }
@@ -100,6 +101,7 @@ MeshParams label_params_from(const Args& args, const std::string& command, MeshP
     if (p.labels.keep.empty() || args.get("labels").back() == ',') throw usage_error("--labels: expected L1,L2,...");
   }
   p.labels.min_voxels = args.get_int("min-voxels", 1, 1, int64_t(1) << 50);
+  p.labels.smooth = args.get_double("smooth-labels", 0, 1e-3, 100);
   return p;
 }
 
@@ -114,7 +116,8 @@ MeshParams mesh_params_from(const Args& args, const std::string& command, std::o
                   : mode == "labels"   ? MeshMode::labels
                                        : MeshMode::surface;
   if (p.region.mode == MeshMode::labels) return label_params_from(args, command, p);
-  if (args.has("labels") || args.has("min-voxels")) throw usage_error(command + ": --labels and --min-voxels are for --mode labels");
+  for (const char* o : {"labels", "min-voxels", "smooth-labels"})
+    if (args.has(o)) throw usage_error(command + ": --" + o + " is for --mode labels");
   if (!args.has("iso") && !default_iso) throw usage_error(command + ": --iso is required");
   if (args.get("iso") == "auto") {  // mesh: chosen from the volume's contour spectrum once it is read
     if (command != "mesh") throw usage_error(command + ": --iso auto is for ivmesh mesh only");

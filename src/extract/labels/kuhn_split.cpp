@@ -10,7 +10,8 @@ constexpr uint64_t kNone = ~uint64_t(0);
 
 class Splitter {
  public:
-  Splitter(const std::array<uint16_t, 4>& label, const std::array<uint64_t, 4>& key) : label_(label), key_(key) {}
+  Splitter(const std::array<uint16_t, 4>& label, const std::array<uint64_t, 4>& key, bool coned)
+      : label_(label), key_(key), force_cone_(coned) {}
 
   KuhnSplit run();
 
@@ -32,6 +33,7 @@ class Splitter {
 
   std::array<uint16_t, 4> label_;
   std::array<uint64_t, 4> key_;
+  bool force_cone_;
   KuhnSplit out_;
 };
 
@@ -139,7 +141,7 @@ KuhnSplit Splitter::run() {
   }
   if (distinct == 1) {
     piece(0, 1, 2, 3, label_[0]);
-  } else if (distinct > 2) {
+  } else if (distinct > 2 || force_cone_) {
     coned();
   } else if (same0 == 0) {
     one_off(0);
@@ -159,8 +161,8 @@ KuhnSplit Splitter::run() {
 
 }  // namespace
 
-KuhnSplit split_kuhn_tet(const std::array<uint16_t, 4>& label, const std::array<uint64_t, 4>& key) {
-  return Splitter(label, key).run();
+KuhnSplit split_kuhn_tet(const std::array<uint16_t, 4>& label, const std::array<uint64_t, 4>& key, bool coned) {
+  return Splitter(label, key, coned).run();
 }
 
 }  // namespace ivmesh

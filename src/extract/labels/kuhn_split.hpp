@@ -42,6 +42,8 @@ struct KuhnSplit {
 // Splits a tet with corner labels `label` whose corners have the ordering keys `key` (a global
 // order for quad diagonals: the same in every tet that shares a face). One piece when the labels
 // are all equal.
-KuhnSplit split_kuhn_tet(const std::array<uint16_t, 4>& label, const std::array<uint64_t, 4>& key);
+// coned: the 3-4 label split (face rule coned to the centre) for two labels too, for tets whose
+// prisms would twist inside out when --smooth-labels moves the cut points.
+KuhnSplit split_kuhn_tet(const std::array<uint16_t, 4>& label, const std::array<uint64_t, 4>& key, bool coned = false);
 
 }  // namespace ivmesh

@@ -48,7 +48,11 @@ class Emitter {
   void face(int l, const P3& c, int axis, int side, uint32_t centre, uint16_t label, bool at_box);
   void voxel_cell(const P3& c, uint16_t label);
   void split_tet(const std::array<P3, 4>& q, bool at_box);
-  uint32_t split_point(const SplitPoint& p, const std::array<P3, 4>& q);
+  using Pos = std::array<double, 3>;
+  Pos edge_point(const P3& a, const P3& b) const;
+  Pos split_position(const SplitPoint& p, const std::array<P3, 4>& q, const std::array<uint16_t, 4>& lab) const;
+  uint32_t split_vertex(const SplitPoint& p, const std::array<P3, 4>& q, const Pos& at);
+  double abs_volume(const std::array<Pos, 4>& t) const;
   std::array<uint32_t, 3> outward_face(uint32_t a, uint32_t b, uint32_t c, uint32_t d) const;
   bool touches_box(const P3& lo, int64_t size) const {
     for (int a = 0; a < 3; ++a)
@@ -61,7 +65,7 @@ class Emitter {
   Mesh m_;
   HashMap64 ids_;
   std::vector<Interface> faces_;
-  double mixed_cells_ = 0, split_tets_ = 0;
+  double mixed_cells_ = 0, split_tets_ = 0, coned_tets_ = 0;
 };
 
 double Emitter::signed_volume(const std::array<uint32_t, 4>& t) const {
@@ -170,23 +174,36 @@ void Emitter::voxel_cell(const P3& c, uint16_t label) {
   }
 }
 
-// A mixed Kuhn tet: split_kuhn_tet's pieces as mesh tets, and the faces between pieces of different labels (label-0 pieces included, then dropped)
-// as interfaces. Vertices are made only for points that a kept piece uses.
+// A mixed Kuhn tet: split_kuhn_tet's pieces as mesh tets, and the faces between pieces of
+// different labels (label-0 pieces included, then dropped) as interfaces. Vertices are made only
+// for points that a kept piece uses. When moved cut points (--smooth-labels) twist a prism, the
+// pieces overlap (their volumes add up to more than the tet's) and the tet is coned instead.
 void Emitter::split_tet(const std::array<P3, 4>& q, bool at_box) {
   std::array<uint16_t, 4> lab{};
   std::array<uint64_t, 4> key{};
   for (int i = 0; i < 4; ++i)
     lab[size_t(i)] = v_.at(q[size_t(i)][0], q[size_t(i)][1], q[size_t(i)][2]), key[size_t(i)] = sample_index(q[size_t(i)]);
-  const KuhnSplit s = split_kuhn_tet(lab, key);
+  KuhnSplit s = split_kuhn_tet(lab, key);
   if (s.pieces.size() == 1) {
     if (lab[0] != 0) tet({sample(q[0]), sample(q[1]), sample(q[2]), sample(q[3])}, lab[0], at_box);
     return;
   }
   ++split_tets_;
+  std::array<Pos, 16> pos;
+  const auto place = [&] {
+    for (size_t i = 0; i < s.points.size(); ++i) pos[i] = split_position(s.points[i], q, lab);
+  };
+  place();
+  if (!v_.smoothed.empty()) {
+    const double whole = abs_volume({pos[0], pos[1], pos[2], pos[3]});
+    double sum = 0;
+    for (const auto& pc : s.pieces) sum += abs_volume({pos[pc.p[0]], pos[pc.p[1]], pos[pc.p[2]], pos[pc.p[3]]});
+    if (sum > whole * (1 + 1e-9)) s = split_kuhn_tet(lab, key, true), place(), ++coned_tets_;
+  }
   std::array<uint32_t, 16> id;
   id.fill(~0u);
   const auto vertex = [&](uint8_t i) {
-    if (id[i] == ~0u) id[i] = split_point(s.points[i], q);
+    if (id[i] == ~0u) id[i] = split_vertex(s.points[i], q, pos[i]);
     return id[i];
   };
   // Faces shared by two pieces, found through their sorted local point triples (points < 16).
@@ -220,24 +237,63 @@ void Emitter::split_tet(const std::array<P3, 4>& q, bool at_box) {
     if (pc.label != 0) tet({vertex(pc.p[0]), vertex(pc.p[1]), vertex(pc.p[2]), vertex(pc.p[3])}, pc.label, at_box);
 }
 
-// The mesh vertex of a split point: corners are samples, edge midpoints and face centroids are
-// shared through their keys (the Kuhn simplex's lowest sample and the offsets of the others),
-// the tet centre is the tet's own.
-uint32_t Emitter::split_point(const SplitPoint& p, const std::array<P3, 4>& q) {
+double Emitter::abs_volume(const std::array<Pos, 4>& t) const {
+  double d[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) d[i][k] = t[size_t(i + 1)][size_t(k)] - t[0][size_t(k)];
+  return std::abs(d[0][0] * (d[1][1] * d[2][2] - d[1][2] * d[2][1]) - d[0][1] * (d[1][0] * d[2][2] - d[1][2] * d[2][0]) +
+                  d[0][2] * (d[1][0] * d[2][1] - d[1][1] * d[2][0]));
+}
+
+// The cut point of Kuhn edge (a, b), labels differing: the midpoint, or where the smoothed
+// indicators cross. Computed from the edge's lower end so every tet gets the same bits.
+Emitter::Pos Emitter::edge_point(const P3& a, const P3& b) const {
+  const bool up = sample_index(a) < sample_index(b);
+  const P3& lo = up ? a : b;
+  const P3& hi = up ? b : a;
+  const double t = v_.crossing(sample_index(lo), sample_index(hi));
+  Pos p;
+  for (int k = 0; k < 3; ++k) p[size_t(k)] = double(lo[size_t(k)]) + t * double(hi[size_t(k)] - lo[size_t(k)]);
+  return p;
+}
+
+// Corners are samples; a face point is the mean of its face's three cut points; the centre the
+// mean of the tet's cut points (strictly inside the tet, so every coned piece is positive).
+Emitter::Pos Emitter::split_position(const SplitPoint& p, const std::array<P3, 4>& q, const std::array<uint16_t, 4>& lab) const {
+  if (p.kind == SplitPoint::corner) return {double(q[p.v[0]][0]), double(q[p.v[0]][1]), double(q[p.v[0]][2])};
+  if (p.kind == SplitPoint::edge) return edge_point(q[p.v[0]], q[p.v[1]]);
+  Pos c{0, 0, 0};
+  int n = 0;
+  const auto add = [&](int a, int b) {
+    if (lab[size_t(a)] == lab[size_t(b)]) return;
+    const Pos e = edge_point(q[size_t(a)], q[size_t(b)]);
+    for (int k = 0; k < 3; ++k) c[size_t(k)] += e[size_t(k)];
+    ++n;
+  };
+  if (p.kind == SplitPoint::face) {
+    add(p.v[0], p.v[1]), add(p.v[1], p.v[2]), add(p.v[0], p.v[2]);
+  } else {
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) add(a, b);
+  }
+  for (double& x : c) x /= n;
+  return c;
+}
+
+// The mesh vertex of a split point: corners are samples, edge points and face points are shared
+// through their keys (the Kuhn simplex's lowest sample and the offsets of the others), the centre
+// is the tet's own.
+uint32_t Emitter::split_vertex(const SplitPoint& p, const std::array<P3, 4>& q, const Pos& at) {
   if (p.kind == SplitPoint::corner) return sample(q[p.v[0]]);
-  const int n = p.kind == SplitPoint::edge ? 2 : p.kind == SplitPoint::face ? 3 : 4;
-  std::array<P3, 4> f{};
-  for (int i = 0; i < n; ++i) f[size_t(i)] = p.kind == SplitPoint::centre ? q[size_t(i)] : q[p.v[size_t(i)]];
+  if (p.kind == SplitPoint::centre) return m_.add_vertex(at[0], at[1], at[2]);
+  const int n = p.kind == SplitPoint::edge ? 2 : 3;
+  std::array<P3, 3> f{};
+  for (int i = 0; i < n; ++i) f[size_t(i)] = q[p.v[size_t(i)]];
   for (int i = 1; i < n; ++i)  // by sample index: a Kuhn simplex's corners in their chain order
     for (int j = i; j > 0 && sample_index(f[size_t(j)]) < sample_index(f[size_t(j - 1)]); --j) std::swap(f[size_t(j)], f[size_t(j - 1)]);
-  double c[3] = {0, 0, 0};
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) c[k] += double(f[size_t(i)][size_t(k)]);
-  for (double& x : c) x /= n;
-  if (p.kind == SplitPoint::centre) return m_.add_vertex(c[0], c[1], c[2]);
   const auto code = [&](int i) { return uint64_t(offset_code({f[size_t(i)][0] - f[0][0], f[size_t(i)][1] - f[0][1], f[size_t(i)][2] - f[0][2]})); };
   const uint64_t key = sample_index(f[0]) * 128 + (n == 2 ? code(1) : 8 + 8 * code(1) + code(2));
-  return keyed(key, c[0], c[1], c[2]);
+  return keyed(key, at[0], at[1], at[2]);
 }
 
 // Face (a, b, c) of a tet with fourth vertex d, oriented away from d.
@@ -281,6 +337,7 @@ Mesh Emitter::take(LabelMeshStats* stats) {
   if (stats) {
     stats->counters["mixed_voxel_cells"] = mixed_cells_;
     stats->counters["split_kuhn_tets"] = split_tets_;
+    if (!v_.smoothed.empty()) stats->counters["coned_kuhn_tets"] = coned_tets_;
     stats->counters["interfaces"] = double(pairs.size());
     const auto leaves = t_.leaf_counts();
     for (size_t l = 1; l < leaves.size(); ++l)

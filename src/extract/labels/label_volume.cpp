@@ -1,9 +1,11 @@
 #include "extract/labels/label_volume.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "extract/labels/label_smoothing.hpp"
 
 namespace ivmesh {
 
@@ -52,6 +54,15 @@ void select(const LabelOptions& o, LabelVolume& out) {
 
 }  // namespace
 
+double LabelVolume::crossing(size_t u, size_t v) const {
+  if (smoothed.empty()) return 0.5;
+  const Smoothed& s = smoothed[0];
+  const uint16_t a = label[u], b = label[v];
+  const double du = s.value(u, a) - s.value(u, b), dv = s.value(v, a) - s.value(v, b);
+  if (!(du > 0 && dv < 0)) return 0.5;
+  return std::clamp(du / (du - dv), kCrossingClamp, 1 - kCrossingClamp);
+}
+
 std::vector<uint16_t> LabelVolume::present() const {
   std::vector<uint16_t> r;
   for (size_t l = 1; l < voxels.size(); ++l)
@@ -77,6 +88,8 @@ LabelVolume make_label_volume(const Volume& volume, const LabelOptions& options)
   read_samples(volume, out);
   count(out);
   select(options, out);
+  if (options.smooth < 0 || !std::isfinite(options.smooth)) throw usage_error("mesh: --smooth-labels must be a sigma >= 0 (voxels)");
+  if (options.smooth > 0) smooth_labels(out, options.smooth);
   return out;
 }
 

@@ -14,6 +14,7 @@ namespace ivmesh {
 struct LabelOptions {
   std::vector<int64_t> keep;  // --labels: only these are meshed (empty: every nonzero label)
   int64_t min_voxels = 1;     // --min-voxels: smaller regions count as outside
+  double smooth = 0;          // --smooth-labels: Gaussian sigma, voxels (label_smoothing.hpp); 0: off
 };
 
 struct LabelVolume {
@@ -22,6 +23,22 @@ struct LabelVolume {
   std::vector<int64_t> voxels;          // samples per label value (index = label), after selection
   std::vector<uint16_t> dropped;        // labels removed by min_voxels, ascending
   std::vector<uint16_t> present() const;  // labels with samples, ascending, without 0
+
+  // With --smooth-labels: per sample the runner-up label and the smoothed indicators of the best
+  // (label) and the runner-up, for interfaces placed where two indicators cross.
+  struct Smoothed {
+    std::vector<uint16_t> first, second;  // the two largest smoothed indicators' labels
+    std::vector<float> first_value, second_value;
+    std::vector<double> bias;  // per label, added to its indicator so the label keeps its volume
+    double value(size_t at, uint16_t l) const {
+      const double v = first[at] == l ? first_value[at] : second[at] == l ? second_value[at] : 0.0;
+      return v + bias[l];
+    }
+  };
+  std::vector<Smoothed> smoothed;  // empty, or one
+  // Where the interface between samples u and v (of different labels) crosses the edge from u,
+  // in (0, 1): 0.5 unless smoothed.
+  double crossing(size_t u, size_t v) const;
 
   size_t index(int64_t i, int64_t j, int64_t k) const {
     return size_t(i) + size_t(dims[0]) * (size_t(j) + size_t(dims[1]) * size_t(k));
@@ -32,6 +49,8 @@ struct LabelVolume {
 // The largest label value the mesher accepts (labels are stored as uint16; 0xFFFE/0xFFFF mark
 // void and mixed octree cells).
 constexpr int64_t kMaxLabel = 0xFFFD;
+// Smoothed interfaces cross an edge no nearer its ends than this (keeps the cut tets from going flat).
+constexpr double kCrossingClamp = 0.15;
 
 // Throws an input Error naming the fault for a float volume, a non-integer, negative or too large
 // sample, and a usage Error for a --labels value that is not in the image or impossible options.
