@@ -55,6 +55,37 @@ nlohmann::json bench_tolerances(const Volume& volume, MeshParams p, const std::v
   return out;
 }
 
+// --mode labels: the labels mesh against the one-surface mesh of the same volume at iso 0.5
+// (every nonzero label as one material), best of `repeat` each (issue 19's speed target: ≤ 2×).
+int bench_labels(const Volume& volume, const std::string& input, const MeshParams& p, int repeat, bool json) {
+  MeshParams one;
+  one.region.iso1 = 0.5;
+  one.backend = p.backend;
+  double labels_ms = 1e300, one_ms = 1e300;
+  size_t labels_tets = 0, one_tets = 0, regions = 0;
+  for (int r = 0; r < repeat; ++r) {
+    auto t0 = std::chrono::steady_clock::now();
+    const MeshResult a = mesh_volume(volume, p);
+    labels_ms = std::min(labels_ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    labels_tets = a.mesh.num_tets(), regions = a.labels["meshed"].size();
+    t0 = std::chrono::steady_clock::now();
+    const MeshResult b = mesh_volume(volume, one);
+    one_ms = std::min(one_ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    one_tets = b.mesh.num_tets();
+  }
+  nlohmann::json j = {{"input", input},
+                      {"dims", volume.dims},
+                      {"labels", {{"ms", labels_ms}, {"tets", labels_tets}, {"regions", regions}}},
+                      {"one_surface_iso_0_5", {{"ms", one_ms}, {"tets", one_tets}}},
+                      {"labels_over_one_surface", one_ms > 0 ? labels_ms / one_ms : 0.0},
+                      {"peak_rss_bytes", peak_rss_bytes()}};
+  if (json) std::printf("%s\n", j.dump(2).c_str());
+  else
+    std::printf("bench %s: labels %.0f ms (%zu tets, %zu regions); one surface at 0.5 %.0f ms (%zu tets); ratio %.2f\n",
+                input.c_str(), labels_ms, labels_tets, regions, one_ms, one_tets, j["labels_over_one_surface"].get<double>());
+  return 0;
+}
+
 }  // namespace
 
 int cmd_bench(const std::vector<std::string>& argv) {
@@ -80,13 +111,15 @@ int cmd_bench(const std::vector<std::string>& argv) {
     if (args.has("phantom")) throw usage_error("bench: give either INPUT or --phantom, not both");
     input = args.positional()[0];
     volume = read_volume(input, volume_options_from(args));
-    if (!args.has("iso")) throw usage_error("bench: --iso is required with an input file");
+    if (!args.has("iso") && args.get("mode") != "labels") throw usage_error("bench: --iso is required with an input file");
   } else {
     const int n = int(args.get_int("phantom", 129, 9, 1025));
     input = "phantom " + std::to_string(n);
     volume = make_phantom(n);
   }
   MeshParams p = mesh_params_from(args, "bench", 0.0);
+  if (p.region.mode == MeshMode::labels)
+    return bench_labels(volume, input, p, int(args.get_int("repeat", 3, 1, 100)), args.has("json"));
   const std::string mode = args.get_choice("mode", "interior", {"interior", "exterior", "interval", "surface"});
   const std::string el = args.get_choice("element", p.region.mode == MeshMode::surface ? "tri" : "tet", {"tet", "hex", "tri", "quad"});
   const int repeat = int(args.get_int("repeat", 3, 1, 100));
