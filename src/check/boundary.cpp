@@ -48,7 +48,7 @@ nlohmann::json genus_value(long long euler) {
 
 }  // namespace
 
-BoundaryResult analyze_boundary(const Mesh& m, const std::vector<BFace>& faces, bool surface_only) {
+BoundaryResult analyze_boundary(const Mesh& m, const std::vector<BFace>& faces, bool surface_only, bool use_stored) {
   BoundaryResult res;
   const size_t nf = faces.size(), nv = m.num_vertices();
   if (4 * nf >= size_t(kNone)) throw resource_error("check: too many boundary faces");
@@ -150,8 +150,14 @@ BoundaryResult analyze_boundary(const Mesh& m, const std::vector<BFace>& faces, 
   res.face_tag.assign(nf, 0);
   size_t stored_unmatched = 0, stored_duplicate = 0, computed_unstored = 0;
   const size_t nst = m.num_tris(), nsq = m.num_quads();
-  res.stored_present = !surface_only && (nst + nsq) > 0;
-  if (surface_only) {
+  // Labels mode: a triangle between two labels lies inside the union, not on its boundary.
+  auto outer_tri = [&](size_t t) {
+    return !m.has_label_pairs() || 2 * t >= m.tri_labels.size() || m.tri_labels[2 * t] == 0;
+  };
+  size_t nst_outer = 0;
+  for (size_t t = 0; t < nst; ++t) nst_outer += outer_tri(t);
+  res.stored_present = use_stored && !surface_only && (nst_outer + nsq) > 0;
+  if (use_stored && surface_only) {
     for (size_t fi = 0; fi < nf; ++fi) {
       const BFace& f = faces[fi];
       const auto& tags = f.owner_kind == 2 ? m.tri_tag : m.quad_tag;
@@ -186,7 +192,8 @@ BoundaryResult analyze_boundary(const Mesh& m, const std::vector<BFace>& faces, 
       }
       ++stored_unmatched;
     };
-    for (size_t t = 0; t < nst; ++t) match(&m.tris[3 * t], 3, t < m.tri_tag.size() ? m.tri_tag[t] : 0);
+    for (size_t t = 0; t < nst; ++t)
+      if (outer_tri(t)) match(&m.tris[3 * t], 3, t < m.tri_tag.size() ? m.tri_tag[t] : 0);
     for (size_t q = 0; q < nsq; ++q) match(&m.quads[4 * q], 4, q < m.quad_tag.size() ? m.quad_tag[q] : 0);
     for (size_t fi = 0; fi < nf; ++fi) computed_unstored += matched[fi] ? 0 : 1;
     res.stored_match = stored_unmatched == 0 && stored_duplicate == 0 && computed_unstored == 0;
@@ -282,8 +289,8 @@ BoundaryResult analyze_boundary(const Mesh& m, const std::vector<BFace>& faces, 
   j["misoriented_edges"] = misoriented;
   j["folds"] = res.folds;
   j["components"] = comps;
-  if (!surface_only) {
-    j["stored_faces"] = nst + nsq;
+  if (!surface_only && use_stored) {
+    j["stored_faces"] = nst_outer + nsq;
     j["stored_faces_match"] = res.stored_present ? nlohmann::json(res.stored_match) : nlohmann::json(nullptr);
     if (res.stored_present) {
       j["stored_faces_unmatched"] = stored_unmatched + stored_duplicate;

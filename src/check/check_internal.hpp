@@ -209,7 +209,25 @@ struct BoundaryResult {
   double enclosed_volume = 0;  // divergence-theorem volume (for surface-only meshes)
   std::vector<int32_t> face_tag;  // tag per computed boundary face (0 when unknown)
 };
-BoundaryResult analyze_boundary(const Mesh& mesh, const std::vector<BFace>& faces, bool surface_only);
+// use_stored false: the faces are some other surface (a region's boundary), so the mesh's stored
+// faces are neither matched nor used for tags. In labels mode only the stored triangles with label
+// pair (0, B) belong to the boundary; the others are interior interfaces (check/regions.cpp).
+BoundaryResult analyze_boundary(const Mesh& mesh, const std::vector<BFace>& faces, bool surface_only,
+                                bool use_stored = true);
+
+// Labels / multi-region meshes (check/regions.cpp): the per-region and per-interface JSON, the
+// crack test and the stored interface triangles against the computed interfaces.
+struct RegionsResult {
+  nlohmann::json regions = nlohmann::json::array(), interfaces = nlohmann::json::array();
+  nlohmann::json interface_check;
+  size_t cracked_faces = 0;
+  bool stored_present = false, stored_match = true;
+  size_t stored_flipped = 0;
+  nlohmann::json examples = nlohmann::json::object();
+};
+// True when the mesh has label pairs or more than one tet region value.
+bool has_regions(const Mesh& mesh);
+RegionsResult analyze_regions(const Mesh& mesh, const std::vector<BFace>& union_boundary);
 
 struct ElementResult {
   size_t inverted = 0, zero_volume = 0, nonfinite_vertices = 0;

@@ -20,6 +20,9 @@ json check_mesh(const Mesh& mesh, const CheckOptions& options) {
   const ElementResult el = analyze_elements(mesh);
   const HangingResult hang = find_hanging_nodes(mesh, topo.boundary);
   const BoundaryResult bnd = analyze_boundary(mesh, topo.boundary, surface_only);
+  const bool regions = has_regions(mesh);
+  RegionsResult reg;
+  if (regions) reg = analyze_regions(mesh, topo.boundary);
 
   json j;
   j["counts"] = {{"vertices", mesh.num_vertices()}, {"tets", mesh.num_tets()}, {"hexes", mesh.num_hexes()},
@@ -41,6 +44,12 @@ json check_mesh(const Mesh& mesh, const CheckOptions& options) {
   json ex = topo.examples;
   for (auto& [k, v] : el.examples.items()) ex[k] = v;
   add_examples(ex, "hanging_nodes", hang.examples);
+  for (auto& [k, v] : reg.examples.items()) ex[k] = v;
+  if (regions) {
+    j["regions"] = reg.regions;
+    j["interfaces"] = reg.interfaces;
+    j["interface_check"] = reg.interface_check;
+  }
   j["examples"] = ex;
   if (options.volume && options.iso1)
     j["iso_distance_vox"] =
@@ -58,16 +67,70 @@ json check_mesh(const Mesh& mesh, const CheckOptions& options) {
   need(topo.duplicate_elements == 0, "duplicate_elements");
   need(topo.unused_vertices == 0, "unused_vertices");
   need(hang.count == 0, "hanging_nodes");
-  need(bnd.closed, "boundary_open");
-  need(bnd.manifold, "boundary_nonmanifold");
-  need(bnd.oriented, "boundary_misoriented");
+  if (surface_only && mesh.has_label_pairs()) {
+    // Interfaces alone: the union is non-manifold where three labels meet, so each region's
+    // surface must be closed, manifold and oriented instead.
+    bool closed = true, manifold = true, oriented = true;
+    for (const auto& r : reg.regions) {
+      closed = closed && r["boundary"]["closed"].get<bool>();
+      manifold = manifold && r["boundary"]["manifold"].get<bool>();
+      oriented = oriented && r["boundary"]["oriented"].get<bool>();
+    }
+    need(closed, "region_boundary_open");
+    need(manifold, "region_boundary_nonmanifold");
+    need(oriented, "region_boundary_misoriented");
+  } else {
+    need(bnd.closed, "boundary_open");
+    need(bnd.manifold, "boundary_nonmanifold");
+    need(bnd.oriented, "boundary_misoriented");
+  }
   need(bnd.folds == 0, "boundary_folds");
   need(!bnd.stored_present || bnd.stored_match, "stored_faces_mismatch");
   need(bnd.stored_flipped == 0, "stored_faces_flipped");
+  need(reg.cracked_faces == 0, "interface_cracks");
+  need(!reg.stored_present || reg.stored_match, "interface_faces_mismatch");
+  need(reg.stored_flipped == 0, "interface_faces_flipped");
   j["valid"] = problems.empty();
   j["problems"] = problems;
   return j;
 }
+
+namespace {
+
+// The regions and interfaces of a labels mesh, one line each (at most 12 of each).
+template <class Num>
+void format_regions(std::ostringstream& o, const json& r, Num num) {
+  o << "  regions: " << r["regions"].size() << ", interfaces: " << r["interfaces"].size();
+  const json& ic = r["interface_check"];
+  if (ic["cracked_faces"].get<size_t>() > 0) o << ", " << ic["cracked_faces"] << " CRACKED faces";
+  if (!ic["stored_faces_match"].is_null())
+    o << ", stored interfaces " << (ic["stored_faces_match"].get<bool>() ? "match" : "do NOT match");
+  o << "\n";
+  size_t shown = 0;
+  for (const auto& g : r["regions"]) {
+    if (++shown > 12) {
+      o << "    ...\n";
+      break;
+    }
+    const json& b = g["boundary"];
+    o << "    label " << g["label"] << ": " << g["tets"] << " tets, volume " << num(g["volume"]) << ", "
+      << b["faces"] << " faces, " << (b["closed"].get<bool>() ? "closed" : "open")
+      << (b["manifold"].get<bool>() ? "" : " non-manifold") << ", genus";
+    for (const auto& c : b["components"]) o << " " << (c["genus"].is_null() ? "-" : c["genus"].dump());
+    o << "\n";
+  }
+  shown = 0;
+  for (const auto& f : r["interfaces"]) {
+    if (++shown > 12) {
+      o << "    ...\n";
+      break;
+    }
+    o << "    interface " << f["labels"][0] << "|" << f["labels"][1] << ": " << f["faces"] << " faces, area "
+      << num(f["area"]) << "\n";
+  }
+}
+
+}  // namespace
 
 std::string format_check_report(const json& r) {
   std::ostringstream o;
@@ -107,6 +170,7 @@ std::string format_check_report(const json& r) {
       << "\n";
   }
   o << "  volume " << num(r["volume"]) << "\n";
+  if (r.contains("regions")) format_regions(o, r, num);
   const json& q = r["quality"];
   for (const char* k : {"edge_ratio", "joe_liu", "dihedral_deg", "radius_ratio", "scaled_jacobian"}) {
     const json& s = q[k];

@@ -52,8 +52,36 @@
 //                         vertices with no crossing found within 8 voxels. Vertices with no
 //                         tagged face and no tag-3/4 face use the nearer of the given isovalues;
 //                         `flat` counts vertices with ∇F = 0 (left out).
+//   regions               only for a mesh with label pairs (Mesh::tri_labels) or more than one tet
+//                         region value: [{label, tets, volume, boundary: {closed, manifold,
+//                         oriented, faces, components: [{faces, euler, closed, genus}]}}] by label;
+//                         a region's boundary is the faces of its tets used once among its own tets
+//                         (outward from it), with `closed`, `manifold`, components and genus as in
+//                         `boundary`; volume is the sum of its tets' signed volumes. For a surface-
+//                         only mesh with label pairs, region L's boundary is the triangles whose
+//                         pair holds L (turned to point out of L), tets 0 and volume what they
+//                         enclose.
+//   interfaces            with regions: [{labels: [A, B], faces, area}] sorted by (A, B), computed
+//                         from tet adjacency: a face shared by tets of regions A < B is interface
+//                         (A, B), a face used once overall (region, 0); surface-only: the stored
+//                         triangles by their pairs
+//   interface_check       with regions: {cracked_faces, stored_faces_match (null without label
+//                         pairs), stored_faces, stored_faces_unmatched, stored_faces_mislabelled,
+//                         computed_faces_unstored, stored_faces_flipped}. cracked_faces: faces of
+//                         the union's boundary lying on another one (the same three vertex positions,
+//                         compared exactly) without sharing its vertices, i.e. two regions meshed
+//                         apart along an interface (a partial crack also shows as a non-manifold or
+//                         open union boundary, hanging nodes); the stored triangles are matched to
+//                         the computed interfaces by vertex set, then label pair (mislabelled), then
+//                         orientation (out of A, out of B for (0, B) pairs: flipped)
 // valid additionally requires: a non-empty mesh, no folds, an oriented boundary and, when the mesh
-// stores boundary faces, that they match the computed boundary and point the same way.
+// stores boundary faces, that they match the computed boundary and point the same way; in labels
+// mode only the stored (0, B) triangles are boundary faces, and the criteria interface_cracks (no
+// cracked faces), interface_faces_mismatch and interface_faces_flipped (stored label-pair triangles
+// equal the computed interfaces) join. A surface-only mesh with label pairs (the interfaces alone)
+// is non-manifold where three labels meet, so there region_boundary_open / _nonmanifold /
+// _misoriented (every region's surface closed, manifold, oriented) replace boundary_open /
+// _nonmanifold / _misoriented.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <optional>
