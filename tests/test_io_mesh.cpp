@@ -6,15 +6,18 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
 
+#include "check/checker.hpp"
 #include "core/error.hpp"
 #include "core/mesh.hpp"
 #include "io/base64.hpp"
 #include "io/mesh_reader.hpp"
 #include "io/mesh_writer.hpp"
+#include "label_mesh.hpp"
 
 using namespace ivmesh;
 namespace fs = std::filesystem;
@@ -530,4 +533,102 @@ TEST_CASE("msh reader handles Gmsh's own layout", "[io][mesh]") {
        "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 1 1 1\n3 1 0 1\n1\n0 0 0\n$EndNodes\n"
        "$Elements\n1 1 1 1\n2 1 2 1\n1 1 1 2\n$EndElements\n");
   CHECK_THROWS_WITH(read_mesh(p), Catch::Contains("element 1 refers to vertex 2, but there are only 1 vertices"));
+}
+
+TEST_CASE("labels mode: the label pairs round trip through vtu, msh and medit", "[io][mesh][labels]") {
+  TempDir dir;
+  const Mesh m = label_mesh::eight_voxels();
+  REQUIRE(m.has_label_pairs());
+  for (const std::string ext : {".vtu", ".b64.vtu", ".msh", ".mesh"}) {
+    INFO(ext);
+    const std::string p = dir.file(std::string("l") + ext);
+    MeshWriteOptions o;
+    o.vtu_base64 = ext == ".b64.vtu";
+    write_mesh(p, m, o);
+    const Mesh back = read_mesh(p);
+    require_same(m, back);
+    CHECK(back.tri_labels == m.tri_labels);
+    // What `ivmesh check` sees in the file: eight closed regions, the stored interfaces match.
+    const auto r = check_mesh(back);
+    CHECK(r["valid"] == true);
+    CHECK(r["regions"].size() == 8);
+    CHECK(r["interface_check"]["stored_faces_match"] == true);
+    const std::string first = slurp(p);
+    write_mesh(p, m, o);
+    CHECK(slurp(p) == first);
+  }
+}
+
+TEST_CASE("labels mode: writers name the label and interface groups", "[io][mesh][labels]") {
+  TempDir dir;
+  const Mesh m = label_mesh::eight_voxels();
+  std::map<std::pair<int, int>, int> number;  // pair -> interface number, and its face count
+  std::map<std::pair<int, int>, size_t> faces;
+  for (size_t t = 0; t < m.num_tris(); ++t) {
+    const std::pair<int, int> p{m.tri_labels[2 * t], m.tri_labels[2 * t + 1]};
+    number[p] = m.tri_tag[t];
+    ++faces[p];
+  }
+  REQUIRE(number.size() == 20);
+  auto name = [](const std::pair<int, int>& p) {
+    return "interface_" + std::to_string(p.first) + "_" + std::to_string(p.second);
+  };
+  // Gmsh: 3D label_N with physical tag N, 2D interface_A_B with the interface number.
+  write_mesh(dir.file("l.msh"), m);
+  const std::string msh = slurp(dir.file("l.msh"));
+  for (int l = 1; l <= 8; ++l)
+    CHECK(msh.find("\n3 " + std::to_string(l) + " \"label_" + std::to_string(l) + "\"\n") != std::string::npos);
+  for (const auto& [p, n] : number)
+    CHECK(msh.find("\n2 " + std::to_string(n) + " \"" + name(p) + "\"\n") != std::string::npos);
+  CHECK(msh.find("region_") == std::string::npos);
+  // VTU: the pair as two cell arrays.
+  write_mesh(dir.file("l.vtu"), m);
+  const std::string vtu = slurp(dir.file("l.vtu"));
+  CHECK(vtu.find("Name=\"label_a\"") != std::string::npos);
+  CHECK(vtu.find("Name=\"label_b\"") != std::string::npos);
+  // MEDIT: the numbers' pairs in comments.
+  write_mesh(dir.file("l.mesh"), m);
+  const std::string medit = slurp(dir.file("l.mesh"));
+  for (const auto& [p, n] : number)
+    CHECK(medit.find("# ivmesh interface " + std::to_string(n) + " labels " + std::to_string(p.first) + " " +
+                     std::to_string(p.second) + "\n") != std::string::npos);
+  // Abaqus: ELSET=label_N; one element surface per pair on the faces of A's tets (B's when A is 0).
+  write_mesh(dir.file("l.inp"), m);
+  const std::string inp = slurp(dir.file("l.inp"));
+  for (int l = 1; l <= 8; ++l)
+    CHECK(inp.find("*ELEMENT, TYPE=C3D4, ELSET=label_" + std::to_string(l) + "\n") != std::string::npos);
+  CHECK(inp.find("TYPE=S3") == std::string::npos);
+  for (const auto& [p, n] : faces) {
+    INFO(name(p));
+    const std::string head = "*SURFACE, TYPE=ELEMENT, NAME=" + name(p) + "\n";
+    size_t at = inp.find(head);
+    REQUIRE(at != std::string::npos);
+    at += head.size();
+    size_t lines = 0;
+    while (at < inp.size() && inp[at] != '*') {
+      const size_t eol = inp.find('\n', at);
+      const long element = std::stol(inp.substr(at, eol - at));
+      CHECK(m.tet_region[size_t(element - 1)] == (p.first != 0 ? p.first : p.second));
+      ++lines;
+      at = eol + 1;
+    }
+    CHECK(lines == n);
+  }
+}
+
+TEST_CASE("ordinary meshes get none of the labels-mode additions", "[io][mesh][labels]") {
+  TempDir dir;
+  for (const auto& c : kCases) {
+    const Mesh m = c.make();
+    for (const std::string ext : {".vtu", ".msh", ".mesh", ".inp"}) {
+      INFO(c.name << " " << ext);
+      const std::string p = dir.file(std::string("o") + ext);
+      MeshWriteOptions o;
+      o.vtu_compress = false;
+      write_mesh(p, m, o);
+      const std::string s = slurp(p);
+      for (const char* mark : {"label_", "interface_", "# ivmesh"}) CHECK(s.find(mark) == std::string::npos);
+      if (ext != ".inp") CHECK(!read_mesh(p).has_label_pairs());
+    }
+  }
 }

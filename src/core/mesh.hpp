@@ -6,7 +6,11 @@
 // Labels mode (multi-material, DESIGN §4 "Labels"): tet_region is the tet's label; every interface
 // triangle (between two labels, or a label and the outside 0) has its label pair in tri_labels
 // (A < B) and, as tri_tag, the pair's interface number: 1, 2, ... in (A, B) order, so writers that
-// know tags only still separate the interfaces.
+// know tags only still separate the interfaces. An interface triangle (A, B) points from A's side
+// toward B's, i.e. out of A, the smaller label; a (0, B) triangle points out of B into the outside,
+// so the union's boundary points outward as above. Writers: MSH groups label_N / interface_A_B,
+// VTU cell data label_a / label_b, Abaqus ELSET label_N and *SURFACE interface_A_B, MEDIT
+// references (+ "# ivmesh interface N labels A B" comments); see each writer's header.
 // A surface mesh (element tri/quad) keeps its faces in tris/quads with no volume elements.
 #pragma once
 #include <cstddef>

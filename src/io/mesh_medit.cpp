@@ -1,7 +1,14 @@
 // MEDIT .mesh (ASCII): MeshVersionFormatted 2, Dimension 3, 1-based indices, a reference per entry
 // (0 for vertices, the region for volume elements, the boundary tag for faces). MEDIT's hexahedron
 // and tetrahedron vertex orders are VTK's, so connectivity is written as stored.
+// Labels mode (Mesh::has_label_pairs): a tetrahedron's reference is its label and a triangle's its
+// interface number (Mesh::tri_tag); MEDIT has no place for the label pair, so the writer lists the
+// numbers in comment lines before Triangles, "# ivmesh interface N labels A B" (other readers skip
+// them), from which the reader restores tri_labels when every triangle's number is listed.
+#include <algorithm>
 #include <cctype>
+#include <cstdio>
+#include <map>
 #include <string>
 
 #include "core/error.hpp"
@@ -23,6 +30,17 @@ void write_block(OutBuf& o, const char* keyword, const std::vector<uint32_t>& co
   }
 }
 
+// "# ivmesh interface N labels A B", one line per interface number, ascending.
+void write_interfaces(OutBuf& o, const Mesh& mesh) {
+  std::map<int32_t, std::pair<int32_t, int32_t>> by_number;
+  for (size_t t = 0; t < mesh.num_tris() && 2 * t + 1 < mesh.tri_labels.size(); ++t)
+    by_number.emplace(t < mesh.tri_tag.size() ? mesh.tri_tag[t] : 0,
+                      std::pair{mesh.tri_labels[2 * t], mesh.tri_labels[2 * t + 1]});
+  o.put("# ivmesh labels: tetrahedron reference = label, triangle reference = interface number\n");
+  for (const auto& [n, p] : by_number)
+    o.put("# ivmesh interface ").num(n).put(" labels ").num(p.first).put(' ').num(p.second).put('\n');
+}
+
 }  // namespace
 
 void write_medit(const std::string& path, const Mesh& mesh) {
@@ -35,6 +53,7 @@ void write_medit(const std::string& path, const Mesh& mesh) {
     o.num(mesh.x[i]).put(' ').num(mesh.y[i]).put(' ').num(mesh.z[i]).put(" 0\n");
   write_block(o, "Tetrahedra", mesh.tets, 4, mesh.tet_region);
   write_block(o, "Hexahedra", mesh.hexes, 8, mesh.hex_region);
+  if (mesh.has_label_pairs()) write_interfaces(o, mesh);
   write_block(o, "Triangles", mesh.tris, 3, mesh.tri_tag);
   write_block(o, "Quadrilaterals", mesh.quads, 4, mesh.quad_tag);
   o.put("End\n");
@@ -67,6 +86,28 @@ int skip_width(std::string_view kw, int dim) {
   for (const auto& k : kKnown)
     if (iequals(kw, k.name)) return k.width == -1 ? dim : k.width;
   return -3;
+}
+
+// The writer's "# ivmesh interface N labels A B" comments into tri_labels, when they name every
+// triangle's reference.
+void read_interfaces(std::string_view text, Mesh& m) {
+  static constexpr std::string_view kMark = "# ivmesh interface ";
+  std::map<int32_t, std::pair<int32_t, int32_t>> by_number;
+  for (size_t at = text.find(kMark); at != std::string_view::npos; at = text.find(kMark, at + 1)) {
+    if (at > 0 && text[at - 1] != '\n') continue;
+    const size_t eol = std::min(text.find('\n', at), text.size());
+    const std::string line(text.substr(at + kMark.size(), eol - at - kMark.size()));
+    int n = 0, a = 0, b = 0;
+    if (std::sscanf(line.c_str(), "%d labels %d %d", &n, &a, &b) == 3) by_number[n] = {a, b};
+  }
+  if (by_number.empty() || m.tri_tag.empty()) return;
+  std::vector<int32_t> pairs;
+  for (const int32_t t : m.tri_tag) {
+    const auto it = by_number.find(t);
+    if (it == by_number.end()) return;
+    pairs.insert(pairs.end(), {it->second.first, it->second.second});
+  }
+  m.tri_labels = std::move(pairs);
 }
 
 }  // namespace
@@ -158,6 +199,7 @@ Mesh read_medit(const std::string& path) {
   check("Hexahedra", m.hexes, 8);
   check("Triangles", m.tris, 3);
   check("Quadrilaterals", m.quads, 4);
+  read_interfaces(text, m);
   return m;
 }
 

@@ -34,6 +34,27 @@ std::string tag_name(int32_t t) {
   }
 }
 
+// Labels mode: each triangle's interface number (its pair's rank, from 1) and the sorted pairs.
+struct Interfaces {
+  std::vector<int32_t> number;
+  std::vector<std::pair<int32_t, int32_t>> pairs;
+};
+Interfaces number_interfaces(const Mesh& m) {
+  Interfaces in;
+  const size_t nf = m.num_tris();
+  auto pair_of = [&](size_t t) {
+    return 2 * t + 1 < m.tri_labels.size() ? std::pair{m.tri_labels[2 * t], m.tri_labels[2 * t + 1]}
+                                           : std::pair<int32_t, int32_t>{0, 0};
+  };
+  for (size_t t = 0; t < nf; ++t) in.pairs.push_back(pair_of(t));
+  std::sort(in.pairs.begin(), in.pairs.end());
+  in.pairs.erase(std::unique(in.pairs.begin(), in.pairs.end()), in.pairs.end());
+  in.number.resize(nf);
+  for (size_t t = 0; t < nf; ++t)
+    in.number[t] = int32_t(std::lower_bound(in.pairs.begin(), in.pairs.end(), pair_of(t)) - in.pairs.begin()) + 1;
+  return in;
+}
+
 struct Group {
   int dim;
   int32_t value;       // region id or boundary tag
@@ -58,8 +79,11 @@ void write_msh(const std::string& path, const Mesh& mesh) {
   const size_t nt = mesh.num_tets(), nh = mesh.num_hexes(), nf3 = mesh.num_tris(), nf4 = mesh.num_quads();
   const size_t nv = mesh.num_vertices();
   auto val = [](const std::vector<int32_t>& v, size_t i) { return i < v.size() ? v[i] : 0; };
+  const bool labels = mesh.has_label_pairs();
+  const Interfaces inter = labels ? number_interfaces(mesh) : Interfaces{};
+  const std::vector<int32_t>& tri_value = labels ? inter.number : mesh.tri_tag;
   const auto regions = distinct(mesh.tet_region, mesh.hex_region, nt, nh);
-  const auto tags = distinct(mesh.tri_tag, mesh.quad_tag, nf3, nf4);
+  const auto tags = distinct(tri_value, mesh.quad_tag, nf3, nf4);
   std::vector<Group> vols, surfs;
   auto make = [](int dim, const std::vector<int32_t>& values, std::vector<Group>& out) {
     const int64_t shift = (!values.empty() && values.front() < 1) ? 1 - int64_t(values.front()) : 0;
@@ -90,7 +114,7 @@ void write_msh(const std::string& path, const Mesh& mesh) {
   };
   for (size_t e = 0; e < nt; ++e) grow(group_of(vols, val(mesh.tet_region, e)), &mesh.tets[4 * e], 4);
   for (size_t e = 0; e < nh; ++e) grow(group_of(vols, val(mesh.hex_region, e)), &mesh.hexes[8 * e], 8);
-  for (size_t e = 0; e < nf3; ++e) grow(group_of(surfs, val(mesh.tri_tag, e)), &mesh.tris[3 * e], 3);
+  for (size_t e = 0; e < nf3; ++e) grow(group_of(surfs, val(tri_value, e)), &mesh.tris[3 * e], 3);
   for (size_t e = 0; e < nf4; ++e) grow(group_of(surfs, val(mesh.quad_tag, e)), &mesh.quads[4 * e], 4);
   // A mesh without elements still needs an entity to hang its nodes on.
   const bool bare = vols.empty() && surfs.empty() && nv > 0;
@@ -99,8 +123,14 @@ void write_msh(const std::string& path, const Mesh& mesh) {
   OutBuf o(file.stream());
   o.put("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n");
   o.put("$PhysicalNames\n").num(uint64_t(vols.size() + surfs.size())).put('\n');
-  for (const auto& g : surfs) o.put("2 ").num(g.physical).put(" \"").put(tag_name(g.value)).put("\"\n");
-  for (const auto& g : vols) o.put("3 ").num(g.physical).put(" \"region_").num(g.value).put("\"\n");
+  auto surf_name = [&](int32_t v) {
+    if (!labels || v < 1 || size_t(v) > inter.pairs.size()) return tag_name(v);
+    const auto& p = inter.pairs[size_t(v) - 1];
+    return "interface_" + std::to_string(p.first) + "_" + std::to_string(p.second);
+  };
+  for (const auto& g : surfs) o.put("2 ").num(g.physical).put(" \"").put(surf_name(g.value)).put("\"\n");
+  for (const auto& g : vols)
+    o.put("3 ").num(g.physical).put(labels ? " \"label_" : " \"region_").num(g.value).put("\"\n");
   o.put("$EndPhysicalNames\n");
 
   auto box = [&](const Group& g) {
@@ -152,7 +182,7 @@ void write_msh(const std::string& path, const Mesh& mesh) {
     blocks.push_back({3, g.entity, 5, 8, &mesh.hexes, &mesh.hex_region, g.value, base_hex});
   }
   for (const auto& g : surfs) {
-    blocks.push_back({2, g.entity, 2, 3, &mesh.tris, &mesh.tri_tag, g.value, base_tri});
+    blocks.push_back({2, g.entity, 2, 3, &mesh.tris, &tri_value, g.value, base_tri});
     blocks.push_back({2, g.entity, 3, 4, &mesh.quads, &mesh.quad_tag, g.value, base_quad});
   }
   size_t nblocks = 0;
@@ -185,6 +215,20 @@ void write_msh(const std::string& path, const Mesh& mesh) {
 
 namespace {
 
+// "interface_A_B" (labels mode) into its pair.
+bool decode_interface(const std::string& name, std::pair<int32_t, int32_t>& p) {
+  if (name.rfind("interface_", 0) != 0) return false;
+  const char* b = name.data() + 10;
+  const char* e = name.data() + name.size();
+  int32_t a = 0, c = 0;
+  auto r = std::from_chars(b, e, a);
+  if (r.ec != std::errc() || r.ptr == e || *r.ptr != '_') return false;
+  r = std::from_chars(r.ptr + 1, e, c);
+  if (r.ec != std::errc() || r.ptr != e) return false;
+  p = {a, c};
+  return true;
+}
+
 // Decodes a physical group name back into the value it stands for, if it is one of ivmesh's.
 bool decode_name(int dim, const std::string& name, int32_t& value) {
   auto number = [&](const std::string& s) {
@@ -196,6 +240,7 @@ bool decode_name(int dim, const std::string& name, int32_t& value) {
     return true;
   };
   if (dim == 3 && name.rfind("region_", 0) == 0) return number(name.substr(7));
+  if (dim == 3 && name.rfind("label_", 0) == 0) return number(name.substr(6));
   if (dim == 2) {
     if (name == "iso1") return value = 1, true;
     if (name == "iso2") return value = 2, true;
@@ -210,6 +255,8 @@ struct ElemRec {
   uint64_t tag;
   int32_t value;
   size_t first;  // offset into the raw connectivity (file node tags)
+  bool has_pair;
+  std::pair<int32_t, int32_t> pair;  // labels mode: the triangle's interface_A_B
 };
 
 }  // namespace
@@ -339,11 +386,15 @@ Mesh read_msh(const std::string& path) {
           per = it->second;
         }
         int32_t value = 0;
+        bool has_pair = false;
+        std::pair<int32_t, int32_t> pair{0, 0};
         if (slot >= 0) {
           const auto ep = entity_physical.find({int(dim), entity});
           if (ep != entity_physical.end()) {
             const auto nm = names.find({int(dim), ep->second});
             int32_t decoded = 0;
+            if (nm != names.end() && dim == 2 && decode_interface(nm->second, pair))
+              has_pair = slot == 2;
             if (nm != names.end() && decode_name(int(dim), nm->second, decoded))
               value = decoded;
             else if (ep->second >= INT32_MIN && ep->second <= INT32_MAX)
@@ -357,7 +408,7 @@ Mesh read_msh(const std::string& path) {
         for (size_t e = 0; e < n; ++e) {
           const int64_t tag = t.integer("an element tag");
           if (tag < 1) t.fail("element tag " + std::to_string(tag) + " is not positive");
-          if (slot >= 0) recs[slot].push_back({uint64_t(tag), value, raw[slot].size()});
+          if (slot >= 0) recs[slot].push_back({uint64_t(tag), value, raw[slot].size(), has_pair, pair});
           for (size_t k = 0; k < per; ++k) {
             const int64_t v = t.integer("a node tag");
             if (slot >= 0) {
@@ -416,6 +467,11 @@ Mesh read_msh(const std::string& path) {
       vals[s]->push_back(e.value);
     }
   }
+  // Label pairs only when every triangle carries one (a file of ivmesh's labels mode).
+  const bool pairs = !recs[2].empty() &&
+                     std::all_of(recs[2].begin(), recs[2].end(), [](const ElemRec& e) { return e.has_pair; });
+  if (pairs)
+    for (const auto& e : recs[2]) m.tri_labels.insert(m.tri_labels.end(), {e.pair.first, e.pair.second});
   return m;
 }
 

@@ -7,6 +7,10 @@
 // reserved after `offset="`: the digits, `"/>`, then spaces, as meshio matches offsets by their
 // exact text), or uncompressed (vtu_compress false), or base64 inline, uncompressed (header and data
 // encoded separately, as VTK does).
+// Labels mode (Mesh::has_label_pairs): two more Int32 cell arrays after `dim`, `label_a` and
+// `label_b`, each triangle's label pair (A < B, 0 = outside; −1 on the volume cells); `region` is
+// the tet's label and `tag` the triangle's interface number. The reader restores tri_labels from
+// them.
 // Reader: one Piece; ascii, binary (inline base64) and appended (raw or base64) DataArrays; UInt32
 // or UInt64 headers; vtkZLibDataCompressor; either byte order. Every size is checked against the
 // bytes actually present before anything is allocated from it.
@@ -266,6 +270,16 @@ void write_vtu(const std::string& path, const Mesh& mesh, const MeshWriteOptions
        }},
       {"dim", "Int32", 1, uint64_t(nc) * 4,
        [&](Sink& s) { stream_values<int32_t>(s, nc, [&](size_t c) { return int32_t(c < b2 ? 3 : 2); }); }}};
+  if (mesh.has_label_pairs())
+    for (const int side : {0, 1}) {
+      auto produce = [&mesh, side, nc, b2, b3](Sink& s) {
+        stream_values<int32_t>(s, nc, [&](size_t c) {
+          const size_t i = 2 * (c - b2) + size_t(side);
+          return c < b2 || c >= b3 || i >= mesh.tri_labels.size() ? -1 : mesh.tri_labels[i];
+        });
+      };
+      celldata.push_back({side ? "label_b" : "label_a", "Int32", 1, uint64_t(nc) * 4, produce});
+    }
 
   AtomicFile file(path);
   OutBuf o(file.stream());
@@ -697,6 +711,8 @@ Mesh read_vtu(const std::string& path) {
   };
   const auto region = cell_values({"region", "gmsh:physical", "medit:ref"});
   const auto tagv = cell_values({"tag", "gmsh:physical", "medit:ref"});
+  const auto label_a = cell_values({"label_a"}), label_b = cell_values({"label_b"});
+  const bool pairs = !label_a.empty() && !label_b.empty();
   auto to32 = [&](const std::vector<int64_t>& v, size_t i, const char* what) -> int32_t {
     if (v.empty()) return 0;
     if (v[i] < INT32_MIN || v[i] > INT32_MAX) bad(path, std::string(what) + " of cell " + std::to_string(i) + " is out of range");
@@ -742,6 +758,8 @@ Mesh read_vtu(const std::string& path) {
       }
       const bool volume = types[i] == 10 || types[i] == 12;
       dval->push_back(volume ? to32(region, i, "region") : to32(tagv, i, "tag"));
+      if (pairs && types[i] == 5)
+        m.tri_labels.insert(m.tri_labels.end(), {to32(label_a, i, "label_a"), to32(label_b, i, "label_b")});
     }
     prev = end;
   }

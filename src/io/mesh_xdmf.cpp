@@ -8,6 +8,9 @@
 // HDF5: /mesh/geometry (N x 3 float64), /mesh/topology (M x 4|8), /mesh/region (M), /tag/topology
 // (F x 3|4), /tag/values (F); indices Int32 when they fit, else Int64; values Int32. Both files go
 // through AtomicFile (the .h5 first, then the .xdmf that names it).
+// Labels mode: the cell tags ("region") are the tets' labels and the facet tags ("tag") the
+// triangles' interface numbers (Mesh::tri_tag: the label pairs' ranks in (A, B) order; the pairs
+// themselves are in the .msh, .vtu and .mesh writers' output).
 #include <hdf5.h>
 
 #include <string>
