@@ -632,3 +632,16 @@ TEST_CASE("ordinary meshes get none of the labels-mode additions", "[io][mesh][l
     }
   }
 }
+
+TEST_CASE("labels mode: malformed label pairs are refused before any file exists", "[io][mesh][labels]") {
+  TempDir dir;
+  const Mesh good = label_mesh::eight_voxels();
+  Mesh short_pairs = good, unordered = good, renumbered = good;
+  short_pairs.tri_labels.pop_back();
+  std::swap(unordered.tri_labels[0], unordered.tri_labels[1]);
+  renumbered.tri_tag[0] = renumbered.tri_tag.back();  // one number for two pairs
+  for (const Mesh* m : {&short_pairs, &unordered, &renumbered}) {
+    CHECK_THROWS_AS(write_mesh(dir.file("bad.msh"), *m), Error);
+    CHECK_FALSE(fs::exists(dir.file("bad.msh")));
+  }
+}

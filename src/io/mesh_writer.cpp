@@ -2,6 +2,8 @@
 
 #include <cctype>
 #include <cstdint>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "core/error.hpp"
@@ -21,6 +23,26 @@ std::string lower_extension(const std::string& path) {
 }
 
 }  // namespace detail
+
+namespace {
+
+// Labels mode (core/mesh.hpp): a pair A < B per triangle, and tri_tag the pair's interface number,
+// one number per pair (MEDIT keeps only the number).
+template <class Bad>
+void check_label_pairs(const Mesh& mesh, Bad bad) {
+  if (mesh.tri_labels.size() != 2 * mesh.num_tris()) bad("label pair count differs from the triangle count");
+  std::map<int32_t, std::pair<int32_t, int32_t>> by_number;
+  for (size_t t = 0; t < mesh.num_tris(); ++t) {
+    const std::pair<int32_t, int32_t> p{mesh.tri_labels[2 * t], mesh.tri_labels[2 * t + 1]};
+    if (p.first < 0 || p.first >= p.second)
+      bad("triangle " + std::to_string(t) + " has a label pair that is not 0 <= A < B");
+    const int32_t n = t < mesh.tri_tag.size() ? mesh.tri_tag[t] : 0;
+    if (by_number.emplace(n, p).first->second != p)
+      bad("interface number " + std::to_string(n) + " stands for two label pairs");
+  }
+}
+
+}  // namespace
 
 bool is_mesh_write_extension(const std::string& path) {
   const std::string ext = detail::lower_extension(path);
@@ -55,6 +77,7 @@ void write_mesh(const std::string& path, const Mesh& mesh, const MeshWriteOption
         bad(std::string(p.name) + " " + std::to_string(i / p.per) + " refers to vertex " + std::to_string(p.conn[i]) +
             " of " + std::to_string(nv));
   }
+  if (mesh.has_label_pairs()) check_label_pairs(mesh, bad);
   if (ext == ".vtu") return detail::write_vtu(path, mesh, options);
   if (ext == ".msh") return detail::write_msh(path, mesh);
   if (ext == ".mesh") return detail::write_medit(path, mesh);
