@@ -40,7 +40,7 @@ assert check["valid"], check["problems"]
 assert report["labels"]["meshed"] == [1, 2, 3, 9], report["labels"]
 regions = set(int(x) for x in m.cell_data_dict["region"]["tetra"])
 assert regions == {1, 2, 3, 9}, regions
-facts = json.loads(subprocess.run([sys.executable, sys.argv[4], sys.argv[1], "--json"], capture_output=True,
+facts = json.loads(subprocess.run([sys.executable, sys.argv[4], sys.argv[1]], capture_output=True,
                                   text=True, check=True).stdout)
 assert facts["inverted"] == 0, facts
 assert facts["faces_shared_3plus"] == 0, facts
