@@ -15,6 +15,18 @@ using namespace improve_detail;
 
 namespace {
 
+// The surface (1 or 2) a boundary vertex goes onto in step 1, 0 if none: a sliding vertex farther
+// than kProjectFrom from it (first order). Features stay, even far off: the trilinear interpolant
+// rounds true corners and edges.
+int projection_surface(const Context& c, uint32_t v) {
+  const Role r = c.roles.role[v];
+  const int s = r == Role::surface1 ? 1 : r == Role::surface2 ? 2 : 0;
+  if (s == 0) return 0;
+  const Vec3 p = vpos(c.m, v);
+  const double g = norm(interpolant_gradient_index(c.vol, p));
+  return std::abs(trilinear_value(c.vol, p) - c.iso[s - 1]) <= kProjectFrom * g ? 0 : s;
+}
+
 constexpr int kCycles = 3;  // smoothing, then contraction and flips, this many times
 constexpr double kSmoothShare[kCycles] = {0.5, 0.75, 1.0};  // of the smoothing budget, by the end of each cycle
 constexpr int kPassesPerCycle = 2;
@@ -79,18 +91,6 @@ void topology_rounds(Context& c, std::vector<float>& q, size_t budget, int round
     st.edge_removals += n.removals;
     if (n.flips23 + n.removals == 0) break;
   }
-}
-
-// The surface (1 or 2) a boundary vertex goes onto in step 1, 0 if none: a sliding vertex farther
-// than kProjectFrom from it (first order). Features stay, even far off: the trilinear interpolant
-// rounds true corners and edges.
-int projection_surface(const Context& c, uint32_t v) {
-  const Role r = c.roles.role[v];
-  const int s = r == Role::surface1 ? 1 : r == Role::surface2 ? 2 : 0;
-  if (s == 0) return 0;
-  const Vec3 p = vpos(c.m, v);
-  const double g = norm(interpolant_gradient_index(c.vol, p));
-  return std::abs(trilinear_value(c.vol, p) - c.iso[s - 1]) <= kProjectFrom * g ? 0 : s;
 }
 
 // The vertices of the bad tets, the one with the worst tet first (ties by index).
@@ -160,9 +160,10 @@ std::vector<uint32_t> smooth_pass(Context& c, std::vector<uint32_t> order, size_
   return moved;
 }
 
-// Step 1: boundary vertices onto their isosurface, where the star stays as good as it was or at
-// least at the target, and no boundary face flips. Returns the vertices moved.
-std::vector<uint32_t> project_boundary(Context& c) {
+}  // namespace
+
+// Step 1 (improve_context.hpp).
+std::vector<uint32_t> improve_detail::project_boundary(Context& c, double target) {
   std::vector<uint32_t> moved;
   for (uint32_t v = 0; v < c.m.num_vertices(); ++v) {
     const int surface = projection_surface(c, v);
@@ -175,15 +176,13 @@ std::vector<uint32_t> project_boundary(Context& c) {
     // All the way, else as far toward it as the star allows.
     for (const double lambda : {1.0, 0.75, 0.5, 0.25}) {
       set_pos(c.m, v, was + lambda * (on - was));
-      if (c.star_min(v) >= std::min(before, kTargetQuality) && c.kept(v, guard)) break;
+      if (c.star_min(v) >= std::min(before, target) && c.kept(v, guard)) break;
       set_pos(c.m, v, was);
     }
     if (!(vpos(c.m, v) == was)) moved.push_back(v);
   }
   return moved;
 }
-
-}  // namespace
 
 ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
   ImproveStats st;
@@ -195,7 +194,7 @@ ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
   st.bad_before = size_t(std::count_if(q.begin(), q.end(), [](float x) { return x < kTargetQuality; }));
   const int effort = o.effort == ImproveEffort::high ? kHighEffort : 1;
   const size_t budget = size_t(kBudgetPerTet * effort * double(m.num_tets()));
-  const std::vector<uint32_t> projected = project_boundary(c);
+  const std::vector<uint32_t> projected = project_boundary(c, kTargetQuality);
   st.projected = projected.size();
   refresh(c, q, items_around(c.tets, projected));
   c.take_levels();
@@ -217,7 +216,7 @@ ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
     topology_rounds(c, q, topo_until, kFlipRounds * effort, st);
   }
 
-  const std::vector<uint32_t> again = project_boundary(c);  // what the smoothing made room for
+  const std::vector<uint32_t> again = project_boundary(c, kTargetQuality);  // what the smoothing made room for
   st.projected += again.size();
   refresh(c, q, items_around(c.tets, again));
   st.worst_after = *std::min_element(q.begin(), q.end());

@@ -7,13 +7,15 @@
 
 namespace ivmesh::improve_detail {
 
-Context::Context(Mesh& mesh, const Volume& volume, double iso1, double iso2)
-    : m(mesh), vol(volume), frame(volume), iso{iso1, iso2}, roles(vertex_roles(mesh, volume)),
-      tets(build_stars(mesh.num_vertices(), mesh.tets, 4)), tris(build_stars(mesh.num_vertices(), mesh.tris, 3)) {}
+Context::Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, bool curves)
+    : m(mesh), vol(volume), frame(volume), iso{iso1, iso2}, roles(vertex_roles(mesh, volume, curves)),
+      tets(build_stars(mesh.num_vertices(), mesh.tets, 4)), tris(build_stars(mesh.num_vertices(), mesh.tris, 3)),
+      hexes(build_stars(mesh.num_vertices(), mesh.hexes, 8)) {}
 
 double Context::star_min(uint32_t v, double floor) const {
   double q = 1e300;
   for (const uint32_t* t = tets.begin(v); t != tets.end(v) && q > floor; ++t) q = std::min(q, tet_q(*t));
+  for (const uint32_t* h = hexes.begin(v); h != hexes.end(v) && q > floor; ++h) q = std::min(q, hex_q(*h));
   return q;
 }
 
@@ -61,6 +63,18 @@ bool Context::kept(uint32_t v, const Guard& g) const {
   return true;
 }
 
+Vec3 Context::tangential(uint32_t v, Vec3 d) const {
+  const Role r = roles.role[v];
+  if (r == Role::plane) d[roles.plane_axis[v]] = 0;
+  if (r == Role::curve) d = dot(d, roles.curve_dir[v]) * roles.curve_dir[v];
+  if (r == Role::surface1 || r == Role::surface2) {
+    const Vec3 g = interpolant_gradient_index(vol, vpos(m, v));
+    const double g2 = norm2(g);
+    if (g2 > 0) d = d - (dot(d, g) / g2) * g;
+  }
+  return d;
+}
+
 bool Context::constrain(uint32_t v, Vec3& p) const {
   const Role r = roles.role[v];
   if (r == Role::fixed) return false;
@@ -70,6 +84,11 @@ bool Context::constrain(uint32_t v, Vec3& p) const {
     return true;
   }
   if (r == Role::interior) return true;
+  if (r == Role::curve) {  // within kCurveSlide of where it was: the chord leaves a curved edge
+    const Vec3 o = roles.curve_at[v], t = roles.curve_dir[v];
+    p = o + std::clamp(dot(p - o, t), -kCurveSlide, kCurveSlide) * t;
+    return true;
+  }
   return onto_level(level[v], p, 0.5);
 }
 
@@ -85,12 +104,7 @@ void Context::take_levels() {
 }
 
 bool Context::onto_level(double alpha, Vec3& p, double max_jump) const {
-  const Vec3 start = p;
-  if (!newton_to_iso(vol, alpha, p, 8, 0.5) || norm2(p - start) > max_jump * max_jump) return false;
-  for (int a = 0; a < 3; ++a)
-    if (!(p[a] >= -0.5 && p[a] <= double(vol.dims[size_t(a)]) - 0.5)) return false;
-  const double g = norm(interpolant_gradient_index(vol, p));
-  return g > 0 && std::abs(trilinear_value(vol, p) - alpha) <= 1e-3 * g;
+  return ivmesh::onto_level(vol, alpha, p, max_jump);
 }
 
 std::vector<Vec3> Context::face_normals(uint32_t v) const {

@@ -1,4 +1,4 @@
-// What the improvement steps share (internal to src/quality/improve*.cpp, smooth.cpp): the mesh,
+// What the improvement steps share (internal to src/quality/improve*.cpp, smooth.cpp, hex_*.cpp): the mesh,
 // the field, each vertex's role and stars, and the checks every move passes.
 #pragma once
 #include <algorithm>
@@ -24,15 +24,18 @@ struct Context {
   double iso[2];
   VertexRoles roles;
   Stars tets, tris;  // vertex → tets, vertex → boundary triangles
+  Stars hexes;       // vertex → hexes (hex meshes, quality/hex_improve.hpp)
   double ratio2_cap = 0;  // the squared worst edge ratio before improvement
 
-  Context(Mesh& mesh, const Volume& volume, double iso1, double iso2);
+  // curves: feature-curve vertices slide along their curve (hexes) instead of staying.
+  Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, bool curves = false);
   // Tet evaluations, counted per thread (each vertex's count is its own, so sums are exact
   // whatever the threads): the work budget.
   static inline thread_local size_t evals = 0;
   double tet_q(size_t t) const { return ++evals, tet_objective(frame, m, t); }
-  // The worst quality of v's tets where v is now; with a floor, any value ≤ floor as soon as one
-  // tet is at or below it (enough to reject a candidate).
+  double hex_q(size_t h) const { return ++evals, hex_objective(frame, m, h); }
+  // The worst quality of v's tets (or hexes) where v is now; with a floor, any value ≤ floor as
+  // soon as one element is at or below it (enough to reject a candidate).
   double star_min(uint32_t v, double floor = -1e300) const;
   // The worst squared edge ratio of v's tets where v is now.
   double star_ratio2(uint32_t v) const;
@@ -49,6 +52,9 @@ struct Context {
   };
   Guard guard(uint32_t v) const;
   bool kept(uint32_t v, const Guard& g) const;
+  // The part of d along v's allowed directions at its place: all for interior vertices, the
+  // tangent plane of the isosurface or the cap plane for boundary ones.
+  Vec3 tangential(uint32_t v, Vec3 d) const;
   // Puts p into v's allowed set (onto its isosurface, or its plane); false when it cannot.
   bool constrain(uint32_t v, Vec3& p) const;
   // Newton steps from p onto F = level; false when they jump far (another sheet), leave the volume
@@ -86,7 +92,14 @@ auto search_in_blocks(Context& c, const std::vector<size_t>& bad, size_t budget,
   return found;
 }
 
+// Step 1 of the improvement (improve.cpp), tets and hexes alike: boundary vertices onto their
+// isosurface where the star stays as good as it was or at least `target`, and no boundary face
+// flips. Returns the vertices moved.
+std::vector<uint32_t> project_boundary(Context& c, double target);
+
 // Smart Laplacian then ascent for one vertex; true when it moved.
 bool smooth_vertex(Context& c, uint32_t v);
+// The same for a vertex of a hex mesh, judged by its hexes' scaled Jacobian (hex_smooth.cpp).
+bool smooth_hex_vertex(Context& c, uint32_t v);
 
 }  // namespace ivmesh::improve_detail

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "quality/metrics.hpp"
 #include "quality/star.hpp"
 
 namespace ivmesh {
@@ -40,6 +41,33 @@ double tet_objective(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
 double tet_objective(const Frame& f, const Mesh& m, size_t t) {
   const uint32_t* q = &m.tets[4 * t];
   return tet_objective(f, vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]));
+}
+
+double hex_objective(const std::array<Vec3, 8>& p, double sign) {
+  double q = 1e300;
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 o = p[size_t(i)], e1 = p[size_t(kHexCornerNeighbors[i][0])] - o,
+               e2 = p[size_t(kHexCornerNeighbors[i][1])] - o, e3 = p[size_t(kHexCornerNeighbors[i][2])] - o;
+    const double l = std::sqrt(norm2(e1) * norm2(e2) * norm2(e3));
+    q = std::min(q, l > 0 ? sign * dot(cross(e1, e2), e3) / l : 0.0);
+  }
+  // The central tets (1, 3, 4, 6) and (0, 5, 2, 7) of the two 5-tet splits, scaled to 1 for the cube.
+  double central = 1e300;
+  for (const auto& t : {std::array<int, 4>{1, 3, 4, 6}, std::array<int, 4>{0, 5, 2, 7}}) {
+    const Vec3 o = p[size_t(t[0])], e1 = p[size_t(t[1])] - o, e2 = p[size_t(t[2])] - o, e3 = p[size_t(t[3])] - o;
+    const double l = std::sqrt(norm2(e1) * norm2(e2) * norm2(e3));
+    central = std::min(central, l > 0 ? sign * dot(cross(e1, e2), e3) / l * std::sqrt(2.0) : 0.0);
+  }
+  // An inverted corner ranks below everything else (below −1), so no move trades a corner for a
+  // central tet.
+  if (q <= 0) return q - 1;
+  return central > 0 ? q : std::max(central, -1.0);
+}
+
+double hex_objective(const Frame& f, const Mesh& m, size_t h) {
+  std::array<Vec3, 8> p;
+  for (int i = 0; i < 8; ++i) p[size_t(i)] = f.apply(vpos(m, m.hexes[8 * h + size_t(i)]));
+  return hex_objective(p, f.sign);
 }
 
 double tet_edge_ratio2(const Frame& f, const Mesh& m, size_t t) {

@@ -2,7 +2,9 @@
 // dihedral sine (normalised to 1 for the regular tet: penalises angles near 0° and near 180° alike,
 // the slivers and caps that make stiffness matrices ill-conditioned) and its Joe-Liu quality (which
 // also penalises needles). Signed: ≤ 0 for a flat or inverted tet (index-space orientation).
+// For hexes, the scaled Jacobian.
 #pragma once
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -27,6 +29,15 @@ struct Frame {
 double tet_objective(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d);
 // The same for tet t of the mesh.
 double tet_objective(const Frame& f, const Mesh& m, size_t t);
+// Hexes: the scaled Jacobian of hex h (VTK order) in physical space, as the checker measures it:
+// the minimum over the 8 corners of det(e1, e2, e3) / (|e1||e2||e3|); 1 for a box, ≤ 0 inverted.
+// A twisted hex can have all 8 corners positive and the central tet of a 5-tet split (which
+// meshfacts and some solvers use) inverted: such a hex scores its worst central tet's scaled value
+// (1 for the cube's, here in [−1, 0]), and one with a corner at or below 0 its scaled Jacobian − 1,
+// so no move trades a corner for a central tet.
+double hex_objective(const Frame& f, const Mesh& m, size_t h);
+// The same for index-space corners p (sign −1 for a mirroring frame).
+double hex_objective(const std::array<Vec3, 8>& p, double sign = 1);
 // The square of tet t's edge ratio (longest / shortest edge), in physical space: moves may not
 // raise a star's worst edge ratio (the objective alone trades short edges for angles).
 double tet_edge_ratio2(const Frame& f, const Mesh& m, size_t t);

@@ -11,4 +11,9 @@ namespace ivmesh {
 // where the gradient vanishes.
 bool newton_to_iso(const Volume& volume, double iso, Vec3& p, int steps = 4, double max_step = 1e300);
 
+// Damped Newton steps from p onto F = level (the improvement's constraint for sliding boundary
+// vertices, tets and hexes alike); false when they jump farther than max_jump (another sheet),
+// leave the volume or do not converge.
+bool onto_level(const Volume& volume, double level, Vec3& p, double max_jump);
+
 }  // namespace ivmesh

@@ -5,16 +5,10 @@
 #include <cmath>
 
 #include "core/field.hpp"
-#include "quality/improve_context.hpp"
-#include "quality/star_search.hpp"
+#include "quality/ascent.hpp"
 
 namespace ivmesh::improve_detail {
 namespace {
-
-// Tets within this of the star's worst are active: the ascent serves them together.
-constexpr double kActive = 0.02;
-constexpr int kAscentSteps = 4;  // ascent iterations per vertex
-constexpr int kLineSteps = 5;    // halvings of the step, from a quarter of the star's mean edge
 
 struct Score {
   double worst;
@@ -60,40 +54,6 @@ void worst_tets_first(Context& c, uint32_t v) {
   for (const auto& e : k) *out++ = e.second;
 }
 
-// The allowed directions at p: all for interior vertices, the tangent plane of the isosurface or
-// the cap plane for boundary ones.
-Vec3 tangential(const Context& c, uint32_t v, Vec3 d) {
-  const Role r = c.roles.role[v];
-  if (r == Role::plane) d[c.roles.plane_axis[v]] = 0;
-  if (r == Role::surface1 || r == Role::surface2) {
-    const Vec3 g = interpolant_gradient_index(c.vol, vpos(c.m, v));
-    const double g2 = norm2(g);
-    if (g2 > 0) d = d - (dot(d, g) / g2) * g;
-  }
-  return d;
-}
-
-// Ascent direction: the sum of the normalised gradients (central differences) of the active tets.
-Vec3 ascent_direction(Context& c, uint32_t v, double worst, double h) {
-  const Vec3 p = vpos(c.m, v);
-  Vec3 dir;
-  for (const uint32_t* t = c.tets.begin(v); t != c.tets.end(v); ++t) {
-    if (c.tet_q(*t) > worst + kActive) continue;
-    Vec3 g;
-    const double here = c.tet_q(*t);  // forward differences: h is tiny against the tet
-    for (int a = 0; a < 3; ++a) {
-      Vec3 e;
-      e[a] = h;
-      set_pos(c.m, v, p + e);
-      g[a] = (c.tet_q(*t) - here) / h;
-    }
-    set_pos(c.m, v, p);
-    const double l = norm(g);
-    if (l > 0) dir = dir + (1.0 / l) * g;
-  }
-  return tangential(c, v, dir);
-}
-
 }  // namespace
 
 bool smooth_vertex(Context& c, uint32_t v) {
@@ -112,18 +72,7 @@ bool smooth_vertex(Context& c, uint32_t v) {
   };
   try_at(laplacian(c, v));
   set_pos(c.m, v, bp.best);
-  const double scale = mean_edge(c, v);
-  for (int it = 0; it < kAscentSteps; ++it) {
-    const Vec3 here = bp.best;
-    const Vec3 d = ascent_direction(c, v, bp.score.worst, 1e-5 * scale);
-    const double l = norm(d);
-    if (!(l > 0)) break;
-    const double before = bp.score.worst;
-    double step = 0.25 * scale;
-    for (int k = 0; k < kLineSteps && !(bp.score.worst > before); ++k, step *= 0.5) try_at(here + (step / l) * d);
-    set_pos(c.m, v, bp.best);
-    if (!(bp.score.worst > before)) break;
-  }
+  ascend(c, c.tets, [&](uint32_t t) { return c.tet_q(t); }, v, mean_edge(c, v), bp, try_at);
   return !(bp.best == bp.start);
 }
 

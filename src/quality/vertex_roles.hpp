@@ -4,25 +4,35 @@
 // (a boundary edge whose two faces meet at less than kFeatureDeg, in physical space, as a QEF corner
 // or sharp edge makes them; sliver triangles, whose normals are noise, mark none). Vertices near a
 // feature slide on their own level of F (improve_context.hpp), which keeps them on its planes.
+// A hex mesh's boundary is its quads, each judged as its two triangles across the 0-2 diagonal.
 #pragma once
 #include <cstdint>
 #include <vector>
 
 #include "core/mesh.hpp"
+#include "core/vec3.hpp"
 #include "core/volume.hpp"
 
 namespace ivmesh {
 
 inline constexpr double kFeatureDeg = 150;
 
-enum class Role : uint8_t { interior, surface1, surface2, plane, fixed };
+// curve (only when asked for, hexes): a vertex on a feature curve (two sharp edges, one surface),
+// which slides along the curve's chord through it, curve_dir, and so keeps the feature.
+enum class Role : uint8_t { interior, surface1, surface2, plane, fixed, curve };
 
 struct VertexRoles {
   std::vector<Role> role;
   std::vector<uint8_t> plane_axis;  // for Role::plane: the axis whose coordinate stays
   size_t features = 0;              // boundary vertices kept for a sharp feature
+  std::vector<Vec3> curve_dir;      // for Role::curve: the unit direction it slides along
+  std::vector<Vec3> curve_at;       // and where it was
 };
 
-VertexRoles vertex_roles(const Mesh& index_mesh, const Volume& volume);
+// How far a curve vertex may slide from where it was (index units): on a rim of radius R the
+// chord leaves the edge by about kCurveSlide² / 2R.
+inline constexpr double kCurveSlide = 0.35;
+
+VertexRoles vertex_roles(const Mesh& index_mesh, const Volume& volume, bool curves = false);
 
 }  // namespace ivmesh
