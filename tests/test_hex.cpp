@@ -23,10 +23,13 @@
 #include "extract/hex_untangle.hpp"
 #include "extract/mesher.hpp"
 #include "extract/well_composed.hpp"
+#include "quality/hex_improve.hpp"
+#include "quality/pillow.hpp"
 #include "mesh_validity.hpp"
 #include "octree/sampler.hpp"
 #include "synth/analytic.hpp"
 #include "synth/noise.hpp"
+#include "synth/phantom.hpp"
 
 using namespace ivmesh;
 using nlohmann::json;
@@ -137,10 +140,13 @@ struct HexRun {
   Chi chi;
 };
 
-HexRun mesh_hex(const Volume& v, const RegionSpec& region, const std::string& name) {
+HexRun mesh_hex(const Volume& v, const RegionSpec& region, const std::string& name, bool improve = true,
+               bool pillow = true) {
   MeshParams p;
   p.region = region;
   p.element = ElementType::hex;
+  p.improve = improve;
+  p.pillow = pillow;
   HexRun r{mesh_volume(v, p), {}, repaired_set(v, region), {}};
   r.chi = digital_chi(r.set);
   CheckOptions o;
@@ -402,4 +408,96 @@ TEST_CASE("hex: without the repair (--no-topology) critical configurations stay 
   const json q = check_mesh(r.mesh, CheckOptions{});
   CHECK(q["boundary"]["manifold"] == false);
   CHECK(r.counters.count("well_composed_flips") == 0);
+}
+
+namespace {
+
+// How many hexes have two or more faces among the boundary quads.
+size_t hexes_with_faces_on_boundary(const Mesh& m, int at_least) {
+  std::set<std::array<uint32_t, 4>> quads;
+  for (size_t q = 0; q < m.num_quads(); ++q) {
+    std::array<uint32_t, 4> f{m.quads[4 * q], m.quads[4 * q + 1], m.quads[4 * q + 2], m.quads[4 * q + 3]};
+    std::sort(f.begin(), f.end());
+    quads.insert(f);
+  }
+  static const int faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {3, 7, 6, 2}, {0, 4, 7, 3}, {1, 2, 6, 5}};
+  size_t n = 0;
+  for (size_t h = 0; h < m.num_hexes(); ++h) {
+    int on = 0;
+    for (const auto& f : faces) {
+      std::array<uint32_t, 4> k;
+      for (int i = 0; i < 4; ++i) k[size_t(i)] = m.hexes[8 * h + size_t(f[i])];
+      std::sort(k.begin(), k.end());
+      on += quads.count(k) > 0;
+    }
+    n += on >= at_least;
+  }
+  return n;
+}
+
+std::vector<std::array<int, 3>> boundary_topology(const json& q) {
+  std::vector<std::array<int, 3>> t;
+  for (const auto& c : q["boundary"]["components"]) t.push_back({c["tag"].get<int>(), c["euler"].get<int>(), c["genus"].get<int>()});
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("hex: pillowing and smoothing raise the torus and the phantom to a scaled Jacobian >= 0.2", "[hex]") {
+  // The issue-18 goal. The raw (untangled) mesh's worst hexes sit on steps of the voxel staircase,
+  // two or three of their faces on the smooth surface; the pillow layer leaves every hex at most one
+  // face there, and the smoothing then lifts the former boundary hexes, now interior.
+  const AnalyticCase torus = make_torus(33, 9.3, 3.7);
+  const AnalyticCase phantom = [] {
+    AnalyticCase c;
+    c.name = "phantom_65";
+    c.volume = make_phantom(65);
+    c.genus = {0, 1};
+    return c;
+  }();
+  for (const AnalyticCase* c : {&torus, &phantom}) {
+    INFO(c->name);
+    const HexRun raw = mesh_hex(c->volume, region_of(*c), c->name + "_raw", false);
+    const HexRun imp = mesh_hex(c->volume, region_of(*c), c->name + "_improved");
+    check_hex(imp);
+    const json& q = imp.report;
+    CHECK(raw.report["quality"]["scaled_jacobian"]["min"].get<double>() < 0.1);  // the problem exists
+    CHECK(q["quality"]["scaled_jacobian"]["min"].get<double>() >= 0.2);
+    // The layer costs little on average (its hexes on curved or sharp parts are no cubes).
+    CHECK(q["quality"]["scaled_jacobian"]["mean"].get<double>() >= raw.report["quality"]["scaled_jacobian"]["mean"].get<double>() - 0.02);
+    // The same boundary: quads, tags and topology as before pillowing, still on the isosurface.
+    CHECK(boundary_topology(q) == boundary_topology(raw.report));
+    CHECK(genus_list(q) == c->genus);
+    CHECK(imp.result.mesh.quads == raw.result.mesh.quads);
+    CHECK(imp.result.mesh.quad_tag == raw.result.mesh.quad_tag);
+    CHECK(q["iso_distance_vox"]["max"].get<double>() <= raw.report["iso_distance_vox"]["max"].get<double>() + 1e-9);
+    // One layer hex per boundary quad, and no hex with two faces on the boundary left.
+    CHECK(imp.result.counters.at("pillow_done") == 1);
+    CHECK(imp.result.mesh.num_hexes() == raw.result.mesh.num_hexes() + raw.result.mesh.num_quads());
+    CHECK(hexes_with_faces_on_boundary(raw.result.mesh, 2) > 0);
+    CHECK(hexes_with_faces_on_boundary(imp.result.mesh, 2) == 0);
+    CHECK(q["volume"].get<double>() == Approx(raw.report["volume"].get<double>()).epsilon(0.01));
+    // Smoothing alone, without the layer, cannot reach the goal.
+    const HexRun flat = mesh_hex(c->volume, region_of(*c), c->name + "_no_pillow", true, false);
+    check_hex(flat);
+    CHECK(flat.report["quality"]["scaled_jacobian"]["min"].get<double>() < 0.2);
+  }
+}
+
+TEST_CASE("hex: pillowing skips a non-manifold boundary and leaves the mesh as it was", "[hex]") {
+  // Without the in-set repair the padded Fig. 11 cell's two corners share one vertex: one copy of it
+  // could not serve both, so no layer is inserted.
+  const AnalyticCase c = make_fig11_padded(false);
+  MeshParams p;
+  p.region = region_of(c);
+  p.element = ElementType::hex;
+  p.topology_subdivision = false;
+  p.improve = false;
+  MeshResult r = mesh_volume(c.volume, p);
+  const Mesh before = r.mesh;
+  const PillowStats st = pillow_boundary(r.mesh);
+  CHECK_FALSE(st.done);
+  CHECK(r.mesh.hexes == before.hexes);
+  CHECK(r.mesh.x == before.x);
 }

@@ -1,6 +1,8 @@
 // ivmesh improve IN OUT --volume V --iso A [--iso2 B]: improves an existing tet mesh (ivmesh's own
 // or another tool's, .vtu .msh .mesh, in the volume's physical space, boundary faces stored with
-// tags 1-4) with the tet improvement stage (quality/improve.hpp), checks it and writes it.
+// tags 1-4) with the tet improvement stage (quality/improve.hpp), checks it and writes it. A hex
+// mesh (boundary quads tagged) gets what `mesh --element hex` does: a pillow layer
+// (quality/pillow.hpp; --no-pillow for a mesh that has one) and hex smoothing (quality/hex_improve.hpp).
 #include <cstdio>
 
 #include "check/checker.hpp"
@@ -11,6 +13,7 @@
 #include "io/volume_reader.hpp"
 #include "output_paths.hpp"
 #include "plots_option.hpp"
+#include "quality/hex_improve.hpp"
 #include "quality/improve.hpp"
 #include "quality/summary.hpp"
 #include "volume_options.hpp"
@@ -25,6 +28,7 @@ int cmd_improve(const std::vector<std::string>& argv) {
   spec.push_back({"quiet", false, "print nothing on success"});
   spec.push_back(plots_option_spec());
   spec.push_back({"improve-effort", true, "normal (default) or high (4x the work budgets, passes and rounds)"});
+  spec.push_back({"no-pillow", false, "hex meshes: no pillow layer (for a mesh that has one)"});
   Args args("improve", argv, spec, 2, 2, "improve IN OUT --volume V --iso A [--iso2 B] [--plots DIR]");
   if (args.help_requested()) {
     std::printf("%s", args.help_text().c_str());
@@ -35,7 +39,7 @@ int cmd_improve(const std::vector<std::string>& argv) {
   if (!is_mesh_write_extension(out)) throw usage_error("improve: cannot write '" + out + "' (use .vtu, .msh, .mesh, .inp or .xdmf)");
   const std::string ext = out.substr(out.find_last_of('.') + 1);
   if (ext == "off" || ext == "stl" || ext == "ply" || ext == "obj")
-    throw usage_error("improve: " + out + " is a surface format; tets need .vtu .msh .mesh or .inp");
+    throw usage_error("improve: " + out + " is a surface format; tets and hexes need .vtu .msh .mesh or .inp");
   if (!args.has("volume") || !args.has("iso")) throw usage_error("improve: --volume V and --iso A are required");
   check_output_path("improve", "", out);
   ImproveOptions o;
@@ -45,12 +49,23 @@ int cmd_improve(const std::vector<std::string>& argv) {
   o.iso2 = args.has("iso2") ? parse_double(args.get("iso2"), "--iso2") : o.iso1;
   if (args.has("plots")) prepare_plots_dir(args.get("plots"));
   Mesh mesh = read_mesh(in);
-  if (mesh.num_tets() == 0) throw input_error("improve: " + in + " has no tets");
-  if (mesh.num_tris() == 0) throw input_error("improve: " + in + " stores no boundary triangles (their tags say which vertices may slide)");
+  const bool hex = mesh.num_tets() == 0 && mesh.num_hexes() > 0;
+  if (!hex && mesh.num_tets() == 0) throw input_error("improve: " + in + " has no tets or hexes");
+  if (hex ? mesh.num_quads() == 0 : mesh.num_tris() == 0)
+    throw input_error("improve: " + in + " stores no boundary " + (hex ? "quads" : "triangles") + " (their tags say which vertices may slide)");
+  if (args.has("no-pillow") && !hex) throw usage_error("improve: --no-pillow is only for hex meshes");
   const Volume volume = read_volume(args.get("volume"), volume_options_from(args));
   apply_index_transform(mesh, volume);
   const nlohmann::json before = quality_summary(mesh, volume);
-  const ImproveStats st = improve_tets(mesh, volume, o);
+  size_t moved = 0;
+  HexQualityStats hq;
+  if (hex) {
+    hq = pillow_and_improve_hexes(mesh, volume, o, !args.has("no-pillow"));
+    moved = hq.improve.projected + hq.improve.smoothed;
+  } else {
+    const ImproveStats st = improve_tets(mesh, volume, o);
+    moved = st.projected + st.smoothed;
+  }
   const nlohmann::json after = quality_summary(mesh, volume);
   apply_physical_transform(mesh, volume);
   CheckOptions co;
@@ -61,12 +76,19 @@ int cmd_improve(const std::vector<std::string>& argv) {
   write_mesh(out, mesh, MeshWriteOptions{});
   const std::vector<std::string> plots = args.has("plots") ? write_plots(args.get("plots"), before, after) : std::vector<std::string>{};
   if (!args.has("quiet")) {
-    std::printf("ivmesh improve: %s -> %s (%zu vertices moved)\n", in.c_str(), out.c_str(), st.projected + st.smoothed);
-    std::printf("  dihedral %.2f..%.2f -> %.2f..%.2f deg; Joe-Liu min %.4g -> %.4g; check %s\n",
-                before["dihedral_deg"]["min"].get<double>(), before["dihedral_deg"]["max"].get<double>(),
-                after["dihedral_deg"]["min"].get<double>(), after["dihedral_deg"]["max"].get<double>(),
-                before["joe_liu"]["min"].get<double>(), after["joe_liu"]["min"].get<double>(),
-                check["valid"].get<bool>() ? "valid" : "INVALID");
+    std::printf("ivmesh improve: %s -> %s (%zu vertices moved)\n", in.c_str(), out.c_str(), moved);
+    if (hex) {
+      std::printf("  scaled Jacobian min %.4g -> %.4g; pillow %zu hexes%s (%.0f ms), improve %.0f ms; check %s\n",
+                  before["scaled_jacobian"]["min"].get<double>(), after["scaled_jacobian"]["min"].get<double>(),
+                  hq.pillow_undone ? size_t(0) : hq.pillow.layer_hexes, hq.pillow_undone ? " (taken out again)" : "",
+                  hq.pillow_ms, hq.improve_ms, check["valid"].get<bool>() ? "valid" : "INVALID");
+    } else {
+      std::printf("  dihedral %.2f..%.2f -> %.2f..%.2f deg; Joe-Liu min %.4g -> %.4g; check %s\n",
+                  before["dihedral_deg"]["min"].get<double>(), before["dihedral_deg"]["max"].get<double>(),
+                  after["dihedral_deg"]["min"].get<double>(), after["dihedral_deg"]["max"].get<double>(),
+                  before["joe_liu"]["min"].get<double>(), after["joe_liu"]["min"].get<double>(),
+                  check["valid"].get<bool>() ? "valid" : "INVALID");
+    }
     print_plots(plots);
   }
   if (!check["valid"].get<bool>()) {

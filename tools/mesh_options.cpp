@@ -28,8 +28,9 @@ std::vector<OptionSpec> mesh_option_specs() {
       {"min-size", true, "no boundary leaf smaller than this, voxels, where the topology allows"},
       {"refine", true, "X0,Y0,Z0,X1,Y1,Z1[:S] physical box meshed at most S voxels fine (default 1); repeatable"},
       {"size-field", true, "volume on the same grid: the largest cell edge, voxels, at each sample"},
-      {"no-improve", false, "tets: skip the quality improvement (the raw, untangled mesh)"},
-      {"improve-effort", true, "tets: normal (default) or high (4x the improvement's work budgets, passes and rounds)"},
+      {"no-improve", false, "tets and hexes: skip the quality improvement (the raw, untangled mesh)"},
+      {"no-pillow", false, "hexes: improve without the pillow layer along the boundary"},
+      {"improve-effort", true, "tets and hexes: normal (default) or high (4x the improvement's work budgets, passes and rounds)"},
   };
 }
 
@@ -115,12 +116,16 @@ MeshParams mesh_params_from(const Args& args, const std::string& command, std::o
   }
   p.topology_subdivision = !args.has("no-topology");
   p.improve = !args.has("no-improve");
-  if (args.has("no-improve") && p.element != ElementType::tet)
-    throw usage_error(command + ": --no-improve is only for --element tet (hexes and surfaces have no improvement stage)");
+  const bool volume_elements = p.element == ElementType::tet || p.element == ElementType::hex;
+  if (args.has("no-improve") && !volume_elements)
+    throw usage_error(command + ": --no-improve is only for --element tet or hex (surfaces have no improvement stage)");
+  p.pillow = !args.has("no-pillow");
+  if (args.has("no-pillow") && (p.element != ElementType::hex || !p.improve))
+    throw usage_error(command + ": --no-pillow is only for --element hex with the improvement on");
   p.improve_effort = args.get_choice("improve-effort", "normal", {"normal", "high"}) == "high" ? ImproveEffort::high
                                                                                             : ImproveEffort::normal;
-  if (args.has("improve-effort") && (p.element != ElementType::tet || !p.improve))
-    throw usage_error(command + ": --improve-effort is only for --element tet with the improvement on");
+  if (args.has("improve-effort") && (!volume_elements || !p.improve))
+    throw usage_error(command + ": --improve-effort is only for --element tet or hex with the improvement on");
   if (args.has("max-splits")) p.max_splits = size_t(args.get_double("max-splits", 0, 1, 1e15));
   parse_selection(args, p);
   return p;

@@ -15,6 +15,7 @@
 #include "extract/well_composed.hpp"
 #include "octree/leaf_set.hpp"
 #include "octree/sampler.hpp"
+#include "quality/hex_improve.hpp"
 #include "quality/improve.hpp"
 #include "quality/summary.hpp"
 
@@ -141,6 +142,34 @@ void hex_stage(MeshResult& r, DualContext& ctx, const Volume& volume, const Regi
   clk.lap("untangle");
 }
 
+// Hexes: the pillow layer (unless turned off), then smoothing for the scaled Jacobian.
+void hex_improve_stage(MeshResult& r, const Volume& volume, const MeshParams& params, StageClock& clk) {
+  ImproveOptions o;
+  o.effort = params.improve_effort;
+  o.iso1 = params.region.iso1;
+  o.iso2 = params.region.mode == MeshMode::interval ? params.region.iso2 : params.region.iso1;
+  const HexQualityStats st = pillow_and_improve_hexes(r.mesh, volume, o, params.pillow);
+  const HexImproveStats& hs = st.improve;
+  const std::pair<const char*, double> counters[] = {
+      {"pillow_done", double(st.pillow.done && !st.pillow_undone)},
+      {"pillow_undone", double(st.pillow_undone)},
+      {"pillow_hexes", double(st.pillow.layer_hexes)},
+      {"pillow_shallower", double(st.pillow.shallower)},
+      {"improve_projected", double(hs.projected)},
+      {"improve_smoothed", double(hs.smoothed)},
+      {"improve_passes", double(hs.passes)},
+      {"improve_fixed_features", double(hs.fixed_features)},
+      {"improve_bad_before", double(hs.bad_before)},
+      {"improve_bad_after", double(hs.bad_after)},
+      {"improve_worst_before", hs.worst_before},
+      {"improve_worst_after", hs.worst_after}};
+  for (const auto& [name, value] : counters) r.counters[name] = value;
+  clk.lap("improve");
+  // The stage's two parts, as timed inside (the clock saw them as one).
+  if (params.pillow) r.timings_ms["pillow"] = st.pillow_ms;
+  r.timings_ms["improve"] = st.improve_ms;
+}
+
 void tet_stage(MeshResult& r, DualContext& ctx, StageClock& clk) {
   const TetStats ts = tetrahedralize(ctx);
   r.counters["sign_change_edges"] = double(ts.sign_change_edges);
@@ -212,6 +241,7 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
       improve_stage(r, volume, params.region, params.improve_effort);
       clk.lap("improve");
     }
+    if (params.improve && hex) hex_improve_stage(r, volume, params, clk);
     r.quality_after = quality_summary(r.mesh, volume);
     clk.lap("quality_after");
   }

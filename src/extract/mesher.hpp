@@ -48,7 +48,8 @@ struct MeshParams {
   // same on every backend.
   Backend backend = Backend::cpu;
   int device = -1;  // explicit Vulkan device index; −1: IVMESH_DEVICE, else by type
-  bool improve = true;  // tets: the quality stage after untangle (quality/improve.hpp)
+  bool improve = true;  // the quality stage after untangle (quality/improve.hpp, quality/hex_improve.hpp)
+  bool pillow = true;   // hexes with improve: a pillow layer first (quality/pillow.hpp)
   ImproveEffort improve_effort = ImproveEffort::normal;
 };
 

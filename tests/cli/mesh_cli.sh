@@ -167,7 +167,9 @@ expect_usage "interval without --iso2" "iso2" mesh "$tmp/ph.nrrd" --mode interva
 expect_usage "--iso2 outside interval mode" "iso2" mesh "$tmp/ph.nrrd" --iso 0 --iso2 1 --out "$tmp/bad.vtu"
 expect_usage "no --iso" "iso" mesh "$tmp/ph.nrrd" --out "$tmp/bad.vtu"
 expect_usage "non-numeric --iso" "iso" mesh "$tmp/ph.nrrd" --iso abc --out "$tmp/bad.vtu"
-expect_usage "--no-improve for hexes" "no-improve" mesh "$tmp/ph.nrrd" --iso 0 --element hex --no-improve --out "$tmp/bad.vtu"
+expect_usage "--no-improve for surfaces" "no-improve" mesh "$tmp/ph.nrrd" --iso 0 --element tri --no-improve --out "$tmp/bad.vtu"
+expect_usage "--no-pillow for tets" "no-pillow" mesh "$tmp/ph.nrrd" --iso 0 --no-pillow --out "$tmp/bad.vtu"
+expect_usage "--no-pillow without improvement" "no-pillow" mesh "$tmp/ph.nrrd" --iso 0 --element hex --no-improve --no-pillow --out "$tmp/bad.vtu"
 expect_usage "unknown mode" "mode" mesh "$tmp/ph.nrrd" --mode sideways --iso 0 --out "$tmp/bad.vtu"
 expect_usage "unknown element" "element" mesh "$tmp/ph.nrrd" --iso 0 --element prism --out "$tmp/bad.vtu"
 expect_usage "no --out" "out" mesh "$tmp/ph.nrrd" --iso 0
