@@ -30,8 +30,10 @@ bash tools/install_deps.sh python3-vtk9 python3-dolfinx dpkg-dev
 # mesher, or it is the GPU driver's, whose leaks are not ours; cli.soak_regressions meshes millions
 # of tets, minutes under ASan, and replays soak cases the soak stage covers on the normal build;
 # the 129³ analytic tolerance sweep runs the mesher code the adaptive phantom test covers, twelve
-# times over; the spectrum of the whole CT head is the small spectrum tests' code on 7 M cells).
-SAN_EXCLUDE='^vulkan|^cli.vulkan|^ref::|^ref kernels|^synth:|^quality:|bench|soak_regressions|^adaptive sphere|^spectrum: the CT'
+# times over; the spectrum of the whole CT head is the small spectrum tests' code on 7 M cells;
+# the hex pillowing test meshes the torus 33³ and the phantom 65³ three times each, code the small
+# hex tests run).
+SAN_EXCLUDE='^vulkan|^cli.vulkan|^ref::|^ref kernels|^synth:|^quality:|bench|soak_regressions|^adaptive sphere|^spectrum: the CT|^hex: pillowing and smoothing'
 
 stage_normal() {
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # ivmesh improve IN OUT --volume V --iso A: the raw mesh (mesh --no-improve) improved from its file
 # is valid, keeps its boundary, and matches what mesh does by default; bad usage exits 2 with one
-# line and leaves no file.
+# line and leaves no file. The same for a raw hex mesh (pillow layer and smoothing).
 set -u
 source "$(dirname "${BASH_SOURCE[0]}")/common.bash"
 cli_setup improve
@@ -28,6 +28,30 @@ assert imp["iso_distance_vox"]["max"] <= 0.5, imp["iso_distance_vox"]
 assert abs(imp["quality"]["dihedral_deg"]["min"] - default["quality"]["dihedral_deg"]["min"]) < 1e-3
 PYCODE
 
+# Hexes: the raw torus hex mesh improved from its file (pillow layer + smoothing) is what
+# `mesh --element hex` writes by default: valid, same boundary, min scaled Jacobian >= 0.2.
+write_torus "$tmp/torus.raw"
+{ printf 'NRRD0004\ntype: float\ndimension: 3\nsizes: 33 33 33\nencoding: raw\nendian: little\n\n'; cat "$tmp/torus.raw"; } > "$tmp/torus.nrrd"
+TORUS=("$tmp/torus.nrrd")
+"$IVMESH" mesh "${TORUS[@]}" --iso 0 --element hex --no-improve --out "$tmp/hraw.vtu" --quiet || fail "hex mesh --no-improve"
+"$IVMESH" mesh "${TORUS[@]}" --iso 0 --element hex --out "$tmp/hdefault.vtu" --quiet || fail "hex mesh"
+"$IVMESH" improve "$tmp/hraw.vtu" "$tmp/himp.vtu" --volume "${TORUS[@]}" --iso 0 > "$tmp/hout.txt" || fail "hex improve: exit $?"
+grep -q "scaled Jacobian min .* check valid" "$tmp/hout.txt" || fail "hex improve summary: $(cat "$tmp/hout.txt")"
+for f in hraw himp hdefault; do
+  "$IVMESH" check "$tmp/$f.vtu" --volume "${TORUS[@]}" --iso 0 --json > "$tmp/$f.json" || fail "check $f"
+done
+"$PY" - "$tmp/hraw.json" "$tmp/himp.json" "$tmp/hdefault.json" <<'PYCODE' || fail "hex improved against raw and default"
+import json, sys
+raw, imp, default = (json.load(open(f)) for f in sys.argv[1:4])
+sj = lambda r: r["quality"]["scaled_jacobian"]["min"]
+topo = lambda r: [(c["tag"], c["closed"], c["euler"], c["genus"]) for c in r["boundary"]["components"]]
+assert imp["valid"] and topo(imp) == topo(raw), (topo(imp), topo(raw))
+assert sj(raw) < 0.1 and sj(imp) >= 0.2, (sj(raw), sj(imp))
+assert imp["counts"]["hexes"] == raw["counts"]["hexes"] + raw["counts"]["quads"]
+assert abs(sj(imp) - sj(default)) < 1e-3 and imp["counts"] == default["counts"]
+PYCODE
+"$IVMESH" improve "$tmp/hdefault.vtu" "$tmp/hagain.vtu" --volume "${TORUS[@]}" --iso 0 --no-pillow --quiet || fail "hex improve --no-pillow"
+
 bad() {  # $1 what, then arguments: exit 2, one line, no output file
   local what=$1
   shift
@@ -43,4 +67,5 @@ bad "surface output" "$tmp/raw.vtu" "$tmp/bad.stl" --volume "$tmp/ph.nrrd" --iso
 bad "unreadable input" "$tmp/ph.nrrd" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --iso 0
 bad "unknown effort" "$tmp/raw.vtu" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --iso 0 --improve-effort max
 bad "missing input" "$tmp/none.vtu" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --iso 0
+bad "--no-pillow for tets" "$tmp/raw.vtu" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --iso 0 --no-pillow
 cli_finish
