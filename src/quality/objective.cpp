@@ -43,7 +43,7 @@ double tet_objective(const Frame& f, const Mesh& m, size_t t) {
   return tet_objective(f, vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]));
 }
 
-double hex_objective(const std::array<Vec3, 8>& p, double sign) {
+double hex_corner_quality(const std::array<Vec3, 8>& p, double sign) {
   double q = 1e300;
   for (int i = 0; i < 8; ++i) {
     const Vec3 o = p[size_t(i)], e1 = p[size_t(kHexCornerNeighbors[i][0])] - o,
@@ -51,6 +51,11 @@ double hex_objective(const std::array<Vec3, 8>& p, double sign) {
     const double l = std::sqrt(norm2(e1) * norm2(e2) * norm2(e3));
     q = std::min(q, l > 0 ? sign * dot(cross(e1, e2), e3) / l : 0.0);
   }
+  return q;
+}
+
+double hex_objective(const std::array<Vec3, 8>& p, double sign) {
+  const double q = hex_corner_quality(p, sign);
   // The central tets (1, 3, 4, 6) and (0, 5, 2, 7) of the two 5-tet splits, scaled to 1 for the cube.
   double central = 1e300;
   for (const auto& t : {std::array<int, 4>{1, 3, 4, 6}, std::array<int, 4>{0, 5, 2, 7}}) {

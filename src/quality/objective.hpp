@@ -38,6 +38,9 @@ double tet_objective(const Frame& f, const Mesh& m, size_t t);
 double hex_objective(const Frame& f, const Mesh& m, size_t h);
 // The same for index-space corners p (sign −1 for a mirroring frame).
 double hex_objective(const std::array<Vec3, 8>& p, double sign = 1);
+// The corners' part alone: the scaled Jacobian (what the checker calls valid when > 0), cheaper
+// than metrics' hex_quality.
+double hex_corner_quality(const std::array<Vec3, 8>& p, double sign = 1);
 // The square of tet t's edge ratio (longest / shortest edge), in physical space: moves may not
 // raise a star's worst edge ratio (the objective alone trades short edges for angles).
 double tet_edge_ratio2(const Frame& f, const Mesh& m, size_t t);

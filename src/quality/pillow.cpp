@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "quality/metrics.hpp"
+#include "quality/objective.hpp"
 #include "quality/star.hpp"
 
 namespace ivmesh {
@@ -116,7 +117,7 @@ Vec3 inward_step(const Mesh& m, const Stars& qs, const Stars& hs, uint32_t v) {
 double hex_sj(const Mesh& m, size_t h) {
   std::array<Vec3, 8> p;
   for (int i = 0; i < 8; ++i) p[size_t(i)] = vpos(m, m.hexes[8 * h + size_t(i)]);
-  return hex_scaled_jacobian(p);
+  return hex_corner_quality(p);
 }
 
 // The hex (among v's) whose vertices include all of quad q's: the one the quad bounds.
