@@ -28,11 +28,12 @@ std::vector<OptionSpec> mesh_option_specs() {
       {"min-size", true, "no boundary leaf smaller than this, voxels, where the topology allows"},
       {"refine", true, "X0,Y0,Z0,X1,Y1,Z1[:S] physical box meshed at most S voxels fine (default 1); repeatable"},
       {"size-field", true, "volume on the same grid: the largest cell edge, voxels, at each sample"},
-      {"no-improve", false, "tets: skip the quality improvement (the raw, untangled mesh)"},
+      {"no-improve", false, "tets and hexes: skip the quality improvement (the raw, untangled mesh)"},
+      {"no-pillow", false, "hexes: improve without the pillow layer along the boundary"},
       {"labels", true, "labels mode: mesh only these labels, e.g. 1,3,7 (default: every nonzero label)"},
       {"min-voxels", true, "labels mode: drop regions of fewer samples, and say which (default 1: keep all)"},
       {"smooth-labels", true, "labels mode: smooth each label's indicator with a Gaussian of S voxels, so interfaces are smooth, not voxel steps"},
-      {"improve-effort", true, "tets: normal (default) or high (4x the improvement's work budgets, passes and rounds)"},
+      {"improve-effort", true, "tets and hexes: normal (default) or high (4x the improvement's work budgets, passes and rounds)"},
   };
 }
 
@@ -84,7 +85,7 @@ void parse_selection(const Args& args, MeshParams& p) {
 // --mode labels: no isovalue; tets or the interfaces alone; the label selection.
 MeshParams label_params_from(const Args& args, const std::string& command, MeshParams p) {
   for (const char* o : {"iso", "iso2", "below", "outer", "radius", "no-topology", "max-splits", "improve-effort", "error",
-                        "refine", "size-field", "max-size", "min-size"})
+                        "refine", "size-field", "max-size", "min-size", "no-pillow"})
     if (args.has(o)) throw usage_error(command + ": --" + o + " is not for --mode labels");
   const std::string el = args.get_choice("element", "tet", {"tet", "tri"});
   p.element = el == "tri" ? ElementType::tri : ElementType::tet;
@@ -146,12 +147,16 @@ MeshParams mesh_params_from(const Args& args, const std::string& command, std::o
   }
   p.topology_subdivision = !args.has("no-topology");
   p.improve = !args.has("no-improve");
-  if (args.has("no-improve") && p.element != ElementType::tet)
-    throw usage_error(command + ": --no-improve is only for --element tet (hexes and surfaces have no improvement stage)");
+  const bool volume_elements = p.element == ElementType::tet || p.element == ElementType::hex;
+  if (args.has("no-improve") && !volume_elements)
+    throw usage_error(command + ": --no-improve is only for --element tet or hex (surfaces have no improvement stage)");
+  p.pillow = !args.has("no-pillow");
+  if (args.has("no-pillow") && (p.element != ElementType::hex || !p.improve))
+    throw usage_error(command + ": --no-pillow is only for --element hex with the improvement on");
   p.improve_effort = args.get_choice("improve-effort", "normal", {"normal", "high"}) == "high" ? ImproveEffort::high
                                                                                             : ImproveEffort::normal;
-  if (args.has("improve-effort") && (p.element != ElementType::tet || !p.improve))
-    throw usage_error(command + ": --improve-effort is only for --element tet with the improvement on");
+  if (args.has("improve-effort") && (!volume_elements || !p.improve))
+    throw usage_error(command + ": --improve-effort is only for --element tet or hex with the improvement on");
   if (args.has("max-splits")) p.max_splits = size_t(args.get_double("max-splits", 0, 1, 1e15));
   parse_selection(args, p);
   return p;
