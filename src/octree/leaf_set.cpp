@@ -87,8 +87,9 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits,
 void LeafSet::refuse_subdivision() const {
   throw input_error("topology subdivision needs more than " + std::to_string(max_splits_) +
                     " sub-voxel cells: the surfaces are thinner than the field's detail (an interval too"
-                    " narrow, noise, or label values, which jump across both isovalues at once); widen the"
-                    " interval, smooth the volume, or raise --max-splits");
+                    " narrow, noise, or label values, which jump across both isovalues at once); for a labelled"
+                    " image use --mode labels (--labels N for one label); else widen the interval, smooth the"
+                    " volume, or raise --max-splits");
 }
 
 std::vector<Leaf> LeafSet::voxel_candidates() const {

@@ -230,14 +230,17 @@ void apply(Context& c, std::vector<float>& q, uint32_t k, uint32_t r) {
 
 void drop_dead_tris(Mesh& m) {
   size_t n = 0;
+  const bool pairs = m.has_label_pairs();
   for (size_t f = 0; f < m.num_tris(); ++f) {
     if (m.tris[3 * f] == ~0u) continue;
     std::copy(m.tris.begin() + std::ptrdiff_t(3 * f), m.tris.begin() + std::ptrdiff_t(3 * f + 3),
               m.tris.begin() + std::ptrdiff_t(3 * n));
+    if (pairs) m.tri_labels[2 * n] = m.tri_labels[2 * f], m.tri_labels[2 * n + 1] = m.tri_labels[2 * f + 1];
     m.tri_tag[n++] = m.tri_tag[f];
   }
   m.tris.resize(3 * n);
   m.tri_tag.resize(n);
+  if (pairs) m.tri_labels.resize(2 * n);
 }
 
 }  // namespace
