@@ -1,6 +1,6 @@
 // ivmesh mesh INPUT --mode M --iso A [--iso2 B] --element E --out FILE [--report R.json]:
-// reads the volume, meshes it (src/extract), maps it to physical space, checks it with the
-// independent checker and writes it atomically. Prints a one-screen summary.
+// reads the volume, meshes it (src/extract); finish_mesh (src/pipeline) maps it to physical space,
+// checks it with the independent checker and writes it atomically. Prints a one-screen summary.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,15 +12,13 @@
 #include "mesh_options.hpp"
 #include "output_paths.hpp"
 #include "plots_option.hpp"
-#include "check/checker.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
-#include "core/memory.hpp"
-#include "core/version.hpp"
 #include "extract/mesher.hpp"
 #include "io/atomic_file.hpp"
 #include "io/mesh_writer.hpp"
 #include "io/volume_reader.hpp"
+#include "pipeline/mesh_pipeline.hpp"
 #include "preprocess/spectrum.hpp"
 #include "volume_options.hpp"
 
@@ -115,67 +113,19 @@ double auto_isovalue(const Volume& volume) {
   return s.suggested[0];
 }
 
-nlohmann::json parameters_json(const MeshParams& p, const std::string& out) {
-  nlohmann::json j = {{"mode", to_string(p.region.mode)}, {"iso", p.region.iso1},
-                      {"element", to_string(p.element)}, {"below", p.region.below},
-                      {"topology_subdivision", p.topology_subdivision}, {"output", out},
-                      {"tol", p.selection.tol}, {"tol_unit", "voxel"}, {"error", to_string(p.selection.error)}};
-  if (p.region.mode == MeshMode::interval) j["iso2"] = p.region.iso2;
-  if (p.element == ElementType::tet) j["improve_effort"] = !p.improve ? "off" : p.improve_effort == ImproveEffort::high ? "high" : "normal";
-  if (p.region.mode == MeshMode::exterior) j["outer"] = p.region.outer == OuterKind::box ? "box" : "sphere";
-  if (p.selection.max_size > 0) j["max_size_voxels"] = p.selection.max_size;
-  if (p.selection.min_size > 0) j["min_size_voxels"] = p.selection.min_size;
-  for (const auto& b : p.refine)
-    j["refine"].push_back({{"lo", b.lo}, {"hi", b.hi}, {"size_voxels", b.size}, {"box_unit", "physical"}});
-  if (p.size_field) j["size_field"] = "given (voxels)";
-  return j;
-}
-
 // Transform, check, write and report one mesh; the exit code (1: the checker failed it).
 int finish(const Args& args, const std::string& input, const Volume& volume, const MeshParams& p, MeshResult& r,
            const std::string& out, const std::string& report_path, const std::string& plots_dir, double read_ms) {
-  nlohmann::json report;
-  report["ivmesh_version"] = version();
-  report["timings_ms"]["read"] = read_ms;
-  for (auto& [k, v] : r.timings_ms) report["timings_ms"][k] = v;
-  auto t0 = std::chrono::steady_clock::now();
-  apply_physical_transform(r.mesh, volume);
-  report["timings_ms"]["transform"] = ms_since(t0);
-  nlohmann::json check;
-  if (!args.has("no-check")) {
-    t0 = std::chrono::steady_clock::now();
-    CheckOptions co;
-    co.volume = &volume;
-    co.iso1 = p.region.iso1;
-    if (p.region.mode == MeshMode::interval) co.iso2 = p.region.iso2;
-    check = check_mesh(r.mesh, co);
-    report["timings_ms"]["check"] = ms_since(t0);
-  }
-  t0 = std::chrono::steady_clock::now();
-  MeshWriteOptions wo;
-  wo.vtu_base64 = args.has("base64");
-  wo.ply_ascii = args.has("ply-ascii");
-  wo.vtu_compress = !args.has("no-compress");
-  write_mesh(out, r.mesh, wo);
-  report["timings_ms"]["write"] = ms_since(t0);
-
-  report["input"] = {{"file", input}, {"dims", volume.dims}, {"spacing", volume.spacing},
-                     {"origin", volume.origin}, {"type", volume.sample_type}};
-  report["memory"] = {{"peak_rss_bytes", peak_rss_bytes()}};  // the whole run so far: read, mesh, check, write
-  report["parameters"] = parameters_json(p, out);
-  report["parameters"]["adaptive"] = r.adaptive;
-  report["counts"] = {{"vertices", r.mesh.num_vertices()}, {"tets", r.mesh.num_tets()},
-                      {"hexes", r.mesh.num_hexes()}, {"triangles", r.mesh.num_tris()},
-                      {"quads", r.mesh.num_quads()}};
-  // Counts as integers; the few real-valued figures (e.g. a minimum scaled Jacobian) stay numbers.
-  for (auto& [k, v] : r.counters)
-    report["counters"][k] = v == std::floor(v) && std::fabs(v) < 9e15 ? nlohmann::json(int64_t(v)) : nlohmann::json(v);
-  report["backend"] = {{"requested", backend_name(p.backend)}, {"used", r.backend}, {"device", r.device}};
-  if (!r.backend_note.empty()) report["backend"]["note"] = r.backend_note;
-  for (auto& [k, v] : r.device_ms) report["backend"]["device_ms"][k] = v;
-  if (!r.quality_before.is_null()) report["quality_before"] = r.quality_before;
-  if (!r.quality_after.is_null()) report["quality_after"] = r.quality_after;
-  if (!check.is_null()) report["check"] = check;
+  FinishOptions fo;
+  fo.check = !args.has("no-check");
+  fo.output = out;
+  fo.write.vtu_base64 = args.has("base64");
+  fo.write.ply_ascii = args.has("ply-ascii");
+  fo.write.vtu_compress = !args.has("no-compress");
+  fo.input = input;
+  fo.read_ms = read_ms;
+  const nlohmann::json report = finish_mesh(volume, p, r, fo);
+  const nlohmann::json check = report.contains("check") ? report["check"] : nlohmann::json();
   if (!report_path.empty()) {
     AtomicFile f(report_path, false);
     f.stream() << report.dump(2) << "\n";

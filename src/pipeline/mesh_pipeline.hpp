@@ -1,0 +1,31 @@
+// The end of the meshing pipeline (DESIGN §1 data flow: ... → transform → check → write), shared
+// by `ivmesh mesh` and the Python module: what follows mesh_volume (extract/mesher.hpp) for one
+// mesh, and the report that `mesh --report` writes (DESIGN §5).
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/volume.hpp"
+#include "extract/mesher.hpp"
+#include "io/mesh_writer.hpp"
+
+namespace ivmesh {
+
+struct FinishOptions {
+  bool check = true;        // run the independent checker (the report's `check`)
+  std::string output;       // write the mesh here (write_mesh, atomically); empty: no write
+  MeshWriteOptions write;
+  std::string input;        // the report's input.file
+  double read_ms = 0;       // the report's timings_ms.read
+};
+
+// Maps r.mesh to physical space, checks it, writes it and returns the report: ivmesh_version,
+// timings_ms (read, the mesher's stages, transform, check, write), input, memory, parameters,
+// counts, counters (integers where whole), backend, quality_before/after and check. A mesh that
+// fails the checker is still written; report["check"]["valid"] says so.
+nlohmann::json finish_mesh(const Volume& volume, const MeshParams& params, MeshResult& r, const FinishOptions& options);
+
+// The report's `parameters` (the options with their units; `output` is the file written).
+nlohmann::json mesh_parameters_json(const MeshParams& params, const std::string& output);
+
+}  // namespace ivmesh
