@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "io/mesh_reader.hpp"
 #include "io/volume_reader.hpp"
+#include "progress_printer.hpp"
 
 namespace ivmesh::cli {
 
@@ -19,7 +20,9 @@ int cmd_check(const std::vector<std::string>& argv) {
              {"volume", true, "the volume the mesh came from: report iso_distance_vox"},
              {"iso", true, "isovalue α1 of the tag-1 surface (with --volume)"},
              {"iso2", true, "isovalue α2 of the tag-2 surface (with --volume)"},
-             {"nan-as", true, "replace NaN/Inf volume samples with this value"}},
+             {"nan-as", true, "replace NaN/Inf volume samples with this value"},
+             {"quiet", false, "no progress lines on stderr"},
+             verbose_option_spec()},
             1, 1, synopsis);
   if (args.help_requested()) {
     std::cout << args.help_text()
@@ -30,6 +33,8 @@ int cmd_check(const std::vector<std::string>& argv) {
   if (args.has("iso") != args.has("volume"))
     throw usage_error("check: --volume and --iso go together");
   if (args.has("iso2") && !args.has("iso")) throw usage_error("check: --iso2 needs --iso and --volume");
+  const ProgressFn progress = progress_printer(args, "check");
+  CliStage read_stage(progress, "read");
   CheckOptions options;
   Volume volume;
   if (args.has("volume")) {
@@ -41,7 +46,11 @@ int cmd_check(const std::vector<std::string>& argv) {
     options.volume = &volume;
   }
   const Mesh mesh = read_mesh(args.positional()[0]);
+  read_stage.done({{"vertices", double(mesh.num_vertices())}});
+  CliStage check_stage(progress, "check");
+  options.progress = check_stage.progress().updater();
   const nlohmann::json report = check_mesh(mesh, options);
+  check_stage.done({{"valid", report["valid"].get<bool>() ? 1 : 0}});
   if (args.has("json"))
     std::cout << with_version(report).dump(2) << "\n";
   else

@@ -11,6 +11,7 @@
 #include "io/volume_reader.hpp"
 #include "output_paths.hpp"
 #include "plots_option.hpp"
+#include "progress_printer.hpp"
 #include "quality/improve.hpp"
 #include "quality/summary.hpp"
 #include "volume_options.hpp"
@@ -22,7 +23,8 @@ int cmd_improve(const std::vector<std::string>& argv) {
   spec.push_back({"volume", true, "the volume the mesh came from (required)"});
   spec.push_back({"iso", true, "isovalue α1 of the tag-1 surface (required)"});
   spec.push_back({"iso2", true, "isovalue α2 of the tag-2 surface"});
-  spec.push_back({"quiet", false, "print nothing on success"});
+  spec.push_back({"quiet", false, "print nothing on success (no summary, no progress lines)"});
+  spec.push_back(verbose_option_spec());
   spec.push_back(plots_option_spec());
   spec.push_back({"improve-effort", true, "normal (default) or high (4x the work budgets, passes and rounds)"});
   Args args("improve", argv, spec, 2, 2, "improve IN OUT --volume V --iso A [--iso2 B] [--plots DIR]");
@@ -44,21 +46,34 @@ int cmd_improve(const std::vector<std::string>& argv) {
                                                                                      : ImproveEffort::normal;
   o.iso2 = args.has("iso2") ? parse_double(args.get("iso2"), "--iso2") : o.iso1;
   if (args.has("plots")) prepare_plots_dir(args.get("plots"));
+  const ProgressFn progress = progress_printer(args, "improve");
+  CliStage read_stage(progress, "read");
   Mesh mesh = read_mesh(in);
   if (mesh.num_tets() == 0) throw input_error("improve: " + in + " has no tets");
   if (mesh.num_tris() == 0) throw input_error("improve: " + in + " stores no boundary triangles (their tags say which vertices may slide)");
   const Volume volume = read_volume(args.get("volume"), volume_options_from(args));
+  read_stage.done({{"vertices", double(mesh.num_vertices())}, {"tets", double(mesh.num_tets())}});
   apply_index_transform(mesh, volume);
+  CliStage improve_stage(progress, "improve");
+  o.progress = improve_stage.progress().updater();
   const nlohmann::json before = quality_summary(mesh, volume);
   const ImproveStats st = improve_tets(mesh, volume, o);
   const nlohmann::json after = quality_summary(mesh, volume);
   apply_physical_transform(mesh, volume);
+  improve_stage.done({{"projected", double(st.projected)}, {"smoothed", double(st.smoothed)},
+                      {"contracted", double(st.contracted)}, {"flips23", double(st.flips23)},
+                      {"edge_removals", double(st.edge_removals)}});
+  CliStage check_stage(progress, "check");
   CheckOptions co;
   co.volume = &volume;
   co.iso1 = o.iso1;
   if (args.has("iso2")) co.iso2 = o.iso2;
+  co.progress = check_stage.progress().updater();
   const nlohmann::json check = check_mesh(mesh, co);
+  check_stage.done({{"valid", check["valid"].get<bool>() ? 1 : 0}});
+  CliStage write_stage(progress, "write");
   write_mesh(out, mesh, MeshWriteOptions{});
+  write_stage.done();
   const std::vector<std::string> plots = args.has("plots") ? write_plots(args.get("plots"), before, after) : std::vector<std::string>{};
   if (!args.has("quiet")) {
     std::printf("ivmesh improve: %s -> %s (%zu vertices moved)\n", in.c_str(), out.c_str(), st.projected + st.smoothed);

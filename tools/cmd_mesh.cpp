@@ -12,6 +12,7 @@
 #include "mesh_options.hpp"
 #include "output_paths.hpp"
 #include "plots_option.hpp"
+#include "progress_printer.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
 #include "extract/mesher.hpp"
@@ -102,8 +103,10 @@ void print_summary(const std::string& input, const std::string& out, const Volum
 }
 
 // --iso auto: the contour spectrum's strongest suggestion (preprocess/spectrum.hpp), said on stdout.
-double auto_isovalue(const Volume& volume) {
+double auto_isovalue(const Volume& volume, const ProgressFn& progress) {
+  CliStage stage(progress, "spectrum");
   const Spectrum s = contour_spectrum(volume, SpectrumParams{});
+  stage.done();
   if (s.suggested.empty())
     throw input_error("mesh: --iso auto: the contour spectrum suggests no isovalue for this volume; give --iso A");
   std::string others;
@@ -115,7 +118,8 @@ double auto_isovalue(const Volume& volume) {
 
 // Transform, check, write and report one mesh; the exit code (1: the checker failed it).
 int finish(const Args& args, const std::string& input, const Volume& volume, const MeshParams& p, MeshResult& r,
-           const std::string& out, const std::string& report_path, const std::string& plots_dir, double read_ms) {
+           const std::string& out, const std::string& report_path, const std::string& plots_dir, double read_ms,
+           const ProgressFn& progress) {
   FinishOptions fo;
   fo.check = !args.has("no-check");
   fo.output = out;
@@ -124,6 +128,7 @@ int finish(const Args& args, const std::string& input, const Volume& volume, con
   fo.write.vtu_compress = !args.has("no-compress");
   fo.input = input;
   fo.read_ms = read_ms;
+  fo.progress = progress;
   const nlohmann::json report = finish_mesh(volume, p, r, fo);
   const nlohmann::json check = report.contains("check") ? report["check"] : nlohmann::json();
   if (!report_path.empty()) {
@@ -165,7 +170,8 @@ int cmd_mesh(const std::vector<std::string>& argv) {
       {"no-compress", false, "VTU: appended data without zlib compression (faster to write, about 4x larger)"},
       {"ply-ascii", false, "PLY: ascii with a per-face tag instead of binary little endian (no tags)"},
       {"no-check", false, "skip the checker (no check in the report)"},
-      {"quiet", false, "print nothing on success"},
+      {"quiet", false, "print nothing on success (no summary, no progress lines)"},
+      verbose_option_spec(),
       plots_option_spec(),
   };
   spec.insert(spec.end(), own.begin(), own.end());
@@ -209,18 +215,21 @@ int cmd_mesh(const std::vector<std::string>& argv) {
     for (const std::string& t : tol_text) prepare_plots_dir(with_tol(args.get("plots"), t));
   }
 
+  const ProgressFn progress = progress_printer(args, "mesh");
   auto t0 = std::chrono::steady_clock::now();
+  CliStage read_stage(progress, "read");
   const Volume volume = read_volume(input, volume_options_from(args));
+  read_stage.done({{"samples", double(volume.size())}});
   const double read_ms = ms_since(t0);
-  if (args.get("iso") == "auto") p.region.iso1 = auto_isovalue(volume);
-  std::vector<MeshResult> results = mesh_volume_tolerances(volume, p, tols);
+  if (args.get("iso") == "auto") p.region.iso1 = auto_isovalue(volume, progress);
+  std::vector<MeshResult> results = mesh_volume_tolerances(volume, p, tols, progress);
   int rc = 0;
   for (size_t i = 0; i < results.size(); ++i) {
     p.selection.tol = tols[i];
     const std::string report = args.has("report") ? with_tol(args.get("report"), tol_text[i]) : "";
     rc = std::max(rc, finish(args, input, volume, p, results[i], with_tol(out, tol_text[i]), report,
                              args.has("plots") ? with_tol(args.get("plots"), tol_text[i]) : "",
-                             i == 0 ? read_ms : 0));
+                             i == 0 ? read_ms : 0, progress));
     results[i] = MeshResult{};  // written: free it before the next
   }
   return rc;

@@ -11,6 +11,8 @@ namespace ivmesh::cli {
 
 namespace {
 
+volatile sig_atomic_t g_line_open = 0;
+
 void write_stderr(const char* s) {
   for (size_t n = std::strlen(s); n > 0;) {
     const ssize_t w = ::write(2, s, n);
@@ -23,6 +25,7 @@ void write_stderr(const char* s) {
 // Only async-signal-safe calls here: unlink (inside remove_open_temporaries), write and _exit.
 extern "C" void on_signal(int sig) {
   const int removed = remove_open_temporaries();
+  if (g_line_open) write_stderr("\n");
   write_stderr(sig == SIGINT ? "ivmesh: interrupted (SIGINT)" : "ivmesh: terminated (SIGTERM)");
   write_stderr(removed > 0 ? "; unfinished output removed\n" : "; no output written\n");
   ::_exit(128 + sig);
@@ -38,6 +41,8 @@ void install(int sig) {
 }
 
 }  // namespace
+
+void set_stderr_line_open(bool open) { g_line_open = open ? 1 : 0; }
 
 void install_interrupt_handlers() {
   struct sigaction old {};

@@ -7,5 +7,8 @@ namespace ivmesh::cli {
 
 // Installs the handlers (SIGINT only when it is not ignored, as under nohup or `cmd &` in a script).
 void install_interrupt_handlers();
+// Whether a progress line is open on the terminal (tools/progress_printer.cpp): the handler ends it
+// before its own line.
+void set_stderr_line_open(bool open);
 
 }  // namespace ivmesh::cli

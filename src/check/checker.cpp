@@ -16,10 +16,17 @@ json check_mesh(const Mesh& mesh, const CheckOptions& options) {
   if (mesh.y.size() != mesh.x.size() || mesh.z.size() != mesh.x.size())
     throw input_error("mesh: coordinate arrays differ in length");
   const bool surface_only = !mesh.has_volume_elements();
+  auto report = [&](double f) {
+    if (options.progress) options.progress(f);
+  };
   TopologyResult topo = analyze_topology(mesh);
+  report(0.3);
   const ElementResult el = analyze_elements(mesh);
+  report(0.5);
   const HangingResult hang = find_hanging_nodes(mesh, topo.boundary);
+  report(0.6);
   const BoundaryResult bnd = analyze_boundary(mesh, topo.boundary, surface_only);
+  report(0.75);
 
   json j;
   j["counts"] = {{"vertices", mesh.num_vertices()}, {"tets", mesh.num_tets()}, {"hexes", mesh.num_hexes()},

@@ -55,6 +55,7 @@
 // valid additionally requires: a non-empty mesh, no folds, an oriented boundary and, when the mesh
 // stores boundary faces, that they match the computed boundary and point the same way.
 #pragma once
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -67,6 +68,8 @@ namespace ivmesh {
 struct CheckOptions {
   const Volume* volume = nullptr;  // with isovalues: report boundary vertices' iso distance
   std::optional<double> iso1, iso2;
+  // Called between the checks, from the calling thread, with the share done (core/progress.hpp).
+  std::function<void(double)> progress;
   // Mesh coordinates are physical (as written); the checker maps them back to index space with the
   // volume's transform for iso distances.
 };

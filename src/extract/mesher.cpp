@@ -66,9 +66,11 @@ static RefineBox to_index_box(const MeshParams::PhysicalBox& b, const Volume& v)
 
 namespace {
 
-void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region, ImproveEffort effort) {
+void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region, ImproveEffort effort,
+                   Progress& progress) {
   ImproveOptions o;
   o.effort = effort;
+  o.progress = progress.updater();
   o.iso1 = region.iso1;
   o.iso2 = region.mode == MeshMode::interval ? region.iso2 : region.iso1;
   const ImproveStats is = improve_tets(r.mesh, volume, o);
@@ -87,18 +89,26 @@ void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region
 
 namespace {
 
-// Wall and process CPU time per stage, into a MeshResult.
+// Wall and process CPU time per stage, into a MeshResult, and the stage's progress events: begin
+// names the stage that the next lap ends (its time runs from the last lap).
 class StageClock {
  public:
-  explicit StageClock(MeshResult& r) : r_(&r), t0_(clock::now()), c0_(cpu_now()) {}
+  StageClock(MeshResult& r, const ProgressFn& progress) : r_(&r), t0_(clock::now()), c0_(cpu_now()), progress_(&progress) {}
   void retarget(MeshResult& r) { r_ = &r; }
+  void begin(const char* name) {
+    if (progress_.active()) before_ = r_->counters, before_mesh_ = mesh_counts();
+    progress_.begin(name);
+  }
+  Progress& progress() { return progress_; }
   void lap(const char* name) {
     const auto t1 = clock::now();
     const double c1 = cpu_now();
-    r_->timings_ms[name] = std::chrono::duration<double, std::milli>(t1 - t0_).count();
+    const double ms = std::chrono::duration<double, std::milli>(t1 - t0_).count();
+    r_->timings_ms[name] = ms;
     r_->cpu_ms[name] = c1 - c0_;
     t0_ = t1;
     c0_ = c1;
+    if (progress_.active()) progress_.end(ms, stage_counts());
   }
 
  private:
@@ -108,9 +118,31 @@ class StageClock {
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
   }
+  std::array<size_t, 5> mesh_counts() const {
+    const Mesh& m = r_->mesh;
+    return {m.num_vertices(), m.num_tets(), m.num_hexes(), m.num_tris(), m.num_quads()};
+  }
+  // The counters the stage set or changed, then the mesh's element counts when the stage changed them.
+  std::vector<std::pair<std::string, double>> stage_counts() const {
+    std::vector<std::pair<std::string, double>> c;
+    for (const auto& [k, v] : r_->counters) {
+      const auto it = before_.find(k);
+      if (it == before_.end() || it->second != v) c.push_back({k, v});
+    }
+    const std::array<size_t, 5> n = mesh_counts();
+    if (n != before_mesh_) {
+      const char* names[] = {"vertices", "tets", "hexes", "triangles", "quads"};
+      for (size_t i = 0; i < n.size(); ++i)
+        if (n[i] > 0) c.push_back({names[i], double(n[i])});
+    }
+    return c;
+  }
   MeshResult* r_;
   clock::time_point t0_;
   double c0_;
+  Progress progress_;
+  std::map<std::string, double> before_;
+  std::array<size_t, 5> before_mesh_{};
 };
 
 // What every tolerance shares: the field's point states (later decisions are each mesh's own
@@ -124,9 +156,11 @@ struct OctreeStage {
 };
 
 void hex_stage(MeshResult& r, DualContext& ctx, const Volume& volume, const RegionSpec& region, StageClock& clk) {
+  clk.begin("extract");
   const HexStats hs = hexahedralize(ctx);
   r.counters["hexes"] = double(hs.hexes);
   clk.lap("extract");
+  clk.begin("untangle");
   const HexSurface surf = hex_vertex_surfaces(r.mesh, volume, region.iso1, region.iso2);
   const std::vector<double> sizes(ctx.cell_sizes().begin(), ctx.cell_sizes().end());
   const HexUntangleStats us = untangle_hexes(r.mesh, cell_anchors(r.mesh, ctx.cell_sizes()), sizes, &surf);
@@ -142,6 +176,7 @@ void hex_stage(MeshResult& r, DualContext& ctx, const Volume& volume, const Regi
 }
 
 void tet_stage(MeshResult& r, DualContext& ctx, StageClock& clk) {
+  clk.begin("extract");
   const TetStats ts = tetrahedralize(ctx);
   r.counters["sign_change_edges"] = double(ts.sign_change_edges);
   r.counters["interior_edge_tets"] = double(ts.interior_edges);
@@ -149,6 +184,7 @@ void tet_stage(MeshResult& r, DualContext& ctx, StageClock& clk) {
   r.counters["five_tet_cells"] = double(ts.five_tet_leaves);
   r.counters["steiner_cells"] = double(ts.steiner_leaves);
   clk.lap("extract");
+  clk.begin("untangle");
   const UntangleStats us = untangle(r.mesh, ctx.cell_sizes());
   r.counters["inverted_raw"] = double(us.inverted_before);
   r.counters["inverted_after_untangle"] = double(us.inverted_after);
@@ -167,6 +203,7 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
   if (r.adaptive) {
     // The backend the octree used (so --backend vulkan merges on the device); a fallback there
     // means the CPU here too. A copy: each stage's run resets its choice's timings and note.
+    clk.begin("select");
     BackendChoice backend = o.backend;
     if (o.backend.used == Backend::cpu) backend.requested = Backend::cpu;
     selection = select_leaves(sampler, o.octree.octree, params.selection, o.octree.out1_surface, backend);
@@ -181,12 +218,14 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
   if (hex && params.topology_subdivision) {
     // Hexes skip the topology subdivision; their boundary is manifold when the in-set is
     // well-composed, so the in-set is repaired instead (extract/well_composed.hpp).
+    clk.begin("well_composed");
     WellComposedStats wc;
     repaired = make_well_composed(sampler, &wc);
     r.counters["well_composed_flips"] = double(wc.flipped);
     r.counters["well_composed_rounds"] = double(wc.rounds);
     clk.lap("well_composed");
   }
+  clk.begin("subdivide");
   const LeafSet leaves(sampler, params.topology_subdivision && !hex, params.max_splits,
                        r.adaptive ? &selection.levels : nullptr, repaired ? &*repaired : nullptr);
   r.counters["split_cells"] = double(leaves.split_count());
@@ -199,6 +238,7 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
   } else if (params.element == ElementType::tet) {
     tet_stage(r, ctx, clk);
   } else {
+    clk.begin("extract");
     SurfaceRequest req;
     req.quads = params.element == ElementType::quad;
     if (params.region.mode == MeshMode::surface) req.keep_tag[3] = req.keep_tag[4] = false;
@@ -206,12 +246,15 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
     clk.lap("extract");
   }
   if (r.mesh.has_volume_elements()) {
+    clk.begin("quality_before");
     r.quality_before = quality_summary(r.mesh, volume);
     clk.lap("quality_before");
     if (params.improve && params.element == ElementType::tet) {
-      improve_stage(r, volume, params.region, params.improve_effort);
+      clk.begin("improve");
+      improve_stage(r, volume, params.region, params.improve_effort, clk.progress());
       clk.lap("improve");
     }
+    clk.begin("quality_after");
     r.quality_after = quality_summary(r.mesh, volume);
     clk.lap("quality_after");
   }
@@ -222,7 +265,8 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
 
 }  // namespace
 
-std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams params, const std::vector<double>& tols) {
+std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams params, const std::vector<double>& tols,
+                                               const ProgressFn& progress) {
   if (tols.empty()) throw usage_error("--tol: no tolerance given");
   bool adaptive = false;
   for (double t : tols) {
@@ -234,9 +278,11 @@ std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams 
   params.selection.size_field = params.size_field.get();
   params.region = validate_region(params.region, volume);
   std::vector<MeshResult> out(tols.size());
-  StageClock clk(out[0]);
+  StageClock clk(out[0], progress);
+  clk.begin("classify");
   const FieldSampler sampler(volume, params.region);
   clk.lap("classify");
+  clk.begin("octree");
   OctreeStage o{sampler, {}, {}, {}};
   o.backend.requested = params.backend;
   o.backend.device = params.device;
@@ -261,9 +307,9 @@ std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams 
   return out;
 }
 
-MeshResult mesh_volume(const Volume& volume, MeshParams params) {
+MeshResult mesh_volume(const Volume& volume, MeshParams params, const ProgressFn& progress) {
   const double tol = params.selection.tol;
-  return std::move(mesh_volume_tolerances(volume, std::move(params), {tol})[0]);
+  return std::move(mesh_volume_tolerances(volume, std::move(params), {tol}, progress)[0]);
 }
 
 }  // namespace ivmesh

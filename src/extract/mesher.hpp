@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/mesh.hpp"
+#include "core/progress.hpp"
 #include "core/volume.hpp"
 #include "core/region.hpp"
 #include "quality/improve.hpp"
@@ -67,12 +68,15 @@ struct MeshResult {
 
 // Throws usage Error for an impossible parameter combination.
 void validate_params(const MeshParams& params);
-MeshResult mesh_volume(const Volume& volume, MeshParams params);
+// `progress` (core/progress.hpp) hears each stage begin and end, named as in timings_ms, with the
+// improvement's passes as updates in between.
+MeshResult mesh_volume(const Volume& volume, MeshParams params, const ProgressFn& progress = {});
 // One mesh per tolerance (params.selection.tol is replaced by each in turn) from one octree build,
 // the paper's interactive re-extraction: after the first, each mesh costs only its leaf
 // selection, subdivision, extraction and repair. The first result's timings hold the classify and
 // octree stages.
-std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams params, const std::vector<double>& tols);
+std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams params, const std::vector<double>& tols,
+                                               const ProgressFn& progress = {});
 
 std::string to_string(ElementType e);
 

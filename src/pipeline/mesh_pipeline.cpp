@@ -38,23 +38,32 @@ nlohmann::json finish_mesh(const Volume& volume, const MeshParams& p, MeshResult
   report["ivmesh_version"] = version();
   report["timings_ms"]["read"] = options.read_ms;
   for (auto& [k, v] : r.timings_ms) report["timings_ms"][k] = v;
+  Progress progress(&options.progress);
+  progress.begin("transform");
   auto t0 = std::chrono::steady_clock::now();
   apply_physical_transform(r.mesh, volume);
   report["timings_ms"]["transform"] = ms_since(t0);
+  progress.end(report["timings_ms"]["transform"]);
   nlohmann::json check;
   if (options.check) {
+    progress.begin("check");
     t0 = std::chrono::steady_clock::now();
     CheckOptions co;
     co.volume = &volume;
     co.iso1 = p.region.iso1;
     if (p.region.mode == MeshMode::interval) co.iso2 = p.region.iso2;
+    co.progress = progress.updater();
     check = check_mesh(r.mesh, co);
     report["timings_ms"]["check"] = ms_since(t0);
+    progress.end(report["timings_ms"]["check"], {{"valid", check["valid"].get<bool>() ? 1 : 0},
+                                                 {"problems", double(check["problems"].size())}});
   }
   if (!options.output.empty()) {
+    progress.begin("write");
     t0 = std::chrono::steady_clock::now();
     write_mesh(options.output, r.mesh, options.write);
     report["timings_ms"]["write"] = ms_since(t0);
+    progress.end(report["timings_ms"]["write"]);
   }
 
   report["input"] = {{"file", options.input}, {"dims", volume.dims}, {"spacing", volume.spacing},

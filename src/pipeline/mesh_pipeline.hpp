@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/progress.hpp"
 #include "core/volume.hpp"
 #include "extract/mesher.hpp"
 #include "io/mesh_writer.hpp"
@@ -17,6 +18,7 @@ struct FinishOptions {
   MeshWriteOptions write;
   std::string input;        // the report's input.file
   double read_ms = 0;       // the report's timings_ms.read
+  ProgressFn progress;      // hears the transform, check and write stages (core/progress.hpp)
 };
 
 // Maps r.mesh to physical space, checks it, writes it and returns the report: ivmesh_version,

@@ -199,6 +199,11 @@ ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
   st.projected = projected.size();
   refresh(c, q, items_around(c.tets, projected));
   c.take_levels();
+  // Progress: the first projection 5%, each cycle's passes and rounds 30% (passes 60% of it).
+  auto report = [&](double f) {
+    if (o.progress) o.progress(f);
+  };
+  report(0.05);
   // Step 2: cycles of smoothing passes over the vertices of the bad tets (later passes look only
   // around what moved), then flips, which free vertices the smoothing could not move far.
   // Each cycle may spend its share of both budgets (what an earlier one left, too); the first
@@ -213,8 +218,10 @@ ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
       const std::vector<uint32_t> moved = smooth_pass(c, worst_first(c, q, bad), smooth_until, st);
       st.smoothed += moved.size();
       bad = refresh(c, q, items_around(c.tets, moved));
+      report(0.05 + 0.3 * (cycle - 1 + 0.6 * (pass + 1) / (kPassesPerCycle * effort)));
     }
     topology_rounds(c, q, topo_until, kFlipRounds * effort, st);
+    report(0.05 + 0.3 * cycle);
   }
 
   const std::vector<uint32_t> again = project_boundary(c);  // what the smoothing made room for

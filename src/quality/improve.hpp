@@ -22,6 +22,7 @@
 // the output is the same for any thread count.
 #pragma once
 #include <cstddef>
+#include <functional>
 
 #include "core/mesh.hpp"
 #include "core/volume.hpp"
@@ -38,6 +39,9 @@ inline constexpr int kHighEffort = 4;
 struct ImproveOptions {
   double iso1 = 0, iso2 = 0;  // the isovalues of tags 1 and 2
   ImproveEffort effort = ImproveEffort::normal;
+  // Called between passes and rounds, from the calling thread, with the share of the stage done
+  // (core/progress.hpp); empty: none.
+  std::function<void(double)> progress;
 };
 
 struct ImproveStats {

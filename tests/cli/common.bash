@@ -4,6 +4,8 @@
 #   cli_setup NAME [meshfacts]   skip (exit 77) without python, or without meshio and
 #                                shared/tools/meshfacts.py when asked; makes $tmp
 #   fail MESSAGE                 counts a failure (cli_finish reports them)
+#   messages FILE                FILE's lines but the progress lines ("[ivmesh] STAGE 100% N ms",
+#                                one per finished stage on a stderr that is not a terminal)
 #   write_torus FILE             a torus (R 9.3, r 3.7 about z through the centre of a 33^3 grid),
 #                                raw float32, F = r - distance; read it with "${TORUS_ARGS[@]}"
 : "${IVMESH:?IVMESH must name the ivmesh binary}"
@@ -22,6 +24,7 @@ cli_setup() {
   trap 'rm -rf "$tmp"' EXIT
 }
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+messages() { grep -v '^\[ivmesh\] ' "$1" || true; }
 cli_finish() {
   [ "$failures" = 0 ] || { echo "$failures failure(s)"; exit 1; }
   echo "ok"

@@ -28,7 +28,8 @@ signal_mid_write() {
   return 1
 }
 
-# Checks the exit code ($3), the one line, and that the folder holds exactly what it held before.
+# Checks the exit code ($3), the one line (after the progress lines of the stages that finished),
+# and that the folder holds exactly what it held before.
 interrupt_during_write() {
   local sig=$1 out=$2 want=$3 what=$4
   shift 4
@@ -42,7 +43,7 @@ interrupt_during_write() {
   done
   wait "$pid" || rc=$?
   [ "$rc" = "$want" ] || fail "$what: exit $rc after SIG$sig, expected $want ($(cat "$tmp/err.txt"))"
-  [ "$(wc -l < "$tmp/err.txt")" = 1 ] && grep -q "^ivmesh: .*SIG$sig" "$tmp/err.txt" ||
+  [ "$(messages "$tmp/err.txt" | wc -l)" = 1 ] && messages "$tmp/err.txt" | grep -q "^ivmesh: .*SIG$sig" ||
     fail "$what: expected one 'ivmesh: ... SIG$sig' line, got: $(cat "$tmp/err.txt")"
   rm -f "$tmp/err.txt"
   [ "$(ls -a "$tmp" | sort)" = "$before" ] || fail "$what: the folder changed: $(ls -a "$tmp" | tr '\n' ' ')"

@@ -126,15 +126,16 @@ topo = lambda r: [(c["tag"], c["closed"], c["euler"], c["genus"]) for c in r["ch
 assert topo(imp) == topo(raw), (topo(imp), topo(raw))  # contraction removes faces, not topology
 PYCODE
 
-# --- Bad parameters: exit 2, one line "ivmesh: ..." naming the fault, no output file. ---
+# --- Bad parameters: exit 2, one line "ivmesh: ..." naming the fault (after the progress lines of
+# the stages that finished), no output file. ---
 expect_usage() {  # $1 what, $2 text the message must hold (or ""), then ivmesh arguments
   local what=$1 needle=$2
   shift 2
   rm -f "$tmp/bad.vtu"
   rc=0; "$IVMESH" "$@" > "$tmp/bad.out" 2> "$tmp/bad.err" || rc=$?
   [ "$rc" = 2 ] || { fail "$what: exit $rc, expected 2 ($(cat "$tmp/bad.err"))"; return; }
-  [ "$(wc -l < "$tmp/bad.err")" = 1 ] || fail "$what: stderr is not one line: $(cat "$tmp/bad.err")"
-  grep -q '^ivmesh: ' "$tmp/bad.err" || fail "$what: message does not start with 'ivmesh: ': $(cat "$tmp/bad.err")"
+  [ "$(messages "$tmp/bad.err" | wc -l)" = 1 ] || fail "$what: stderr is not one line: $(cat "$tmp/bad.err")"
+  messages "$tmp/bad.err" | grep -q '^ivmesh: ' || fail "$what: message does not start with 'ivmesh: ': $(cat "$tmp/bad.err")"
   [ -z "$needle" ] || grep -qi -- "$needle" "$tmp/bad.err" || fail "$what: message lacks '$needle': $(cat "$tmp/bad.err")"
   [ ! -e "$tmp/bad.vtu" ] || fail "$what: an output file was left behind"
   ls "$tmp" | grep -q '^bad\.vtu\.' && fail "$what: a temporary output file was left behind"

@@ -21,8 +21,9 @@ refuse() {
     "$IVMESH" "$@" >"$tmp/out" 2>"$tmp/err" || rc=$?
   fi
   [ "$rc" -eq 2 ] || { cat "$tmp/err" >&2; fail "$what: exit $rc, expected 2"; }
-  [ "$(wc -l <"$tmp/err")" -eq 1 ] || { cat "$tmp/err" >&2; fail "$what: expected one stderr line"; }
-  grep -q '^ivmesh: ' "$tmp/err" || fail "$what: stderr does not start with 'ivmesh: '"
+  # (mesh prints a progress line, "[ivmesh] ...", per finished stage before it)
+  [ "$(grep -vc '^\[ivmesh\] ' "$tmp/err")" -eq 1 ] || { cat "$tmp/err" >&2; fail "$what: expected one stderr line"; }
+  [ "$(grep -v '^\[ivmesh\] ' "$tmp/err" | grep -c '^ivmesh: ')" -eq 1 ] || fail "$what: stderr does not start with 'ivmesh: '"
   grep -Eq "$pattern" "$tmp/err" || { cat "$tmp/err" >&2; fail "$what: message does not match /$pattern/"; }
   # Not under ASan (tools/test.sh --sanitize sets IVMESH_SANITIZED): its shadow memory makes even an
   # untouched address-space reservation count in RSS.

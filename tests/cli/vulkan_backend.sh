@@ -77,7 +77,8 @@ PYCODE
 "$IVMESH" mesh "$tmp/ph.nrrd" --iso 0 --backend gpu --out "$tmp/x.vtu" 2> "$tmp/e"; rc=$?
 [ $rc -eq 2 ] && grep -q -- "--backend gpu" "$tmp/e" && [ ! -e "$tmp/x.vtu" ] || fail "--backend gpu: exit $rc, $(cat "$tmp/e")"
 "$IVMESH" mesh "$tmp/ph.nrrd" --iso 0 --backend vulkan --device 57 --out "$tmp/x.vtu" 2> "$tmp/e"; rc=$?
-[ $rc -eq 3 ] && [ "$(wc -l < "$tmp/e")" -eq 1 ] && [ ! -e "$tmp/x.vtu" ] || fail "--device 57: exit $rc, $(cat "$tmp/e")"
+# (after the progress lines of the stages that finished: read, classify)
+[ $rc -eq 3 ] && [ "$(grep -vc '^\[ivmesh\] ' "$tmp/e")" -eq 1 ] && [ ! -e "$tmp/x.vtu" ] || fail "--device 57: exit $rc, $(cat "$tmp/e")"
 for mode in noloader nodevice oom lost; do
   IVMESH_FORCE_DEVICE_FAILURE=$mode "$IVMESH" mesh "$tmp/ph.nrrd" --iso 0 --backend vulkan --device 0 --out "$tmp/x.vtu" --quiet 2> "$tmp/e"; rc=$?
   [ $rc -eq 3 ] && [ "$(wc -l < "$tmp/e")" -eq 1 ] || fail "forced $mode with vulkan: exit $rc, $(cat "$tmp/e")"
