@@ -98,6 +98,26 @@ if(IVMESH_TESTS)
   endforeach()
 endif()
 
+# ---- The Python module (python/, DESIGN §1): built when pybind11 is found (Debian pybind11-dev,
+# python3-dev), not under the sanitizers or the fuzzer (the extension would need their runtimes
+# preloaded into python). Debian's pybind11 and numpy belong to /usr/bin/python3, so that
+# interpreter is preferred over whichever python3 comes first in PATH (a pyenv shim, say).
+option(IVMESH_PYTHON "Build the Python module when pybind11 is found" ON)
+if(IVMESH_PYTHON AND NOT IVMESH_SANITIZE AND NOT IVMESH_FUZZ)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set_target_properties(ivmesh_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(ivmesh_lib PRIVATE -fno-semantic-interposition)
+    add_subdirectory(python)
+  else()
+    message(STATUS "pybind11 not found: no Python module (apt-get install pybind11-dev python3-dev)")
+  endif()
+endif()
+
 # ---- Install and package: `cmake --install build [--prefix P]` installs the CLI, the static library
 # with its headers (under include/ivmesh, e.g. #include "extract/mesher.hpp") and a CMake package
 # (find_package(ivmesh) gives ivmesh::ivmesh); `cpack --config build/CPackConfig.cmake` builds a .deb.

@@ -1,12 +1,10 @@
-// Early output checks: before any reading or meshing, each output path must name a file in an
-// existing, writable folder (and not a folder itself), so a bad path fails in milliseconds with one
-// line instead of after minutes of work.
+// Early output checks (io/output_path.hpp, in the library since the Python module checks its
+// paths the same way).
 #pragma once
-#include <string>
+#include "io/output_path.hpp"
 
 namespace ivmesh::cli {
 
-// Throws usage Error "<command>: <option> PATH: <why>" when PATH cannot be written.
-void check_output_path(const std::string& command, const std::string& option, const std::string& path);
+using ivmesh::check_output_path;
 
 }  // namespace ivmesh::cli

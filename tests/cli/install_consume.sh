@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Install and consume: `cmake --install` of this build into a temporary prefix gives a working CLI
 # and a CMake package; a tiny consumer project finds it with find_package(ivmesh), links
-# ivmesh::ivmesh, meshes the bundled phantom and checks the mesh; cpack builds a .deb holding them.
+# ivmesh::ivmesh, meshes the bundled phantom and checks the mesh; the installed Python module
+# imports and meshes; cpack builds a .deb holding them.
 # Skipped under the sanitizers (the exported library would need the consumer built with them too)
 # and without cmake or ninja.
 set -u
@@ -16,6 +17,19 @@ cmake --install "$build" --prefix "$tmp/prefix" > "$tmp/install.log" 2>&1 || { c
 config=$(find "$tmp/prefix" -name ivmeshConfig.cmake | head -1)
 [ -n "$config" ] || fail "no ivmeshConfig.cmake installed"
 [ -f "$tmp/prefix/include/ivmesh/extract/mesher.hpp" ] || fail "headers not under include/ivmesh"
+
+# The Python module, when this build has it: importable from the prefix's dist-packages.
+if [ -d "$build/python/ivmesh" ]; then
+  init=$(find "$tmp/prefix" -path '*dist-packages/ivmesh/__init__.py' | head -1)
+  [ -n "$init" ] || fail "no ivmesh Python package installed"
+  pyout=$(cd "$tmp" && PYTHONPATH=$(dirname "$(dirname "$init")") "$PY" -c '
+import numpy as np, ivmesh
+z, y, x = np.mgrid[:17, :17, :17]
+m = ivmesh.mesh(5.0 - np.sqrt((x - 8.0)**2 + (y - 8.0)**2 + (z - 8.0)**2), iso=0)
+print(ivmesh.__file__, ivmesh.__version__, ivmesh.check(m)["valid"])' 2>&1) || fail "import of the installed module: $pyout"
+  echo "installed module: $pyout"
+  [ "$pyout" = "$init $("$IVMESH" --version | cut -d' ' -f2) True" ] || fail "installed module: $pyout"
+fi
 
 mkdir "$tmp/consumer"
 cat > "$tmp/consumer/CMakeLists.txt" <<'CMAKE'
@@ -57,6 +71,10 @@ if command -v dpkg-deb > /dev/null && command -v dpkg-shlibdeps > /dev/null; the
   for f in ./usr/bin/ivmesh libivmesh.a ivmeshConfig.cmake include/ivmesh/extract/mesher.hpp; do
     grep -qF "$f" "$tmp/deb.txt" || fail ".deb lacks $f"
   done
+  if [ -d "$build/python/ivmesh" ]; then
+    grep -qE 'dist-packages/ivmesh/_ivmesh[^ ]*\.so$' "$tmp/deb.txt" && grep -qF dist-packages/ivmesh/__init__.py "$tmp/deb.txt" ||
+      fail ".deb lacks the Python module"
+  fi
   dpkg-deb -f "$deb" Depends | grep -q zlib1g || fail ".deb Depends lacks zlib: $(dpkg-deb -f "$deb" Depends)"
 else
   echo "skip: the .deb check (dpkg-deb/dpkg-shlibdeps missing)"

@@ -1,4 +1,4 @@
-#include "output_paths.hpp"
+#include "io/output_path.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 
 #include "core/error.hpp"
 
-namespace ivmesh::cli {
+namespace ivmesh {
 
 void check_output_path(const std::string& command, const std::string& option, const std::string& path) {
   const std::string what = command + ": " + option + (option.empty() ? "" : " ") + path + ": ";
@@ -24,4 +24,4 @@ void check_output_path(const std::string& command, const std::string& option, co
     throw usage_error(what + "folder " + dir + " is not writable (" + std::strerror(errno) + ")");
 }
 
-}  // namespace ivmesh::cli
+}  // namespace ivmesh

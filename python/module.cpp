@@ -1,0 +1,601 @@
+// ivmesh._ivmesh: the pybind11 module over the library (DESIGN §1 python/). The Python package
+// (python/ivmesh/__init__.py) wraps it: docstrings, argument coercion, to_meshio, progress printing.
+//
+// - Volume: the library's Volume (x fastest) and the name it came from. From numpy, an array
+//   indexed [z, y, x] (C order, as numpy users hold volumes, e.g. SimpleITK's GetArrayFromImage)
+//   is copied as it lies in memory: its last axis is ivmesh's x (dims[0]), its first is z. spacing,
+//   origin and the direction columns are in ivmesh's (x, y, z) order, as ITK/SimpleITK give them.
+// - Mesh: the library's Mesh and, for a mesh made by mesh(), the pipeline's report. Its arrays are
+//   read-only numpy views of the Mesh's own vectors (no copy; each keeps the Mesh alive), except
+//   points, which the library stores as three arrays x, y, z (also views) and are interleaved into
+//   one (N, 3) copy.
+// - mesh(): the CLI's `ivmesh mesh` options as keywords (--no-X as X=False), mapped onto MeshParams
+//   with the CLI's own checks and messages, then mesh_volume_tolerances and finish_mesh
+//   (src/pipeline), the functions `ivmesh mesh` calls. The GIL is released while the library works.
+// - Errors: an ivmesh::Error of kind usage or input becomes ValueError, any other RuntimeError, with
+//   the message the CLI prints after "ivmesh: " (so options are named as the CLI spells them:
+//   --max-size is max_size=).
+// - Progress: the pipeline's ProgressFn calls back into Python (GIL held) with a dict per event,
+//   and checks for signals there, so Ctrl-C stops a long mesh() at the next stage boundary or
+//   improvement pass with KeyboardInterrupt.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "check/checker.hpp"
+#include "core/error.hpp"
+#include "core/mesh.hpp"
+#include "core/progress.hpp"
+#include "core/version.hpp"
+#include "core/volume.hpp"
+#include "extract/mesher.hpp"
+#include "io/mesh_reader.hpp"
+#include "io/mesh_writer.hpp"
+#include "io/output_path.hpp"
+#include "io/volume_detail.hpp"
+#include "io/volume_reader.hpp"
+#include "io/volume_writer.hpp"
+#include "pipeline/mesh_pipeline.hpp"
+#include "preprocess/spectrum.hpp"
+
+namespace py = pybind11;
+using namespace ivmesh;
+
+namespace {
+
+struct PyVolume {
+  Volume volume;
+  std::string source;  // the file read, or "<array>": the report's input.file
+  double read_ms = 0;
+};
+
+struct PyMesh {
+  Mesh mesh;
+  nlohmann::json report;  // null unless made by mesh()
+};
+
+py::object json_to_py(const nlohmann::json& j) {
+  if (j.is_null()) return py::none();
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+std::array<double, 3> triple(const py::object& o, const std::string& what) {
+  std::vector<double> v;
+  try {
+    v = o.cast<std::vector<double>>();
+  } catch (const py::cast_error&) {
+    throw usage_error(what + ": expected three numbers (x, y, z)");
+  }
+  if (v.size() != 3) throw usage_error(what + ": expected three numbers (x, y, z), got " + std::to_string(v.size()));
+  for (double x : v)
+    if (!std::isfinite(x)) throw usage_error(what + ": expected three finite numbers");
+  return {v[0], v[1], v[2]};
+}
+
+// ---- Volume ---------------------------------------------------------------------------------
+
+std::shared_ptr<PyVolume> volume_from_array(py::array array, const py::object& spacing, const py::object& origin,
+                                            const py::object& direction, std::optional<float> nan_as) {
+  if (array.ndim() != 3)
+    throw usage_error("Volume: expected a 3-D array indexed [z, y, x], got " + std::to_string(array.ndim()) + "-D");
+  const std::string dtype = py::str(array.dtype());
+  const char kind = array.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b')
+    throw usage_error("Volume: expected a real-valued array, got dtype " + dtype);
+  auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(array);
+  if (!f) throw usage_error("Volume: cannot convert dtype " + dtype + " to float32");
+  auto v = std::make_shared<PyVolume>();
+  v->source = "<array>";
+  Volume& vol = v->volume;
+  for (int a = 0; a < 3; ++a) {
+    vol.dims[a] = int64_t(f.shape(2 - a));
+    if (vol.dims[a] < 1) throw input_error("Volume: every axis needs at least one sample");
+  }
+  vol.data.assign(f.data(), f.data() + f.size());
+  vol.sample_type = dtype == "bool" ? "uint8" : dtype;
+  vol.spacing = triple(spacing, "spacing");
+  for (double s : vol.spacing)
+    if (!(s > 0)) throw usage_error("spacing: expected three positive numbers (x, y, z)");
+  vol.origin = triple(origin, "origin");
+  if (!direction.is_none()) {
+    auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(direction);
+    if (!d || d.ndim() != 2 || d.shape(0) != 3 || d.shape(1) != 3)
+      throw usage_error("direction: expected a 3x3 matrix whose column c is grid axis c's unit vector");
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        vol.direction[r][c] = d.at(r, c);
+        if (!std::isfinite(vol.direction[r][c])) throw usage_error("direction: expected finite numbers");
+      }
+    vol.index_matrix();  // throws an input Error when singular
+  }
+  VolumeReadOptions ro;
+  ro.nan_as = nan_as;
+  VolumeFileInfo info;
+  detail::apply_nonfinite_policy(vol, ro, "Volume", info);
+  return v;
+}
+
+py::array volume_array(const py::object& self) {
+  const Volume& vol = self.cast<PyVolume&>().volume;
+  py::array_t<float> a({size_t(vol.dims[2]), size_t(vol.dims[1]), size_t(vol.dims[0])},
+                       {size_t(vol.dims[0] * vol.dims[1]) * sizeof(float), size_t(vol.dims[0]) * sizeof(float),
+                        sizeof(float)},
+                       vol.data.data(), self);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+// ---- Mesh: read-only views ------------------------------------------------------------------
+
+template <class T>
+py::array view(const py::object& owner, const std::vector<T>& v, size_t per) {
+  const size_t n = v.size() / per;
+  py::array_t<T> a;
+  if (per == 1)
+    a = py::array_t<T>({n}, {sizeof(T)}, v.data(), owner);
+  else
+    a = py::array_t<T>({n, per}, {per * sizeof(T), sizeof(T)}, v.data(), owner);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+template <class T>
+std::vector<T> rows_from(const py::object& o, size_t per, const std::string& what) {
+  if (o.is_none()) return {};
+  auto a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(o);
+  if (!a) throw usage_error("Mesh: " + what + ": expected an array of numbers");
+  if (per > 1 && !(a.ndim() == 2 && size_t(a.shape(1)) == per) && !(a.size() == 0))
+    throw usage_error("Mesh: " + what + ": expected shape (n, " + std::to_string(per) + ")");
+  if (per == 1 && a.ndim() != 1) throw usage_error("Mesh: " + what + ": expected a 1-D array");
+  return std::vector<T>(a.data(), a.data() + a.size());
+}
+
+std::shared_ptr<PyMesh> mesh_from_arrays(const py::object& points, const py::object& tets, const py::object& hexes,
+                                         const py::object& triangles, const py::object& quads,
+                                         const py::object& tet_region, const py::object& hex_region,
+                                         const py::object& triangle_tag, const py::object& quad_tag) {
+  auto m = std::make_shared<PyMesh>();
+  Mesh& mesh = m->mesh;
+  const std::vector<double> p = rows_from<double>(points, 3, "points");
+  for (size_t i = 0; i < p.size(); i += 3) mesh.add_vertex(p[i], p[i + 1], p[i + 2]);
+  mesh.tets = rows_from<uint32_t>(tets, 4, "tets");
+  mesh.hexes = rows_from<uint32_t>(hexes, 8, "hexes");
+  mesh.tris = rows_from<uint32_t>(triangles, 3, "triangles");
+  mesh.quads = rows_from<uint32_t>(quads, 4, "quads");
+  auto per_element = [](const py::object& o, size_t n, const std::string& what) {
+    std::vector<int32_t> v = rows_from<int32_t>(o, 1, what);
+    if (o.is_none()) v.assign(n, 0);
+    if (v.size() != n)
+      throw usage_error("Mesh: " + what + ": expected " + std::to_string(n) + " values, got " + std::to_string(v.size()));
+    return v;
+  };
+  mesh.tet_region = per_element(tet_region, mesh.num_tets(), "tet_region");
+  mesh.hex_region = per_element(hex_region, mesh.num_hexes(), "hex_region");
+  mesh.tri_tag = per_element(triangle_tag, mesh.num_tris(), "triangle_tag");
+  mesh.quad_tag = per_element(quad_tag, mesh.num_quads(), "quad_tag");
+  const size_t nv = mesh.num_vertices();
+  for (const auto* conn : {&mesh.tets, &mesh.hexes, &mesh.tris, &mesh.quads})
+    for (uint32_t i : *conn)
+      if (i >= nv)
+        throw input_error("Mesh: an element refers to vertex " + std::to_string(i) + ", but there are only " +
+                          std::to_string(nv) + " vertices");
+  return m;
+}
+
+// ---- Progress -------------------------------------------------------------------------------
+
+// The pipeline's sink: the Python callable (or none) with the GIL held, and a signal check, so
+// KeyboardInterrupt ends the run (the exception unwinds the pipeline; AtomicFile removes any
+// temporary). The callable is held as a borrowed pointer: the caller's argument keeps it alive for
+// the call, and the sink is copied and dropped where the GIL is released, so it must not touch
+// reference counts.
+ProgressFn python_progress(const py::object& callback) {
+  PyObject* const cb = callback.is_none() ? nullptr : callback.ptr();
+  return [cb](const ProgressEvent& e) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    if (!cb) return;
+    py::dict d;
+    d["stage"] = e.stage;
+    d["kind"] = e.kind == ProgressEvent::Kind::begin ? "begin" : e.kind == ProgressEvent::Kind::update ? "update" : "end";
+    d["fraction"] = e.fraction;
+    if (e.kind == ProgressEvent::Kind::end) {
+      d["ms"] = e.ms;
+      py::dict counts;
+      for (const auto& [k, v] : e.counts) {
+        if (v == std::floor(v) && std::fabs(v) < 9e15)
+          counts[py::str(k)] = py::int_(int64_t(v));
+        else
+          counts[py::str(k)] = py::float_(v);
+      }
+      d["counts"] = counts;
+    }
+    const py::handle callable(cb);
+    callable(d);
+  };
+}
+
+// ---- mesh() ---------------------------------------------------------------------------------
+
+std::string choice(const py::object& o, const std::string& option, const std::string& fallback,
+                   const std::vector<std::string>& allowed) {
+  if (o.is_none()) return fallback;
+  if (!py::isinstance<py::str>(o)) throw usage_error("--" + option + ": expected a string");
+  const std::string v = o.cast<std::string>();
+  for (const auto& a : allowed)
+    if (v == a) return v;
+  std::string list;
+  for (size_t i = 0; i < allowed.size(); ++i) list += (i ? "|" : "") + allowed[i];
+  throw usage_error("--" + option + ": '" + v + "' is not one of " + list);
+}
+
+double number(const py::object& o, const std::string& option) {
+  if (py::isinstance<py::bool_>(o) || !(py::isinstance<py::float_>(o) || py::isinstance<py::int_>(o) ||
+                                        py::hasattr(o, "__float__")))
+    throw usage_error("--" + option + ": expected a number");
+  return o.cast<double>();
+}
+
+double ranged(const py::object& o, const std::string& option, double lo, double hi) {
+  const double v = number(o, option);
+  if (!(v >= lo && v <= hi)) {
+    char b[160];
+    std::snprintf(b, sizeof b, "--%s: %g is out of range [%g, %g]", option.c_str(), v, lo, hi);
+    throw usage_error(b);
+  }
+  return v;
+}
+
+std::vector<double> tolerances(const py::object& tol) {
+  if (tol.is_none()) return {MeshParams::kDefaultTol};
+  std::vector<double> out;
+  if (py::isinstance<py::str>(tol) || !py::isinstance<py::sequence>(tol)) {
+    out.push_back(number(tol, "tol"));
+  } else {
+    for (const py::handle h : tol) out.push_back(number(py::reinterpret_borrow<py::object>(h), "tol"));
+    if (out.empty()) throw usage_error("--tol: expected T or a list T1,T2,... of voxels");
+  }
+  for (double v : out) {
+    if (v < 0) {
+      char b[120];
+      std::snprintf(b, sizeof b, "--tol: %g is negative; give a tolerance >= 0 in voxels (0: uniform)", v);
+      throw usage_error(b);
+    }
+  }
+  return out;
+}
+
+MeshParams::PhysicalBox refine_box(const py::object& o) {
+  std::vector<double> v;
+  try {
+    v = o.cast<std::vector<double>>();
+  } catch (const py::cast_error&) {
+    throw usage_error("--refine: expected (x0, y0, z0, x1, y1, z1) or (x0, y0, z0, x1, y1, z1, size)");
+  }
+  if (v.size() != 6 && v.size() != 7)
+    throw usage_error("--refine: expected (x0, y0, z0, x1, y1, z1) or (x0, y0, z0, x1, y1, z1, size)");
+  MeshParams::PhysicalBox b;
+  for (int a = 0; a < 3; ++a) b.lo[a] = std::min(v[a], v[a + 3]), b.hi[a] = std::max(v[a], v[a + 3]);
+  if (v.size() == 7) b.size = v[6];
+  if (!(b.size >= 1)) throw usage_error("--refine: the size after ':' must be at least 1 voxel");
+  return b;
+}
+
+py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, const py::object& mode_o,
+                const py::object& iso2, bool below, const py::object& element_o, const py::object& outer_o,
+                const py::object& radius, bool topology, const py::object& max_splits, const py::object& tol,
+                const py::object& error, const py::object& max_size, const py::object& min_size,
+                const py::object& refine, const py::object& size_field, bool improve,
+                const py::object& improve_effort, const py::object& backend, const py::object& device, bool check,
+                const py::object& progress) {
+  const Volume& volume = vol->volume;
+  // As tools/mesh_options.cpp (mesh_params_from), with its messages.
+  MeshParams p;
+  const std::string mode = choice(mode_o, "mode", "interior", {"interior", "exterior", "interval", "surface"});
+  p.region.mode = mode == "interior"   ? MeshMode::interior
+                  : mode == "exterior" ? MeshMode::exterior
+                  : mode == "interval" ? MeshMode::interval
+                                       : MeshMode::surface;
+  if (iso.is_none()) throw usage_error("mesh: --iso is required");
+  const bool iso_auto = py::isinstance<py::str>(iso) && iso.cast<std::string>() == "auto";
+  if (iso_auto) {
+    if (mode == "interval") throw usage_error("mesh: --iso auto is not for interval mode; give --iso and --iso2");
+  } else {
+    p.region.iso1 = number(iso, "iso");
+  }
+  if (p.region.mode == MeshMode::interval) {
+    if (iso2.is_none()) throw usage_error("mesh: interval mode needs --iso2");
+    p.region.iso2 = number(iso2, "iso2");
+  } else if (!iso2.is_none()) {
+    throw usage_error("mesh: --iso2 is only for --mode interval");
+  }
+  p.region.below = below;
+  const std::string el = choice(element_o, "element", p.region.mode == MeshMode::surface ? "tri" : "tet",
+                                {"tet", "hex", "tri", "quad"});
+  p.element = el == "tet" ? ElementType::tet : el == "hex" ? ElementType::hex : el == "tri" ? ElementType::tri : ElementType::quad;
+  p.region.outer = choice(outer_o, "outer", "sphere", {"sphere", "box"}) == "box" ? OuterKind::box : OuterKind::sphere;
+  if (!outer_o.is_none() && p.region.mode != MeshMode::exterior)
+    throw usage_error("mesh: --outer is only for --mode exterior");
+  if (!radius.is_none()) {
+    p.region.sphere_radius = ranged(radius, "radius", 1e-300, 1e300);
+    if (p.region.mode != MeshMode::exterior || p.region.outer != OuterKind::sphere)
+      throw usage_error("mesh: --radius is only for --mode exterior --outer sphere");
+  }
+  p.topology_subdivision = topology;
+  p.improve = improve;
+  if (!improve && p.element != ElementType::tet)
+    throw usage_error("mesh: --no-improve is only for --element tet (hexes and surfaces have no improvement stage)");
+  p.improve_effort = choice(improve_effort, "improve-effort", "normal", {"normal", "high"}) == "high"
+                         ? ImproveEffort::high
+                         : ImproveEffort::normal;
+  if (!improve_effort.is_none() && (p.element != ElementType::tet || !p.improve))
+    throw usage_error("mesh: --improve-effort is only for --element tet with the improvement on");
+  if (!max_splits.is_none()) p.max_splits = size_t(ranged(max_splits, "max-splits", 1, 1e15));
+  const std::vector<double> tols = tolerances(tol);
+  p.tol_explicit = !tol.is_none();
+  p.selection.tol = tols[0];
+  p.selection.error = choice(error, "error", "qef", {"eq5", "qef"}) == "eq5" ? ErrorMeasure::eq5 : ErrorMeasure::qef;
+  if (!max_size.is_none()) p.selection.max_size = ranged(max_size, "max-size", 1, 1e6);
+  if (!min_size.is_none()) p.selection.min_size = ranged(min_size, "min-size", 1, 1e6);
+  if (!refine.is_none()) {
+    // One box, or a list of boxes.
+    bool one = false;
+    try {
+      one = py::len(refine) > 0 && !py::isinstance<py::sequence>(refine[py::int_(0)]);
+    } catch (const py::error_already_set&) {
+      throw usage_error("--refine: expected (x0, y0, z0, x1, y1, z1[, size]) or a list of them");
+    }
+    if (one)
+      p.refine.push_back(refine_box(refine));
+    else
+      for (const py::handle h : refine) p.refine.push_back(refine_box(py::reinterpret_borrow<py::object>(h)));
+  }
+  if (!size_field.is_none()) {
+    const Volume& f = size_field.cast<PyVolume&>().volume;
+    for (float x : f.data)
+      if (!(x > 0) || !std::isfinite(x)) throw input_error("--size-field: every value must be a positive size in voxels");
+    p.size_field = std::make_shared<Volume>(f);
+  }
+  p.backend = parse_backend(choice(backend, "backend", "auto", {"vulkan", "cpu", "auto"}));
+  if (!device.is_none()) p.device = int(ranged(device, "device", 0, 1000000));
+  for (double t : tols) {
+    p.selection.tol = t;
+    validate_params(p);
+  }
+
+  const ProgressFn sink = python_progress(progress);
+  std::vector<MeshResult> results;
+  std::vector<nlohmann::json> reports;
+  {
+    py::gil_scoped_release nogil;
+    if (iso_auto) {  // as `mesh --iso auto`: the contour spectrum's strongest suggestion
+      Progress pr(&sink);
+      pr.begin("spectrum");
+      const auto t0 = std::chrono::steady_clock::now();
+      const Spectrum s = contour_spectrum(volume, SpectrumParams{});
+      pr.end(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      if (s.suggested.empty())
+        throw input_error("mesh: --iso auto: the contour spectrum suggests no isovalue for this volume; give --iso A");
+      p.region.iso1 = s.suggested[0];
+    }
+    results = mesh_volume_tolerances(volume, p, tols, sink);
+    for (size_t i = 0; i < results.size(); ++i) {
+      p.selection.tol = tols[i];
+      FinishOptions fo;
+      fo.check = check;
+      fo.input = vol->source;
+      fo.read_ms = i == 0 ? vol->read_ms : 0;
+      fo.progress = sink;
+      reports.push_back(finish_mesh(volume, p, results[i], fo));
+    }
+  }
+  py::list out;
+  for (size_t i = 0; i < results.size(); ++i) {
+    auto m = std::make_shared<PyMesh>();
+    m->mesh = std::move(results[i].mesh);
+    m->report = std::move(reports[i]);
+    out.append(py::cast(m));
+  }
+  if (py::isinstance<py::str>(tol) || !py::isinstance<py::sequence>(tol)) return out[0];
+  return out;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_ivmesh, m) {
+  m.doc() = "ivmesh's C++ core; use the ivmesh package, which wraps it.";
+  m.attr("__version__") = version();
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const Error& e) {
+      const bool value = e.kind() == ErrorKind::usage || e.kind() == ErrorKind::input;
+      PyErr_SetString(value ? PyExc_ValueError : PyExc_RuntimeError, e.what());
+    }
+  });
+
+  py::class_<PyVolume, std::shared_ptr<PyVolume>>(m, "Volume")
+      .def(py::init(&volume_from_array), py::arg("array"), py::arg("spacing") = py::make_tuple(1, 1, 1),
+           py::arg("origin") = py::make_tuple(0, 0, 0), py::arg("direction") = py::none(),
+           py::arg("nan_as") = py::none())
+      .def_property_readonly("array", &volume_array)
+      .def_property_readonly("dims", [](const PyVolume& v) { return v.volume.dims; })
+      .def_property_readonly("shape", [](const PyVolume& v) {
+        return py::make_tuple(v.volume.dims[2], v.volume.dims[1], v.volume.dims[0]);
+      })
+      .def_property_readonly("spacing", [](const PyVolume& v) { return v.volume.spacing; })
+      .def_property_readonly("origin", [](const PyVolume& v) { return v.volume.origin; })
+      .def_property_readonly("direction",
+                             [](const PyVolume& v) {
+                               py::array_t<double> d({3, 3});
+                               for (int r = 0; r < 3; ++r)
+                                 for (int c = 0; c < 3; ++c) d.mutable_at(r, c) = v.volume.direction[r][c];
+                               return d;
+                             })
+      .def_property_readonly("sample_type", [](const PyVolume& v) { return v.volume.sample_type; })
+      .def_property_readonly("source", [](const PyVolume& v) { return v.source; })
+      .def("__repr__", [](const PyVolume& v) {
+        const Volume& x = v.volume;
+        return "<ivmesh.Volume " + std::to_string(x.dims[0]) + " x " + std::to_string(x.dims[1]) + " x " +
+               std::to_string(x.dims[2]) + " (x, y, z), " + x.sample_type + ", from " + v.source + ">";
+      });
+
+  m.def(
+      "read_volume",
+      [](const std::string& path, bool raw, const py::object& dims, const py::object& type, const std::string& endian,
+         const py::object& spacing, uint64_t header_bytes, std::optional<float> nan_as, uint64_t max_memory) {
+        VolumeReadOptions o;
+        o.force_raw = raw;
+        if (!dims.is_none()) {
+          const auto d = triple(dims, "--dims");
+          for (int a = 0; a < 3; ++a) {
+            if (d[a] < 1 || d[a] > 1e12 || d[a] != std::floor(d[a]))
+              throw usage_error("--dims: expected three positive whole numbers");
+            o.raw_dims[a] = int64_t(d[a]);
+          }
+        }
+        if (!type.is_none())
+          o.raw_type = choice(type, "type", "", {"uint8", "int8", "uint16", "int16", "uint32", "int32", "float32", "float64"});
+        o.raw_endian = choice(py::str(endian), "endian", "little", {"little", "big"});
+        if (!spacing.is_none()) {
+          o.raw_spacing = triple(spacing, "--spacing");
+          for (double s : o.raw_spacing)
+            if (!(s > 0)) throw usage_error("--spacing: expected three positive numbers");
+        }
+        o.raw_header_bytes = header_bytes;
+        o.nan_as = nan_as;
+        o.max_memory_bytes = max_memory;
+        if (o.force_raw && (o.raw_dims[0] == 0 || o.raw_type.empty()))
+          throw usage_error("--raw needs --dims X,Y,Z and --type T");
+        auto v = std::make_shared<PyVolume>();
+        v->source = path;
+        py::gil_scoped_release nogil;
+        const auto t0 = std::chrono::steady_clock::now();
+        v->volume = read_volume(path, o);
+        v->read_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        return v;
+      },
+      py::arg("path"), py::kw_only(), py::arg("raw") = false, py::arg("dims") = py::none(),
+      py::arg("type") = py::none(), py::arg("endian") = "little", py::arg("spacing") = py::none(),
+      py::arg("header_bytes") = 0, py::arg("nan_as") = py::none(), py::arg("max_memory") = 0);
+
+  m.def(
+      "write_volume",
+      [](const PyVolume& v, const std::string& path, bool gzip) {
+        check_output_path("write_volume", "", path);
+        py::gil_scoped_release nogil;
+        write_nrrd(path, v.volume, gzip);
+      },
+      py::arg("volume"), py::arg("path"), py::kw_only(), py::arg("gzip") = true);
+
+  py::class_<PyMesh, std::shared_ptr<PyMesh>>(m, "Mesh")
+      .def(py::init(&mesh_from_arrays), py::arg("points"), py::kw_only(), py::arg("tets") = py::none(),
+           py::arg("hexes") = py::none(), py::arg("triangles") = py::none(), py::arg("quads") = py::none(),
+           py::arg("tet_region") = py::none(), py::arg("hex_region") = py::none(),
+           py::arg("triangle_tag") = py::none(), py::arg("quad_tag") = py::none())
+      .def_property_readonly("points",
+                             [](const PyMesh& m) {
+                               const Mesh& x = m.mesh;
+                               py::array_t<double> a({x.num_vertices(), size_t(3)});
+                               double* d = a.mutable_data();
+                               for (size_t i = 0; i < x.num_vertices(); ++i)
+                                 d[3 * i] = x.x[i], d[3 * i + 1] = x.y[i], d[3 * i + 2] = x.z[i];
+                               return a;
+                             })
+      .def_property_readonly("x", [](const py::object& s) { return view(s, s.cast<PyMesh&>().mesh.x, 1); })
+      .def_property_readonly("y", [](const py::object& s) { return view(s, s.cast<PyMesh&>().mesh.y, 1); })
+      .def_property_readonly("z", [](const py::object& s) { return view(s, s.cast<PyMesh&>().mesh.z, 1); })
+      .def_property_readonly("tets", [](const py::object& s) { return view(s, s.cast<PyMesh&>().mesh.tets, 4); })
+      .def_property_readonly("hexes", [](const py::object& s) { return view(s, s.cast<PyMesh&>().mesh.hexes, 8); })
+      .def_property_readonly("triangles", [](const py::object& s) { return view(s, s.cast<PyMesh&>().mesh.tris, 3); })
+      .def_property_readonly("quads", [](const py::object& s) { return view(s, s.cast<PyMesh&>().mesh.quads, 4); })
+      .def_property_readonly("tet_region",
+                             [](const py::object& s) { return view(s, s.cast<PyMesh&>().mesh.tet_region, 1); })
+      .def_property_readonly("hex_region",
+                             [](const py::object& s) { return view(s, s.cast<PyMesh&>().mesh.hex_region, 1); })
+      .def_property_readonly("triangle_tag",
+                             [](const py::object& s) { return view(s, s.cast<PyMesh&>().mesh.tri_tag, 1); })
+      .def_property_readonly("quad_tag", [](const py::object& s) { return view(s, s.cast<PyMesh&>().mesh.quad_tag, 1); })
+      .def_property_readonly("triangle_labels",
+                             [](const py::object& s) { return view(s, s.cast<PyMesh&>().mesh.tri_labels, 2); })
+      .def_property_readonly("report", [](const PyMesh& m) { return json_to_py(m.report); })
+      .def_property_readonly("counts", [](const PyMesh& m) {
+        const Mesh& x = m.mesh;
+        py::dict d;
+        d["vertices"] = x.num_vertices(), d["tets"] = x.num_tets(), d["hexes"] = x.num_hexes();
+        d["triangles"] = x.num_tris(), d["quads"] = x.num_quads();
+        return d;
+      });
+
+  m.def("_mesh", &mesh, py::arg("volume"), py::arg("iso"), py::arg("mode"), py::arg("iso2"), py::arg("below"),
+        py::arg("element"), py::arg("outer"), py::arg("radius"), py::arg("topology"), py::arg("max_splits"),
+        py::arg("tol"), py::arg("error"), py::arg("max_size"), py::arg("min_size"), py::arg("refine"),
+        py::arg("size_field"), py::arg("improve"), py::arg("improve_effort"), py::arg("backend"),
+        py::arg("device"), py::arg("check"), py::arg("progress"));
+
+  m.def(
+      "check",
+      [](const PyMesh& m, const std::shared_ptr<PyVolume>& volume, const py::object& iso, const py::object& iso2,
+         const py::object& progress) {
+        // As `ivmesh check`, with its messages.
+        if (!iso.is_none() != bool(volume)) throw usage_error("check: --volume and --iso go together");
+        if (!iso2.is_none() && iso.is_none()) throw usage_error("check: --iso2 needs --iso and --volume");
+        CheckOptions o;
+        if (volume) {
+          o.volume = &volume->volume;
+          o.iso1 = number(iso, "iso");
+          if (!iso2.is_none()) o.iso2 = number(iso2, "iso2");
+        }
+        const ProgressFn sink = python_progress(progress);
+        nlohmann::json r;
+        {
+          py::gil_scoped_release nogil;
+          Progress pr(&sink);
+          pr.begin("check");
+          o.progress = pr.updater();
+          const auto t0 = std::chrono::steady_clock::now();
+          r = check_mesh(m.mesh, o);
+          pr.end(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        }
+        r["ivmesh_version"] = version();
+        return json_to_py(r);
+      },
+      py::arg("mesh"), py::arg("volume") = nullptr, py::arg("iso") = py::none(), py::kw_only(),
+      py::arg("iso2") = py::none(), py::arg("progress") = py::none());
+
+  m.def(
+      "write",
+      [](const PyMesh& m, const std::string& path, bool compress, bool base64, bool ply_ascii) {
+        if (!is_mesh_write_extension(path))
+          throw usage_error("write: " + path + ": unknown mesh extension (use .vtu .msh .mesh .inp .xdmf .off .stl .ply .obj)");
+        check_output_path("write", "", path);
+        MeshWriteOptions o;
+        o.vtu_compress = compress;
+        o.vtu_base64 = base64;
+        o.ply_ascii = ply_ascii;
+        py::gil_scoped_release nogil;
+        write_mesh(path, m.mesh, o);
+      },
+      py::arg("mesh"), py::arg("path"), py::kw_only(), py::arg("compress") = true, py::arg("base64") = false,
+      py::arg("ply_ascii") = false);
+
+  m.def(
+      "read_mesh",
+      [](const std::string& path) {
+        if (!is_mesh_read_extension(path))
+          throw usage_error("read_mesh: cannot read '" + path + "' (readable: .vtu, .msh, .mesh)");
+        auto r = std::make_shared<PyMesh>();
+        py::gil_scoped_release nogil;
+        r->mesh = read_mesh(path);
+        return r;
+      },
+      py::arg("path"));
+}
