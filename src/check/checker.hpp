@@ -83,6 +83,7 @@
 // _misoriented (every region's surface closed, manifold, oriented) replace boundary_open /
 // _nonmanifold / _misoriented.
 #pragma once
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -95,6 +96,8 @@ namespace ivmesh {
 struct CheckOptions {
   const Volume* volume = nullptr;  // with isovalues: report boundary vertices' iso distance
   std::optional<double> iso1, iso2;
+  // Called between the checks, from the calling thread, with the share done (core/progress.hpp).
+  std::function<void(double)> progress;
   // Mesh coordinates are physical (as written); the checker maps them back to index space with the
   // volume's transform for iso distances.
 };
