@@ -313,7 +313,7 @@ std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams 
     if (tols.size() > 1) throw usage_error("--mode labels takes no --tol list");
     validate_params(params);
     std::vector<MeshResult> out;
-    out.push_back(mesh_label_volume(volume, params));
+    out.push_back(mesh_label_volume(volume, params, progress));
     return out;
   }
   bool adaptive = false;

@@ -60,7 +60,7 @@ expect_refusal() {  # expect_refusal WHAT ARGS...: exit 2, one line on stderr, n
   local what=$1; shift
   "$IVMESH" mesh "$@" -o "$tmp/no.vtu" > /dev/null 2> "$tmp/err"; local rc=$?
   [ $rc = 2 ] || fail "$what: exit $rc, want 2"
-  [ "$(wc -l < "$tmp/err")" = 1 ] || fail "$what: stderr is not one line: $(cat "$tmp/err")"
+  [ "$(messages "$tmp/err" | wc -l)" = 1 ] || fail "$what: stderr is not one line: $(cat "$tmp/err")"
   [ ! -e "$tmp/no.vtu" ] || fail "$what left an output file"
 }
 expect_refusal "a float volume" "$tmp/f.raw" --raw --dims 28,28,28 --type float32 --mode labels

@@ -41,24 +41,31 @@ nlohmann::json label_summary(const LabelVolume& lv) {
 
 }  // namespace
 
-MeshResult mesh_label_volume(const Volume& volume, const MeshParams& params) {
+MeshResult mesh_label_volume(const Volume& volume, const MeshParams& params, const ProgressFn& progress) {
   MeshResult r;
+  Progress pr(&progress);
+  pr.begin("labels");
   auto t0 = std::chrono::steady_clock::now();
   const LabelVolume lv = make_label_volume(volume, params.labels);
   r.timings_ms["labels"] = ms_since(t0);
+  pr.end(r.timings_ms["labels"], {{"regions", double(lv.present().size())}});
+  pr.begin("extract");  // the label octree and the tets (reported apart in timings_ms)
   LabelMeshStats st;
   r.mesh = mesh_labels(lv, &st);
   r.timings_ms["octree"] = st.octree_ms;
   r.timings_ms["extract"] = st.extract_ms;
   r.counters = st.counters;
+  pr.end(st.octree_ms + st.extract_ms, {{"tets", double(r.mesh.num_tets())}, {"triangles", double(r.mesh.num_tris())}});
   r.labels = label_summary(lv);
   if (params.element == ElementType::tri) {
     keep_interfaces(r.mesh);
     return r;
   }
+  pr.begin("quality");
   t0 = std::chrono::steady_clock::now();
   r.quality_after = quality_summary(r.mesh, volume);  // no improvement stage in labels mode yet
   r.timings_ms["quality"] = ms_since(t0);
+  pr.end(r.timings_ms["quality"]);
   return r;
 }
 

@@ -2,10 +2,11 @@
 // (selection, minimum size) → labels mesher → quality summaries, as a MeshResult like every mode's.
 // --element tri keeps the interfaces alone: one non-manifold triangle surface with label pairs.
 #pragma once
+#include "core/progress.hpp"
 #include "extract/mesher.hpp"
 
 namespace ivmesh {
 
-MeshResult mesh_label_volume(const Volume& volume, const MeshParams& params);
+MeshResult mesh_label_volume(const Volume& volume, const MeshParams& params, const ProgressFn& progress = {});
 
 }  // namespace ivmesh
