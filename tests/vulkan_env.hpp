@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "octree/backend.hpp"
+#include "device/backend.hpp"
 
 namespace ivmesh::test {
 

@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "cli.hpp"
-#include "octree/backend.hpp"
+#include "device/backend.hpp"
 
 namespace ivmesh::cli {
 

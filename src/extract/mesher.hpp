@@ -13,7 +13,7 @@
 #include "core/volume.hpp"
 #include "core/region.hpp"
 #include "quality/improve.hpp"
-#include "octree/backend.hpp"
+#include "device/backend.hpp"
 #include "octree/leaf_selection.hpp"
 
 namespace ivmesh {

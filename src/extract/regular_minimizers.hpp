@@ -14,7 +14,7 @@
 
 #include "core/volume.hpp"
 #include "core/region.hpp"
-#include "octree/backend.hpp"
+#include "device/backend.hpp"
 #include "octree/octree.hpp"
 
 namespace ivmesh {

@@ -1,54 +1,18 @@
-// Backend selection and the per-cell kernels as the rest of the library calls them (DESIGN §2–3).
-// No Vulkan type appears here: the Vulkan host layer (host/) sits behind an opaque session.
-//
-//   cpu     the reference twins in src/octree/ref/, split over slabs for all cores
-//   vulkan  the compute shaders on a Vulkan device (lavapipe included); any device failure is an
-//           Error{device} with one line naming what failed
-//   auto    a hardware GPU (discrete, then integrated, then virtual) when there is one, never a
-//           CPU-emulated device such as lavapipe, which is slower than the CPU path; without one,
-//           or when the device fails (no loader, no device, out of memory, device lost), the CPU
-//           path, with the one-line reason in BackendChoice::note
-// An explicit device (--device N, or IVMESH_DEVICE when N is not given) is used with vulkan and
-// auto alike, lavapipe included. Both backends give identical arrays. Leaf selection's merge stage
-// (select_device.hpp) runs through the same choice.
+// The octree's classify and scan kernels as the rest of the library calls them (DESIGN §2–3), on
+// the backend a BackendChoice names (device/backend.hpp: cpu runs the reference twins in
+// src/octree/ref/, split over slabs for all cores; vulkan the compute shaders; auto a hardware GPU
+// when there is one, else the CPU path). Both backends give identical arrays.
 #pragma once
 #include <array>
 #include <cstdint>
-#include <map>
-#include <memory>
 #include <span>
-#include <string>
 #include <vector>
 
 #include "core/volume.hpp"
+#include "device/backend.hpp"
 #include "octree/ref/classify.hpp"
 
 namespace ivmesh {
-
-enum class Backend { cpu, vulkan, automatic };
-
-// "cpu" | "vulkan" | "auto"; anything else is a usage Error naming --backend.
-Backend parse_backend(const std::string& name);
-const char* backend_name(Backend b);
-
-struct DeviceSession;  // the Vulkan context, reused between calls (defined in backend.cpp)
-
-struct BackendChoice {
-  Backend requested = Backend::automatic;
-  int device = -1;  // explicit device index; -1: IVMESH_DEVICE if set, else by type
-
-  // Test hooks.
-  bool poison_outputs = false;   // fill every device output with 0xDEADBEEF before dispatching
-  uint64_t max_chunk_bytes = 0;  // split device arrays at this size (0: the device's limit)
-
-  // Filled in by each run_* call.
-  Backend used = Backend::cpu;
-  std::string device_name;                  // the Vulkan device, or "cpu"
-  std::string note;                         // why auto fell back to the CPU path (one line), or ""
-  std::map<std::string, double> device_ms;  // device time per kernel (timestamp queries), summed
-  size_t chunks = 0;                        // slabs the last device run was split into
-  std::shared_ptr<DeviceSession> session;
-};
 
 struct ClassifyResult {
   std::array<int64_t, 3> cells{0, 0, 0};  // (nx−1, ny−1, nz−1)
@@ -63,9 +27,5 @@ ClassifyResult run_classify(const Volume& volume, const ref::ClassifyParams& par
 
 // Exclusive scan (mod 2^32) of `in` into `out` (resized); returns the total.
 uint32_t run_scan(std::span<const uint32_t> in, std::vector<uint32_t>& out, BackendChoice& choice);
-
-// Names of the Vulkan devices the loader lists ("0: llvmpipe (CPU device)"); empty without a
-// loader or device. Never throws.
-std::vector<std::string> list_devices();
 
 }  // namespace ivmesh

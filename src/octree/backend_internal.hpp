@@ -1,10 +1,11 @@
-// What the backend's device drivers (backend.cpp, octree_device.cpp) share. Private to
-// src/octree/*.cpp; names host types only as forward declarations, so it stays Vulkan-free.
+// What the octree's device drivers (backend.cpp, octree_device.cpp, select_device.cpp) share on top
+// of the backend dispatch (device/device_internal.hpp). Private to src/octree/*.cpp; names host
+// types only as forward declarations, so it stays Vulkan-free.
 #pragma once
 #include <cstdint>
 #include <deque>
-#include <functional>
 
+#include "device/device_internal.hpp"
 #include "octree/backend.hpp"
 
 namespace ivmesh::host {
@@ -16,18 +17,12 @@ class Recorder;
 
 namespace ivmesh::detail {
 
-// Runs `device` on the chosen Vulkan device or `cpu`, as choice.requested says; with auto a device
-// Error falls back to `cpu` (the reason in choice.note). Fills choice.used / device_name.
-void run_backend(BackendChoice& choice, const std::function<void(host::Context&)>& device,
-                 const std::function<void()>& cpu);
-void add_timings(BackendChoice& choice, const host::Recorder& rec);
 // Records an exclusive scan of n elements of `in` into `out` (buffers or windows of at most one
 // storage buffer), plus `carry` on every output; element 0 of the returned buffer holds the total
 // of these n elements (without the carry) after submission. Scratch buffers live in `scratch`.
 const host::Buffer& record_scan(host::Context& ctx, host::Recorder& rec, const host::BufferRange& in,
                                 const host::BufferRange& out, uint32_t n, std::deque<host::Buffer>& scratch,
                                 bool poison, uint32_t carry = 0);
-uint32_t read_u32(const host::Buffer& b);
 ClassifyResult classify_device(host::Context& ctx, const Volume& v, const ref::ClassifyParams& params,
                                BackendChoice& choice);
 ClassifyResult classify_cpu(const Volume& v, const ref::ClassifyParams& params);

@@ -5,7 +5,7 @@
 //
 // Big arrays: each array (the volume, every per-cell and per-slot array) is one device buffer, but
 // a kernel binds windows of at most Context::chunk_bytes() (maxStorageBufferRange, or the test
-// hook), so each dispatch runs over chunks of cells (device_chunks.hpp; see host/buffer.hpp for why
+// hook), so each dispatch runs over chunks of cells (device/device_chunks.hpp; see host/buffer.hpp for why
 // windows and not buffer device addresses). Per-cell windows of a chunk [c0, c1) all start at
 // cell c0 rounded down to a multiple of 64 (aligned for every element size, ≤ 256-byte alignment),
 // and the kernels take `first` = c0 minus that start. Kernels that read samples get the chunk's z
@@ -22,7 +22,7 @@
 #include "host/context.hpp"
 #include "host/pipeline.hpp"
 #include "host/recorder.hpp"
-#include "octree/device_chunks.hpp"
+#include "device/device_chunks.hpp"
 #include "octree/octree_internal.hpp"
 #include "octree/ref/decimate.hpp"
 #include "octree/ref/morton.hpp"
@@ -32,7 +32,7 @@ namespace ivmesh::detail {
 
 namespace {
 
-constexpr uint32_t k_poison = 0xDEADBEEFu;
+using detail::k_poison;
 constexpr uint64_t k_cell_align = 64;  // per-cell windows start at multiples of this many cells
 constexpr uint64_t k_qef_bytes = 8 * ref::kQefStride;  // the widest per-cell element
 

@@ -11,12 +11,12 @@
 #include "host/context.hpp"
 #include "host/pipeline.hpp"
 #include "host/recorder.hpp"
-#include "octree/backend_internal.hpp"
+#include "device/device_internal.hpp"
 
 namespace ivmesh {
 namespace {
 
-constexpr uint32_t k_poison = 0xDEADBEEFu;
+using detail::k_poison;
 
 struct SelectPush {
   uint32_t manifold[8];

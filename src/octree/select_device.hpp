@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "octree/backend.hpp"
+#include "device/backend.hpp"
 #include "octree/ref/select_merge.hpp"
 
 namespace ivmesh {

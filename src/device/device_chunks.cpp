@@ -1,4 +1,4 @@
-#include "octree/device_chunks.hpp"
+#include "device/device_chunks.hpp"
 
 #include <algorithm>
 
@@ -40,6 +40,27 @@ std::vector<CellChunk> plan_chunks(uint32_t n, uint64_t max_cells, uint64_t max_
   }
   if (open) chunks.push_back(cur);
   return chunks;
+}
+
+}  // namespace ivmesh::detail
+
+namespace ivmesh::detail {
+
+std::vector<PlaneSlab> plan_slabs(uint32_t nz, uint32_t halo, uint64_t max_planes, const std::string& what) {
+  if (max_planes < 2 * uint64_t(halo) + 1)
+    throw device_error("vulkan: one storage-buffer window holds " + std::to_string(max_planes) + " sample planes, fewer than the " +
+                       std::to_string(2 * uint64_t(halo) + 1) + " that " + what + " reads for one; use --backend cpu");
+  const uint64_t per = max_planes - 2 * uint64_t(halo);
+  std::vector<PlaneSlab> slabs;
+  for (uint64_t z0 = 0; z0 < nz; z0 += per) {
+    PlaneSlab s;
+    s.z0 = uint32_t(z0);
+    s.z1 = uint32_t(std::min<uint64_t>(nz, z0 + per));
+    s.zlo = s.z0 >= halo ? s.z0 - halo : 0;
+    s.zhi = uint32_t(std::min<uint64_t>(nz, uint64_t(s.z1) + halo));
+    slabs.push_back(s);
+  }
+  return slabs;
 }
 
 }  // namespace ivmesh::detail
