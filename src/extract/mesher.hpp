@@ -15,7 +15,7 @@
 #include "core/region.hpp"
 #include "extract/labels/label_volume.hpp"
 #include "quality/improve.hpp"
-#include "octree/backend.hpp"
+#include "device/backend.hpp"
 #include "octree/leaf_selection.hpp"
 
 namespace ivmesh {
