@@ -5,15 +5,8 @@
 #include <cstdint>
 #include <deque>
 
-#include "device/device_internal.hpp"
+#include "device/device_internal.hpp"  // also the host types' forward declarations
 #include "octree/backend.hpp"
-
-namespace ivmesh::host {
-class Buffer;
-struct BufferRange;
-class Context;
-class Recorder;
-}  // namespace ivmesh::host
 
 namespace ivmesh::detail {
 
