@@ -278,8 +278,11 @@ TEST_CASE("labels: selection, minimum size, determinism and refusals", "[labels]
 }
 
 TEST_CASE("labels: the frog, every tissue a closed region", "[labels][data]") {
-  const char* shared = std::getenv("SHARED");
-  const std::string path = std::string(shared ? shared : "../shared") + "/data/frog_tissue_labels.nrrd";
+#ifdef IVMESH_SHARED_DIR
+  const std::string path = std::string(IVMESH_SHARED_DIR) + "/data/frog_tissue_labels.nrrd";
+#else
+  const std::string path = "shared/data/frog_tissue_labels.nrrd";
+#endif
   if (!std::ifstream(path)) {
     WARN("skipped: " << path << " not found");
     return;
