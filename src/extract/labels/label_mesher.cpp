@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "core/hash_map.hpp"
+#include "core/vec3.hpp"
 #include "extract/labels/kuhn_split.hpp"
 #include "extract/labels/label_octree.hpp"
 
@@ -69,13 +70,8 @@ class Emitter {
 };
 
 double Emitter::signed_volume(const std::array<uint32_t, 4>& t) const {
-  const auto d = [&](int i, int a) {
-    const auto& c = a == 0 ? m_.x : a == 1 ? m_.y : m_.z;
-    return c[t[size_t(i)]] - c[t[0]];
-  };
-  const double ax = d(1, 0), ay = d(1, 1), az = d(1, 2), bx = d(2, 0), by = d(2, 1), bz = d(2, 2);
-  const double cx = d(3, 0), cy = d(3, 1), cz = d(3, 2);
-  return ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx);
+  const auto p = [&](int i) { return Vec3{m_.x[t[size_t(i)]], m_.y[t[size_t(i)]], m_.z[t[size_t(i)]]}; };
+  return orient6(p(0), p(1), p(2), p(3));
 }
 
 void Emitter::tet(std::array<uint32_t, 4> t, uint16_t label, bool at_box) {
@@ -238,11 +234,8 @@ void Emitter::split_tet(const std::array<P3, 4>& q, bool at_box) {
 }
 
 double Emitter::abs_volume(const std::array<Pos, 4>& t) const {
-  double d[3][3];
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) d[i][k] = t[size_t(i + 1)][size_t(k)] - t[0][size_t(k)];
-  return std::abs(d[0][0] * (d[1][1] * d[2][2] - d[1][2] * d[2][1]) - d[0][1] * (d[1][0] * d[2][2] - d[1][2] * d[2][0]) +
-                  d[0][2] * (d[1][0] * d[2][1] - d[1][1] * d[2][0]));
+  const auto p = [&](int i) { return Vec3{t[size_t(i)][0], t[size_t(i)][1], t[size_t(i)][2]}; };
+  return std::abs(orient6(p(0), p(1), p(2), p(3)));
 }
 
 // The cut point of Kuhn edge (a, b), labels differing: the midpoint, or where the smoothed

@@ -160,10 +160,7 @@ bool LabelOctree::face_split(int l, const std::array<int64_t, 3>& c, int axis, i
 std::vector<size_t> LabelOctree::leaf_counts() const {
   std::vector<size_t> r(cells_.size(), 0);
   for (int l = 1; l <= top_; ++l)
-    for (uint8_t s : state_[size_t(l)]) {
-      if (s == kLeaf) ++r[size_t(l)];
-      if (s == kInternal && l == 1) r[0] += 8;  // an upper bound at the data's far edge
-    }
+    for (uint8_t s : state_[size_t(l)]) r[size_t(l)] += s == kLeaf;
   return r;
 }
 

@@ -37,7 +37,7 @@ class LabelOctree {
   bool edge_split(int l, const std::array<int64_t, 3>& c, int axis, int sb, int sc) const;
   bool face_split(int l, const std::array<int64_t, 3>& c, int axis, int s) const;
 
-  // Leaves per level (for reports).
+  // Leaves per level ≥ 1 (for reports; entry 0 stays 0).
   std::vector<size_t> leaf_counts() const;
 
  private:
