@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 #include <algorithm>
+#include <cstring>
 #include <numeric>
 #include <set>
 #include <vector>
@@ -62,4 +63,21 @@ inline long long euler_total(const nlohmann::json& r) {
   long long e = 0;
   for (const auto& c : r["boundary"]["components"]) e += c["euler"].get<long long>();
   return e;
+}
+
+// Two meshes equal bit for bit: coordinates, connectivity, regions and tags (not the label pairs).
+inline void require_same_mesh(const ivmesh::Mesh& a, const ivmesh::Mesh& b) {
+  REQUIRE(a.num_vertices() == b.num_vertices());
+  REQUIRE(a.x.size() == b.x.size());
+  REQUIRE(std::memcmp(a.x.data(), b.x.data(), a.x.size() * sizeof(double)) == 0);
+  REQUIRE(std::memcmp(a.y.data(), b.y.data(), a.y.size() * sizeof(double)) == 0);
+  REQUIRE(std::memcmp(a.z.data(), b.z.data(), a.z.size() * sizeof(double)) == 0);
+  REQUIRE(a.tets == b.tets);
+  REQUIRE(a.hexes == b.hexes);
+  REQUIRE(a.tris == b.tris);
+  REQUIRE(a.quads == b.quads);
+  REQUIRE(a.tet_region == b.tet_region);
+  REQUIRE(a.hex_region == b.hex_region);
+  REQUIRE(a.tri_tag == b.tri_tag);
+  REQUIRE(a.quad_tag == b.quad_tag);
 }

@@ -18,6 +18,7 @@
 #include "io/mesh_reader.hpp"
 #include "io/mesh_writer.hpp"
 #include "label_mesh.hpp"
+#include "mesh_validity.hpp"
 
 using namespace ivmesh;
 namespace fs = std::filesystem;
@@ -102,21 +103,6 @@ Mesh tri_surface() {
   return m;
 }
 
-void require_same(const Mesh& a, const Mesh& b) {
-  REQUIRE(a.num_vertices() == b.num_vertices());
-  REQUIRE(a.x.size() == b.x.size());
-  REQUIRE(std::memcmp(a.x.data(), b.x.data(), a.x.size() * sizeof(double)) == 0);
-  REQUIRE(std::memcmp(a.y.data(), b.y.data(), a.y.size() * sizeof(double)) == 0);
-  REQUIRE(std::memcmp(a.z.data(), b.z.data(), a.z.size() * sizeof(double)) == 0);
-  REQUIRE(a.tets == b.tets);
-  REQUIRE(a.hexes == b.hexes);
-  REQUIRE(a.tris == b.tris);
-  REQUIRE(a.quads == b.quads);
-  REQUIRE(a.tet_region == b.tet_region);
-  REQUIRE(a.hex_region == b.hex_region);
-  REQUIRE(a.tri_tag == b.tri_tag);
-  REQUIRE(a.quad_tag == b.quad_tag);
-}
 
 std::string slurp(const std::string& p) {
   std::ifstream in(p, std::ios::binary);
@@ -163,7 +149,7 @@ TEST_CASE("mesh round trips exactly through vtu, vtu base64, msh and medit", "[i
       o.vtu_base64 = ext == ".b64.vtu";
       o.vtu_compress = ext != ".raw.vtu";
       write_mesh(p, m, o);
-      require_same(m, read_mesh(p));
+      require_same_mesh(m, read_mesh(p));
       // Deterministic: writing again gives the same bytes.
       const std::string first = slurp(p);
       write_mesh(p, m, o);
@@ -215,7 +201,7 @@ TEST_CASE("msh has physical names, entities and element blocks", "[io][mesh]") {
   m.tet_region = {0, 0, -3, -3, 7, 7};
   write_mesh(p, m);
   CHECK(slurp(p).find("\"region_-3\"") != std::string::npos);
-  require_same(m, read_mesh(p));
+  require_same_mesh(m, read_mesh(p));
 }
 
 TEST_CASE("other formats have the expected shape", "[io][mesh]") {
@@ -330,7 +316,7 @@ TEST_CASE("a failed write leaves no file; a rewrite replaces the old file", "[io
   const std::string p = dir.file("over.msh");
   write_mesh(p, tet_cube());
   write_mesh(p, hex_pair());
-  require_same(hex_pair(), read_mesh(p));
+  require_same_mesh(hex_pair(), read_mesh(p));
   CHECK(dir.count() == 1);  // no temporaries left behind
 }
 
@@ -476,7 +462,7 @@ TEST_CASE("vtu reader accepts ascii, UInt32 headers, zlib and appended base64", 
   const Mesh m = tet_cube();
   const std::string p = dir.file("foreign.vtu");
   spit(p, foreign_vtu(m));
-  require_same(m, read_mesh(p));
+  require_same_mesh(m, read_mesh(p));
 }
 
 TEST_CASE("base64 decodes separately padded segments", "[io][mesh]") {
@@ -546,7 +532,7 @@ TEST_CASE("labels mode: the label pairs round trip through vtu, msh and medit", 
     o.vtu_base64 = ext == ".b64.vtu";
     write_mesh(p, m, o);
     const Mesh back = read_mesh(p);
-    require_same(m, back);
+    require_same_mesh(m, back);
     CHECK(back.tri_labels == m.tri_labels);
     // What `ivmesh check` sees in the file: eight closed regions, the stored interfaces match.
     const auto r = check_mesh(back);

@@ -147,16 +147,24 @@ std::vector<int> genera(const nlohmann::json& check) {
 
 Mesh mesh_of(const Volume& v, const LabelOptions& o = {}) { return mesh_labels(make_label_volume(v, o)); }
 
+// Labels 1 and 2: balls of radius r touching at the centre of an n³ grid, inside label 3, a slab
+// `margin` samples in from the sides and margin + 3 from the bottom and top; label 9 at (5,5,5)
+// when lone_voxel.
+Volume balls_in_slab(int n, double r, int margin, bool lone_voxel) {
+  return label_image(n, [=](int i, int j, int k) {
+    if (lone_voxel && i == 5 && j == 5 && k == 5) return 9;
+    const double c = (n - 1) / 2.0;
+    if (std::hypot(i - (c - r), j - c, k - c) < r) return 1;
+    if (std::hypot(i - (c + r), j - c, k - c) < r) return 2;
+    const int z = margin + 3;
+    return (i >= margin && i < n - margin && j >= margin && j < n - margin && k >= z && k < n - z) ? 3 : 0;
+  });
+}
+
 }  // namespace
 
 TEST_CASE("labels: two balls touching inside a slab", "[labels]") {
-  const int n = 32;
-  const Volume v = label_image(n, [&](int i, int j, int k) {
-    const double c = 15.5, r = 6;
-    if (std::hypot(i - (c - r), j - c, k - c) < r) return 1;
-    if (std::hypot(i - (c + r), j - c, k - c) < r) return 2;
-    return (i > 2 && i < n - 3 && j > 2 && j < n - 3 && k > 5 && k < n - 6) ? 3 : 0;
-  });
+  const Volume v = balls_in_slab(32, 6, 3, false);
   const LabelVolume lv = make_label_volume(v, {});
   LabelMeshStats stats;
   const Mesh m = mesh_labels(lv, &stats);
@@ -258,11 +266,7 @@ TEST_CASE("labels: selection, minimum size, determinism and refusals", "[labels]
   }
   SECTION("the same input gives the same mesh") {
     const Mesh a = mesh_of(v), b = mesh_of(v);
-    CHECK(a.x == b.x);
-    CHECK(a.y == b.y);
-    CHECK(a.z == b.z);
-    CHECK(a.tets == b.tets);
-    CHECK(a.tris == b.tris);
+    require_same_mesh(a, b);
     CHECK(a.tri_labels == b.tri_labels);
   }
   SECTION("refusals") {
@@ -322,14 +326,7 @@ TEST_CASE("labels: the frog, every tissue a closed region", "[labels][data]") {
 }
 
 TEST_CASE("labels: --smooth-labels keeps volumes and every region", "[labels]") {
-  const int n = 40;
-  const Volume v = label_image(n, [&](int i, int j, int k) {
-    if (i == 5 && j == 5 && k == 5) return 9;
-    const double c = 19.5, r = 7;
-    if (std::hypot(i - (c - r), j - c, k - c) < r) return 1;
-    if (std::hypot(i - (c + r), j - c, k - c) < r) return 2;
-    return (i > 3 && i < n - 4 && j > 3 && j < n - 4 && k > 6 && k < n - 7) ? 3 : 0;
-  });
+  const Volume v = balls_in_slab(40, 7, 4, true);
   const LabelVolume raw = make_label_volume(v, {});
   LabelOptions o;
   o.smooth = 1;
