@@ -23,6 +23,9 @@
 #include "extract/mesher.hpp"
 #include "io/volume_reader.hpp"
 #include "mesh_validity.hpp"
+#include "quality/improve.hpp"
+#include "quality/star.hpp"
+#include "quality/summary.hpp"
 
 using namespace ivmesh;
 
@@ -343,4 +346,107 @@ TEST_CASE("labels: --smooth-labels keeps volumes and every region", "[labels]") 
   size_t off = 0;
   for (size_t i = 0; i < m.num_vertices(); ++i) off += std::fmod(m.x[i] * 2, 1.0) != 0 || std::fmod(m.y[i] * 2, 1.0) != 0;
   CHECK(off > 0);
+}
+
+namespace {
+
+// Each vertex's label pairs, from the interface triangles.
+std::vector<std::set<std::pair<int, int>>> vertex_pairs(const Mesh& m) {
+  std::vector<std::set<std::pair<int, int>>> p(m.num_vertices());
+  for (size_t f = 0; f < m.num_tris(); ++f)
+    for (int k = 0; k < 3; ++k) p[m.tris[3 * f + size_t(k)]].insert({m.tri_labels[2 * f], m.tri_labels[2 * f + 1]});
+  return p;
+}
+
+// Where the junction vertices (on two or more interfaces) are, sorted.
+std::vector<std::array<double, 3>> junctions(const Mesh& m) {
+  const auto p = vertex_pairs(m);
+  std::vector<std::array<double, 3>> at;
+  for (size_t v = 0; v < p.size(); ++v)
+    if (p[v].size() >= 2) at.push_back({m.x[v], m.y[v], m.z[v]});
+  std::sort(at.begin(), at.end());
+  return at;
+}
+
+// The area of each interface (index space).
+std::map<std::pair<int, int>, double> interface_areas(const Mesh& m) {
+  std::map<std::pair<int, int>, double> a;
+  for (size_t f = 0; f < m.num_tris(); ++f) {
+    const uint32_t* c = &m.tris[3 * f];
+    const Vec3 p = vpos(m, c[0]);
+    a[{m.tri_labels[2 * f], m.tri_labels[2 * f + 1]}] += 0.5 * norm(cross(vpos(m, c[1]) - p, vpos(m, c[2]) - p));
+  }
+  return a;
+}
+
+std::map<int, double> region_volumes(const Mesh& m) {
+  std::map<int, double> v;
+  for (size_t t = 0; t < m.num_tets(); ++t) v[m.tet_region[t]] += tet_volume(m, t);
+  return v;
+}
+
+}  // namespace
+
+// Labels meshes' improvement (quality/label_roles.hpp): the regions keep their tets' labels,
+// closed boundaries and volumes; the interfaces their label pairs (and, unsmoothed, where they
+// are: each slid vertex stays in its plane, so every interface keeps its area); junction vertices
+// stay put; the worst dihedral angle rises above a bound measured on this volume (raw 14.04°,
+// improved 14.39°; smoothed: raw 3.09°, improved 5.84°; both asserted with a margin). What bounds
+// it: the worst tets sit on the junction curve of labels 1, 2 and 3, whose vertices stay.
+TEST_CASE("labels: improvement keeps regions, interfaces and junctions", "[labels]") {
+  const Volume v = balls_in_slab(40, 7, 4, true);
+  const double smooth = GENERATE(0.0, 1.0);
+  INFO("--smooth-labels " << smooth);
+  LabelOptions o;
+  o.smooth = smooth;
+  const Mesh raw = mesh_labels(make_label_volume(v, o));
+  Mesh m = raw;
+  ImproveOptions io;
+  io.curved_interfaces = smooth > 0;
+  const ImproveStats st = improve_tets(m, v, io);
+  CHECK(st.smoothed > 0);
+  const auto facts = check_labels_mesh(m);
+  REQUIRE(facts.size() == 4);
+  const auto was = region_volumes(raw);
+  for (const auto& [l, f] : facts) {
+    INFO("label " << l << " volume " << f.volume << " raw " << was.at(l));
+    CHECK(std::abs(f.volume - was.at(l)) <= 0.01 * was.at(l));
+    if (smooth == 0) CHECK(f.volume == Approx(was.at(l)).epsilon(1e-9));
+  }
+  const auto areas = interface_areas(m), raw_areas = interface_areas(raw);
+  REQUIRE(areas.size() == raw_areas.size());
+  for (const auto& [pair, a] : raw_areas) {
+    INFO("interface " << pair.first << "|" << pair.second);
+    REQUIRE(areas.count(pair));
+    if (smooth == 0) CHECK(areas.at(pair) == Approx(a).epsilon(1e-9));
+  }
+  CHECK(junctions(m) == junctions(raw));
+  const double before = quality_summary(raw, v)["dihedral_deg"]["min"], after = quality_summary(m, v)["dihedral_deg"]["min"];
+  INFO("min dihedral raw " << before << ", improved " << after);
+  CHECK(after > before);
+  CHECK(after > (smooth == 0 ? 14.2 : 5.5));
+}
+
+TEST_CASE("labels: the improved mesh is the same on 1 and 2 threads; --no-improve gives the raw mesh", "[labels]") {
+  const Volume v = balls_in_slab(32, 6, 3, true);
+  MeshParams p;
+  p.region.mode = MeshMode::labels;
+  p.labels.smooth = 1;
+  const char* saved = std::getenv("IVMESH_THREADS");
+  const std::string keep = saved ? saved : "";
+  ::setenv("IVMESH_THREADS", "1", 1);
+  const MeshResult one = mesh_volume(v, p);
+  ::setenv("IVMESH_THREADS", "2", 1);
+  const MeshResult two = mesh_volume(v, p);
+  if (saved) ::setenv("IVMESH_THREADS", keep.c_str(), 1);
+  else ::unsetenv("IVMESH_THREADS");
+  REQUIRE(one.counters.at("improve_smoothed") > 0);
+  require_same_mesh(one.mesh, two.mesh);
+  CHECK(one.mesh.tri_labels == two.mesh.tri_labels);
+  p.improve = false;
+  const MeshResult off = mesh_volume(v, p);
+  require_same_mesh(off.mesh, mesh_labels(make_label_volume(v, p.labels)));
+  CHECK(off.counters.count("improve_smoothed") == 0);
+  CHECK(off.quality_after == off.quality_before);
+  CHECK(!(one.quality_after == one.quality_before));
 }

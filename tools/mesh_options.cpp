@@ -89,7 +89,9 @@ MeshParams label_params_from(const Args& args, const std::string& command, MeshP
     if (args.has(o)) throw usage_error(command + ": --" + o + " is not for --mode labels");
   const std::string el = args.get_choice("element", "tet", {"tet", "tri"});
   p.element = el == "tri" ? ElementType::tri : ElementType::tet;
-  p.improve = false;
+  p.improve = !args.has("no-improve");
+  if (!p.improve && p.element != ElementType::tet)
+    throw usage_error(command + ": --no-improve is only for --element tet (surfaces have no improvement stage)");
   p.tol_explicit = args.has("tol");
   if (args.has("labels")) {
     std::string item;

@@ -82,7 +82,12 @@ void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region
   o.progress = progress.updater();
   o.iso1 = region.iso1;
   o.iso2 = region.mode == MeshMode::interval ? region.iso2 : region.iso1;
-  const ImproveStats is = improve_tets(r.mesh, volume, o);
+  improve_counters(r, improve_tets(r.mesh, volume, o));
+}
+
+}  // namespace
+
+void improve_counters(MeshResult& r, const ImproveStats& is) {
   const std::pair<const char*, double> counters[] = {
       {"projected", double(is.projected)},         {"smoothed", double(is.smoothed)},
       {"passes", double(is.passes)},               {"flips23", double(is.flips23)},
@@ -93,8 +98,6 @@ void improve_stage(MeshResult& r, const Volume& volume, const RegionSpec& region
       {"worst_before", is.worst_before},           {"worst_after", is.worst_after}};
   for (const auto& [name, value] : counters) r.counters[std::string("improve_") + name] = value;
 }
-
-}  // namespace
 
 namespace {
 

@@ -70,6 +70,9 @@ struct MeshResult {
   nlohmann::json labels;  // labels mode: {meshed: [label...], dropped: [label...], voxels: {label: n}}
 };
 
+// The improvement's figures as counters improve_NAME (every tet mode's, labels mode's too).
+void improve_counters(MeshResult& r, const ImproveStats& stats);
+
 // Throws usage Error for an impossible parameter combination.
 void validate_params(const MeshParams& params);
 // `progress` (core/progress.hpp) hears each stage begin and end, named as in timings_ms, with the

@@ -8,6 +8,7 @@
 #include "quality/contract.hpp"
 #include "quality/flips.hpp"
 #include "quality/improve_context.hpp"
+#include "quality/label_roles.hpp"
 
 namespace ivmesh {
 
@@ -187,7 +188,8 @@ std::vector<uint32_t> improve_detail::project_boundary(Context& c, double target
 ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
   ImproveStats st;
   if (m.num_tets() == 0) return st;
-  Context c(m, vol, o.iso1, o.iso2);
+  Context c = m.has_label_pairs() ? Context(m, vol, 0, 0, label_vertex_roles(m, vol, o.curved_interfaces))
+                                  : Context(m, vol, o.iso1, o.iso2);
   st.fixed_features = c.roles.features;
   std::vector<float> q = all_qualities(c);
   st.worst_before = *std::min_element(q.begin(), q.end());

@@ -9,7 +9,8 @@
 //     inverts) and no edge ratio in the star rises above its worst before or 10 (the objective
 //     alone trades short edges for angles). Boundary vertices move within their surface
 //     (projected back onto F = α) or cap plane; features, the outer boundary and where tags meet
-//     stay (quality/vertex_roles.hpp). Then rounds of edge contraction (quality/contract.hpp) and
+//     stay (quality/vertex_roles.hpp; labels meshes: quality/label_roles.hpp, interface
+//     vertices in their plane, junctions fixed). Then rounds of edge contraction (quality/contract.hpp) and
 //     of flips and edge removal (quality/flips.hpp) on the tets still below the target.
 // Each pass takes the vertices of the bad tets worst first (by their worst tet, ties by index), in
 // batches: in that order, every vertex that is no neighbour of one already in the batch. A batch's
@@ -38,6 +39,10 @@ inline constexpr int kHighEffort = 4;
 
 struct ImproveOptions {
   double iso1 = 0, iso2 = 0;  // the isovalues of tags 1 and 2
+  // A labels mesh (label pairs on its triangles) takes its roles from them
+  // (quality/label_roles.hpp), with no isosurface: curved, its interfaces are smooth surfaces
+  // (--smooth-labels), on which vertices slide in their tangent plane, a little.
+  bool curved_interfaces = false;
   ImproveEffort effort = ImproveEffort::normal;
   // Called between passes and rounds, from the calling thread, with the share of the stage done
   // (core/progress.hpp); empty: none.

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/field.hpp"
 #include "quality/improve_context.hpp"
@@ -8,7 +9,10 @@
 namespace ivmesh::improve_detail {
 
 Context::Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, bool curves)
-    : m(mesh), vol(volume), frame(volume), iso{iso1, iso2}, roles(vertex_roles(mesh, volume, curves)),
+    : Context(mesh, volume, iso1, iso2, vertex_roles(mesh, volume, curves)) {}
+
+Context::Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, VertexRoles r)
+    : m(mesh), vol(volume), frame(volume), iso{iso1, iso2}, roles(std::move(r)),
       tets(build_stars(mesh.num_vertices(), mesh.tets, 4)), tris(build_stars(mesh.num_vertices(), mesh.tris, 3)),
       hexes(build_stars(mesh.num_vertices(), mesh.hexes, 8)) {}
 
@@ -67,6 +71,7 @@ Vec3 Context::tangential(uint32_t v, Vec3 d) const {
   const Role r = roles.role[v];
   if (r == Role::plane) d[roles.plane_axis[v]] = 0;
   if (r == Role::curve) d = dot(d, roles.curve_dir[v]) * roles.curve_dir[v];
+  if (r == Role::tangent) d = d - dot(d, roles.tangent_n[v]) * roles.tangent_n[v];
   if (r == Role::surface1 || r == Role::surface2) {
     const Vec3 g = interpolant_gradient_index(vol, vpos(m, v));
     const double g2 = norm2(g);
@@ -87,6 +92,13 @@ bool Context::constrain(uint32_t v, Vec3& p) const {
   if (r == Role::curve) {  // within kCurveSlide of where it was: the chord leaves a curved edge
     const Vec3 o = roles.curve_at[v], t = roles.curve_dir[v];
     p = o + std::clamp(dot(p - o, t), -kCurveSlide, kCurveSlide) * t;
+    return true;
+  }
+  if (r == Role::tangent) {  // in its plane, within its slide of where it was
+    const Vec3 o = roles.curve_at[v], n = roles.tangent_n[v];
+    const Vec3 d = (p - o) - dot(p - o, n) * n;
+    const double l = norm(d), cap = roles.tangent_slide[v];
+    p = o + (l > cap ? cap / l : 1.0) * d;
     return true;
   }
   return onto_level(level[v], p, 0.5);

@@ -29,6 +29,8 @@ struct Context {
 
   // curves: feature-curve vertices slide along their curve (hexes) instead of staying.
   Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, bool curves = false);
+  // With roles given (labels meshes: quality/label_roles.hpp).
+  Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, VertexRoles roles);
   // Tet evaluations, counted per thread (each vertex's count is its own, so sums are exact
   // whatever the threads): the work budget.
   static inline thread_local size_t evals = 0;

@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "extract/labels/label_mesher.hpp"
+#include "quality/improve.hpp"
 #include "quality/summary.hpp"
 
 namespace ivmesh {
@@ -61,11 +62,23 @@ MeshResult mesh_label_volume(const Volume& volume, const MeshParams& params, con
     keep_interfaces(r.mesh);
     return r;
   }
-  pr.begin("quality");
-  t0 = std::chrono::steady_clock::now();
-  r.quality_after = quality_summary(r.mesh, volume);  // no improvement stage in labels mode yet
-  r.timings_ms["quality"] = ms_since(t0);
-  pr.end(r.timings_ms["quality"]);
+  auto stage = [&](const char* name, auto run) {
+    pr.begin(name);
+    t0 = std::chrono::steady_clock::now();
+    run();
+    r.timings_ms[name] = ms_since(t0);
+    pr.end(r.timings_ms[name]);
+  };
+  stage("quality_before", [&] { r.quality_before = quality_summary(r.mesh, volume); });
+  if (params.improve)
+    stage("improve", [&] {
+      ImproveOptions o;  // roles from the label pairs (quality/label_roles.hpp)
+      o.effort = params.improve_effort;
+      o.curved_interfaces = params.labels.smooth > 0;
+      o.progress = pr.updater();
+      improve_counters(r, improve_tets(r.mesh, volume, o));
+    });
+  stage("quality_after", [&] { r.quality_after = quality_summary(r.mesh, volume); });
   return r;
 }
 
