@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # ivmesh mesh --mode labels end to end: a labelled image (two touching balls in a slab, a one-voxel
-# label) meshed to MSH and VTU; the checker (ivmesh check) finds the mesh valid; meshfacts counts
+# label) meshed to MSH and VTU, improved (and with --no-improve raw); the checker (ivmesh check) finds the mesh valid; meshfacts counts
 # no inverted tet and no face shared three times; every region of the VTU's `region` array is one
-# of the image's labels; a second run gives the same bytes; --element tri writes the interfaces
+# of the image's labels; the improvement raised the worst tet's quality; a second run, on 1
+# thread instead of 2, gives the same bytes; --element tri writes the interfaces
 # alone; a float volume, an unknown --labels value and options of other modes exit 2 with one
 # line and no output file; --min-voxels names what it dropped.
 set -u
@@ -26,9 +27,10 @@ open(sys.argv[2], "wb").write(struct.pack("<%df" % len(vals), *[float(v) for v i
 PYCODE
 LAB=("$tmp/lab.raw" --raw --dims 28,28,28 --type uint8)
 
-"$IVMESH" mesh "${LAB[@]}" --mode labels -o "$tmp/m.vtu" --report "$tmp/r.json" --quiet || fail "labels mesh exited $?"
-"$IVMESH" mesh "${LAB[@]}" --mode labels -o "$tmp/m2.vtu" --quiet || fail "second labels mesh exited $?"
-cmp -s "$tmp/m.vtu" "$tmp/m2.vtu" || fail "a second run wrote different bytes"
+IVMESH_THREADS=2 "$IVMESH" mesh "${LAB[@]}" --mode labels -o "$tmp/m.vtu" --report "$tmp/r.json" --quiet || fail "labels mesh exited $?"
+IVMESH_THREADS=1 "$IVMESH" mesh "${LAB[@]}" --mode labels -o "$tmp/m2.vtu" --quiet || fail "second labels mesh exited $?"
+cmp -s "$tmp/m.vtu" "$tmp/m2.vtu" || fail "a second run, on 1 thread instead of 2, wrote different bytes"
+"$IVMESH" mesh "${LAB[@]}" --mode labels --no-improve -o "$tmp/raw.vtu" --report "$tmp/raw.json" --quiet || fail "--no-improve exited $?"
 "$IVMESH" check "$tmp/m.vtu" --json > "$tmp/c.json"; rc=$?
 [ $rc = 0 ] || fail "ivmesh check exited $rc on the labels mesh"
 "$PY" - "$tmp/m.vtu" "$tmp/r.json" "$tmp/c.json" "$facts" <<'PYCODE' || fail "labels mesh facts"
@@ -44,6 +46,18 @@ facts = json.loads(subprocess.run([sys.executable, sys.argv[4], sys.argv[1]], ca
                                   text=True, check=True).stdout)
 assert facts["inverted"] == 0, facts
 assert facts["faces_shared_3plus"] == 0, facts
+# The improvement ran (measured before and after, timed), raised the worst tet's objective (the
+# smaller of dihedral sine and Joe-Liu: here Joe-Liu, so the worst angle may dip, 14.04° -> 13.88°)
+# and took most tets below 15 degrees above it (48 -> 17).
+c, below = report["counters"], lambda q: q["tets_below_deg"]["15"]
+assert "improve" in report["timings_ms"] and c["improve_worst_after"] > c["improve_worst_before"], c
+assert below(report["quality_after"]) * 2 < below(report["quality_before"]), report["quality_after"]
+PYCODE
+"$PY" - "$tmp/raw.json" "$tmp/r.json" <<'PYCODE' || fail "--no-improve report"
+import json, sys
+raw, imp = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert "improve" not in raw["timings_ms"], raw["timings_ms"]
+assert raw["quality_after"] == raw["quality_before"] == imp["quality_before"]
 PYCODE
 
 "$IVMESH" mesh "${LAB[@]}" --mode labels --element tri -o "$tmp/s.vtu" --quiet || fail "labels --element tri exited $?"
@@ -69,4 +83,5 @@ expect_refusal "--iso in labels mode" "${LAB[@]}" --mode labels --iso 1
 expect_refusal "--tol in labels mode" "${LAB[@]}" --mode labels --tol 0.5
 expect_refusal "--element hex in labels mode" "${LAB[@]}" --mode labels --element hex
 expect_refusal "--labels without labels mode" "${LAB[@]}" --iso 0.5 --labels 1
+expect_refusal "--no-improve with --element tri" "${LAB[@]}" --mode labels --element tri --no-improve
 cli_finish
