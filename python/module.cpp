@@ -288,21 +288,61 @@ MeshParams::PhysicalBox refine_box(const py::object& o) {
   return b;
 }
 
+py::object run_mesh(const std::shared_ptr<PyVolume>& vol, MeshParams p, const std::vector<double>& tols,
+                    const py::object& tol, bool iso_auto, bool check, const py::object& progress);
+
+// mode="labels", as tools/mesh_options.cpp (label_params_from): no isovalue; tets or the
+// interfaces alone; the label selection, minimum size and smoothing.
+void label_params(MeshParams& p, const py::object& iso, const py::object& element_o, bool improve,
+                  const py::object& labels, const py::object& min_voxels, const py::object& smooth_labels) {
+  if (!iso.is_none()) throw usage_error("mesh: --iso is not for --mode labels");
+  p.element = choice(element_o, "element", "tet", {"tet", "tri"}) == "tri" ? ElementType::tri : ElementType::tet;
+  p.improve = improve;
+  if (!improve && p.element != ElementType::tet)
+    throw usage_error("mesh: --no-improve is only for --element tet (surfaces have no improvement stage)");
+  if (!labels.is_none()) {
+    for (const py::handle h : labels) {
+      const double l = number(py::reinterpret_borrow<py::object>(h), "labels");
+      if (l != std::floor(l) || l < 1) throw usage_error("--labels: labels are positive integers");
+      p.labels.keep.push_back(int64_t(l));
+    }
+    if (p.labels.keep.empty()) throw usage_error("--labels: expected L1,L2,...");
+  }
+  if (!min_voxels.is_none()) p.labels.min_voxels = int64_t(ranged(min_voxels, "min-voxels", 1, double(int64_t(1) << 50)));
+  if (!smooth_labels.is_none()) p.labels.smooth = ranged(smooth_labels, "smooth-labels", 1e-3, 100);
+  validate_params(p);
+}
+
 py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, const py::object& mode_o,
                 const py::object& iso2, bool below, const py::object& element_o, const py::object& outer_o,
                 const py::object& radius, bool topology, const py::object& max_splits, const py::object& tol,
                 const py::object& error, const py::object& max_size, const py::object& min_size,
                 const py::object& refine, const py::object& size_field, bool improve,
                 const py::object& improve_effort, const py::object& backend, const py::object& device, bool check,
-                const py::object& progress) {
+                const py::object& progress, const py::object& labels, const py::object& min_voxels,
+                const py::object& smooth_labels) {
   const Volume& volume = vol->volume;
   // As tools/mesh_options.cpp (mesh_params_from), with its messages.
   MeshParams p;
-  const std::string mode = choice(mode_o, "mode", "interior", {"interior", "exterior", "interval", "surface"});
+  const std::string mode = choice(mode_o, "mode", "interior", {"interior", "exterior", "interval", "surface", "labels"});
   p.region.mode = mode == "interior"   ? MeshMode::interior
                   : mode == "exterior" ? MeshMode::exterior
                   : mode == "interval" ? MeshMode::interval
+                  : mode == "labels"   ? MeshMode::labels
                                        : MeshMode::surface;
+  if (mode == "labels") {
+    const std::pair<const py::object*, const char*> other[] = {
+        {&iso2, "iso2"},         {&outer_o, "outer"},         {&radius, "radius"},     {&max_splits, "max-splits"},
+        {&tol, "tol"},           {&error, "error"},           {&max_size, "max-size"}, {&min_size, "min-size"},
+        {&refine, "refine"},     {&size_field, "size-field"}, {&improve_effort, "improve-effort"}};
+    for (const auto& [o, name] : other)
+      if (!o->is_none()) throw usage_error(std::string("mesh: --") + name + " is not for --mode labels");
+    if (below || !topology) throw usage_error(std::string("mesh: --") + (below ? "below" : "no-topology") + " is not for --mode labels");
+    label_params(p, iso, element_o, improve, labels, min_voxels, smooth_labels);
+    return run_mesh(vol, p, {p.selection.tol}, py::none(), false, check, progress);
+  }
+  for (const auto& [o, name] : {std::pair{&labels, "labels"}, {&min_voxels, "min-voxels"}, {&smooth_labels, "smooth-labels"}})
+    if (!o->is_none()) throw usage_error(std::string("mesh: --") + name + " is for --mode labels");
   if (iso.is_none()) throw usage_error("mesh: --iso is required");
   const bool iso_auto = py::isinstance<py::str>(iso) && iso.cast<std::string>() == "auto";
   if (iso_auto) {
@@ -369,7 +409,12 @@ py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, con
     p.selection.tol = t;
     validate_params(p);
   }
+  return run_mesh(vol, p, tols, tol, iso_auto, check, progress);
+}
 
+py::object run_mesh(const std::shared_ptr<PyVolume>& vol, MeshParams p, const std::vector<double>& tols,
+                    const py::object& tol, bool iso_auto, bool check, const py::object& progress) {
+  const Volume& volume = vol->volume;
   const ProgressFn sink = python_progress(progress);
   std::vector<MeshResult> results;
   std::vector<nlohmann::json> reports;
@@ -539,7 +584,8 @@ PYBIND11_MODULE(_ivmesh, m) {
         py::arg("element"), py::arg("outer"), py::arg("radius"), py::arg("topology"), py::arg("max_splits"),
         py::arg("tol"), py::arg("error"), py::arg("max_size"), py::arg("min_size"), py::arg("refine"),
         py::arg("size_field"), py::arg("improve"), py::arg("improve_effort"), py::arg("backend"),
-        py::arg("device"), py::arg("check"), py::arg("progress"));
+        py::arg("device"), py::arg("check"), py::arg("progress"), py::arg("labels"), py::arg("min_voxels"),
+        py::arg("smooth_labels"));
 
   m.def(
       "check",

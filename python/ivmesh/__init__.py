@@ -125,6 +125,7 @@ _MESH_OPTIONS = {
     "topology": True, "max_splits": None, "tol": None, "error": None, "max_size": None,
     "min_size": None, "refine": None, "size_field": None, "improve": True, "improve_effort": None,
     "backend": None, "device": None, "check": True, "progress": None,
+    "labels": None, "min_voxels": None, "smooth_labels": None,
 }
 
 
@@ -209,7 +210,8 @@ def mesh(volume, iso=None, **options):
     (read with read_volume). iso: the isovalue (the lower one in interval mode), or "auto" for the
     contour spectrum's strongest suggestion. The options are the CLI's, with their defaults:
 
-      mode="interior"      interior | exterior | interval | surface
+      mode="interior"      interior | exterior | interval | surface | labels (an integer array, one
+                           region per nonzero label; no iso; element tet or tri)
       iso2=None            the upper isovalue (interval mode)
       below=False          interior is F <= iso
       element="tet"        tet | hex | tri | quad (surface mode: tri or quad)
@@ -229,6 +231,9 @@ def mesh(volume, iso=None, **options):
       backend="auto"       auto | cpu | vulkan (the mesh is the same on each)
       device=None          the Vulkan device index
       check=True           run the checker: report["check"] (--no-check: False)
+      labels=None          labels mode: mesh only these labels, e.g. [1, 3, 7] (default: all)
+      min_voxels=None      labels mode: drop regions of fewer samples (report["labels"]["dropped"])
+      smooth_labels=None   labels mode: Gaussian sigma (voxels) of each label's indicator
       progress=None        a callable given one dict per stage event: {"stage", "kind" ("begin",
                            "update", "end"), "fraction"} and at the end "ms" and "counts"; True
                            prints one line per finished stage on sys.stderr (print_progress)

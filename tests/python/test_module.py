@@ -107,6 +107,33 @@ class CliEquality(Base):
             with self.subTest(cli=" ".join(cli)):
                 self.compare(vol, cli, py, name="c%d" % i)
 
+    def test_labels(self):
+        """mode="labels" on a numpy integer array: the CLI's mesh of the same image, pairs and all."""
+        z, y, x = np.mgrid[:20, :20, :20]
+        a = np.zeros((20, 20, 20), np.uint8)
+        a[3:17, 3:17, 5:15] = 3
+        a[np.hypot(np.hypot(x - 7.5, y - 9.7), z - 9.6) < 4.5] = 1
+        a[np.hypot(np.hypot(x - 12.5, y - 9.7), z - 9.6) < 4.0] = 2
+        vol = ivmesh.Volume(a, spacing=(1.0, 0.9, 1.1))
+        a.tofile(self.path("lab.raw"))  # as uint8 (write_volume writes float32, which labels mode refuses)
+        out = self.path("lab.vtu")
+        rc, _, err = run_cli("mesh", self.path("lab.raw"), "--raw", "--dims", "20,20,20", "--type", "uint8",
+                             "--spacing", "1,0.9,1.1", "--mode", "labels", "--smooth-labels", "1",
+                             "--labels", "1,2,3", "--out", out, "--quiet")
+        self.assertEqual(rc, 0, err)
+        m = ivmesh.mesh(vol, mode="labels", smooth_labels=1, labels=[1, 2, 3])
+        self.assert_same(m, out)
+        ivmesh.write(m, self.path("lab.py.vtu"))
+        self.assertTrue(filecmp.cmp(out, self.path("lab.py.vtu"), shallow=False), "write() differs from the CLI's file")
+        self.assertTrue(m.report["check"]["valid"])
+        self.assertEqual(sorted(set(m.tet_region.tolist())), [1, 2, 3])
+        pairs = {tuple(p) for p in m.triangle_labels.tolist()}
+        self.assertEqual(pairs, {(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)})  # the balls stick out of the slab
+        self.assertGreater(m.report["counters"]["improve_smoothed"], 0)
+        raw = ivmesh.mesh(vol, mode="labels", smooth_labels=1, labels=[1, 2, 3], improve=False)
+        self.assertNotIn("improve", raw.report["timings_ms"])
+        self.assertEqual(raw.report["quality_after"], m.report["quality_before"])
+
     def test_size_options(self):
         vol = ivmesh.Volume(torus(), spacing=(1.0, 1.0, 1.5))
         size = np.full(torus().shape, 3.0, dtype=np.float32)
@@ -283,6 +310,12 @@ class Errors(Base):
             ivmesh.mesh(v, iso=0, iso2=1)
         with self.assertRaisesRegex(ValueError, "adaptive hexahedral meshes are not supported yet"):
             ivmesh.mesh(v, iso=0, element="hex", tol=1)
+        with self.assertRaisesRegex(ValueError, "--iso is not for --mode labels"):
+            ivmesh.mesh(np.ones((4, 4, 4), np.uint8), iso=0, mode="labels")
+        with self.assertRaisesRegex(ValueError, "needs an integer volume"):
+            ivmesh.mesh(v, mode="labels")
+        with self.assertRaisesRegex(ValueError, "--smooth-labels is for --mode labels"):
+            ivmesh.mesh(v, iso=0, smooth_labels=1)
         with self.assertRaisesRegex(TypeError, r"unexpected keyword argument 'isp' \(did you mean 'iso'\?\)"):
             ivmesh.mesh(v, isp=0)
         with self.assertRaisesRegex(ValueError, "check: --volume and --iso go together"):
