@@ -56,18 +56,20 @@ nlohmann::json bench_tolerances(const Volume& volume, MeshParams p, const std::v
 }
 
 // --mode labels: the labels mesh against the one-surface mesh of the same volume at iso 0.5
-// (every nonzero label as one material), best of `repeat` each (issue 19's speed target: ≤ 2×).
+// (every nonzero label as one material), best of `repeat` each (issue 19's speed target: ≤ 2×),
+// with the labels mesh's extract and improve times (the last run's).
 int bench_labels(const Volume& volume, const std::string& input, const MeshParams& p, int repeat, bool json) {
   MeshParams one;
   one.region.iso1 = 0.5;
   one.backend = p.backend;
-  double labels_ms = 1e300, one_ms = 1e300;
+  double labels_ms = 1e300, one_ms = 1e300, extract_ms = 0, improve_ms = 0;
   size_t labels_tets = 0, one_tets = 0, regions = 0;
   for (int r = 0; r < repeat; ++r) {
     auto t0 = std::chrono::steady_clock::now();
     const MeshResult a = mesh_volume(volume, p);
     labels_ms = std::min(labels_ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     labels_tets = a.mesh.num_tets(), regions = a.labels["meshed"].size();
+    if (a.timings_ms.count("improve")) extract_ms = a.timings_ms.at("extract"), improve_ms = a.timings_ms.at("improve");
     t0 = std::chrono::steady_clock::now();
     const MeshResult b = mesh_volume(volume, one);
     one_ms = std::min(one_ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -75,14 +77,17 @@ int bench_labels(const Volume& volume, const std::string& input, const MeshParam
   }
   nlohmann::json j = {{"input", input},
                       {"dims", volume.dims},
-                      {"labels", {{"ms", labels_ms}, {"tets", labels_tets}, {"regions", regions}}},
+                      {"labels", {{"ms", labels_ms}, {"tets", labels_tets}, {"regions", regions},
+                                  {"extract_ms", extract_ms}, {"improve_ms", improve_ms}}},
                       {"one_surface_iso_0_5", {{"ms", one_ms}, {"tets", one_tets}}},
                       {"labels_over_one_surface", one_ms > 0 ? labels_ms / one_ms : 0.0},
                       {"peak_rss_bytes", peak_rss_bytes()}};
   if (json) std::printf("%s\n", j.dump(2).c_str());
   else
-    std::printf("bench %s: labels %.0f ms (%zu tets, %zu regions); one surface at 0.5 %.0f ms (%zu tets); ratio %.2f\n",
-                input.c_str(), labels_ms, labels_tets, regions, one_ms, one_tets, j["labels_over_one_surface"].get<double>());
+    std::printf("bench %s: labels %.0f ms (%zu tets, %zu regions; extract %.0f ms, improve %.0f ms); one surface at 0.5 "
+                "%.0f ms (%zu tets); ratio %.2f\n",
+                input.c_str(), labels_ms, labels_tets, regions, extract_ms, improve_ms, one_ms, one_tets,
+                j["labels_over_one_surface"].get<double>());
   return 0;
 }
 
