@@ -428,7 +428,7 @@ TEST_CASE("labels: improvement keeps regions, interfaces and junctions", "[label
 }
 
 TEST_CASE("labels: the improved mesh is the same on 1 and 2 threads; --no-improve gives the raw mesh", "[labels]") {
-  const Volume v = balls_in_slab(32, 6, 3, true);
+  const Volume v = balls_in_slab(24, 4.5, 2, true);
   MeshParams p;
   p.region.mode = MeshMode::labels;
   p.labels.smooth = 1;

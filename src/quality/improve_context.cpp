@@ -91,13 +91,14 @@ bool Context::constrain(uint32_t v, Vec3& p) const {
   if (r == Role::interior) return true;
   if (r == Role::curve) {  // within kCurveSlide of where it was: the chord leaves a curved edge
     const Vec3 o = roles.curve_at[v], t = roles.curve_dir[v];
-    p = o + std::clamp(dot(p - o, t), -kCurveSlide, kCurveSlide) * t;
+    const double cap = roles.slide.empty() ? kCurveSlide : roles.slide[v];
+    p = o + std::clamp(dot(p - o, t), -cap, cap) * t;
     return true;
   }
   if (r == Role::tangent) {  // in its plane, within its slide of where it was
     const Vec3 o = roles.curve_at[v], n = roles.tangent_n[v];
     const Vec3 d = (p - o) - dot(p - o, n) * n;
-    const double l = norm(d), cap = roles.tangent_slide[v];
+    const double l = norm(d), cap = roles.slide[v];
     p = o + (l > cap ? cap / l : 1.0) * d;
     return true;
   }

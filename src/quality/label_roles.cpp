@@ -33,6 +33,27 @@ Vec3 tri_normal(const Mesh& m, uint32_t f) {
   return cross(vpos(m, c[1]) - vpos(m, c[0]), vpos(m, c[2]) - vpos(m, c[0]));
 }
 
+// The direction of the crease through v when its triangles lie in exactly two planes through it
+// (a voxel step's or chamfer's edge: moving along it keeps every triangle in its plane); zero
+// otherwise.
+Vec3 crease_direction(const Mesh& m, const Stars& tris, uint32_t v) {
+  std::vector<Vec3> planes;
+  for (const uint32_t* f = tris.begin(v); f != tris.end(v); ++f) {
+    const Vec3 n = tri_normal(m, *f);
+    if (!(norm(n) > 0)) return {};
+    const Vec3 u = (1.0 / norm(n)) * n;
+    bool known = false;
+    for (const Vec3& q : planes) known = known || norm2(u - q) <= 1e-18;
+    if (!known) planes.push_back(u);
+    if (planes.size() > 2) return {};
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(dot(vpos(m, m.tris[3 * size_t(*f) + size_t(k)]) - vpos(m, v), u)) > 1e-9) return {};
+  }
+  if (planes.size() != 2) return {};
+  const Vec3 d = cross(planes[0], planes[1]);
+  return norm(d) > 1e-6 ? (1.0 / norm(d)) * d : Vec3{};
+}
+
 // How v may slide on its one interface: the unit normal of its plane and the bound, or a zero
 // normal when it stays (a crease, a fan that is no disk's worth of consistently turned faces).
 std::pair<Vec3, double> slide_plane(const Mesh& m, const Stars& tris, uint32_t v, bool curved) {
@@ -72,18 +93,22 @@ VertexRoles label_vertex_roles(const Mesh& m, const Volume& vol, bool curved) {
   r.plane_axis.assign(nv, 0);
   r.curve_at.assign(nv, Vec3{});
   r.tangent_n.assign(nv, Vec3{});
-  r.tangent_slide.assign(nv, 0);
+  r.slide.assign(nv, 0);
+  r.curve_dir.assign(nv, Vec3{});
   for (uint32_t v = 0; v < nv; ++v) {
     if (pair[v] == -1) {
       if (region[v] >= 0) r.role[v] = Role::interior;
       continue;
     }
     const auto [n, slide] = pair[v] >= 0 && !on_box(m, vol, v) ? slide_plane(m, tris, v, curved) : std::pair{Vec3{}, 0.0};
-    if (!(slide > 0)) {
-      ++r.features;
+    r.curve_at[v] = vpos(m, v);
+    if (slide > 0) {
+      r.role[v] = Role::tangent, r.tangent_n[v] = n, r.slide[v] = slide;
       continue;
     }
-    r.role[v] = Role::tangent, r.curve_at[v] = vpos(m, v), r.tangent_n[v] = n, r.tangent_slide[v] = slide;
+    const Vec3 d = pair[v] >= 0 && !on_box(m, vol, v) ? crease_direction(m, tris, v) : Vec3{};
+    if (norm(d) > 0) r.role[v] = Role::curve, r.curve_dir[v] = d, r.slide[v] = std::numeric_limits<double>::infinity();
+    else ++r.features;
   }
   return r;
 }

@@ -7,7 +7,10 @@
 //    kTangentDeg of the fan's): slides in the fan's tangent plane, at most kTangentSlide from
 //    where it was (on a radius R it leaves the surface by about kTangentSlide² / 2R), and no
 //    farther than leaves any of its triangles' planes by kTangentOff;
-//  - the rest stay: junction curves and points (two or more pairs), the volume's box, creases.
+//  - on a crease of one interface, its triangles in exactly two planes through it (voxel steps,
+//    chamfers): slides along the crease line (each triangle stays in its plane);
+//  - the rest stay: junction curves and points (two or more pairs), the volume's box, other
+//    creases and corners.
 // Index space throughout (the volume's affine frame keeps planes planes).
 #pragma once
 #include "quality/vertex_roles.hpp"

@@ -20,7 +20,8 @@ inline constexpr double kFeatureDeg = 150;
 // curve (only when asked for, hexes): a vertex on a feature curve (two sharp edges, one surface),
 // which slides along the curve's chord through it, curve_dir, and so keeps the feature.
 // tangent (labels meshes, quality/label_roles.hpp): a vertex on one interface, which slides in the
-// plane through where it was (curve_at) normal to tangent_n, at most tangent_slide[v] from there.
+// plane through where it was (curve_at) normal to tangent_n, at most slide[v] from there (labels
+// meshes' curve vertices, on the crease of two planes, likewise slide at most slide[v]).
 enum class Role : uint8_t { interior, surface1, surface2, plane, fixed, curve, tangent };
 
 struct VertexRoles {
@@ -30,7 +31,7 @@ struct VertexRoles {
   std::vector<Vec3> curve_dir;      // for Role::curve: the unit direction it slides along
   std::vector<Vec3> curve_at;       // and where it was (Role::curve and Role::tangent)
   std::vector<Vec3> tangent_n;      // for Role::tangent: the unit normal of its plane
-  std::vector<double> tangent_slide;  // and how far it may go from curve_at (index units)
+  std::vector<double> slide;        // empty, or how far a tangent or curve vertex may go from curve_at (index units)
 };
 
 // How far a curve vertex may slide from where it was (index units): on a rim of radius R the
