@@ -427,7 +427,7 @@ TEST_CASE("labels: improvement keeps regions, interfaces and junctions", "[label
   CHECK(after > (smooth == 0 ? 14.2 : 5.5));
 }
 
-TEST_CASE("labels: the improved mesh is the same on 1 and 2 threads; --no-improve gives the raw mesh", "[labels]") {
+TEST_CASE("labels: the improved mesh is the same on 1 and 2 threads, and --no-improve gives the raw mesh", "[labels]") {
   const Volume v = balls_in_slab(24, 4.5, 2, true);
   MeshParams p;
   p.region.mode = MeshMode::labels;

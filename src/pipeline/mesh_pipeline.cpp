@@ -22,6 +22,7 @@ nlohmann::json mesh_parameters_json(const MeshParams& p, const std::string& out)
     nlohmann::json j = {{"mode", "labels"}, {"element", to_string(p.element)}, {"output", out}, {"min_voxels", p.labels.min_voxels}};
     if (!p.labels.keep.empty()) j["labels"] = p.labels.keep;
     if (p.labels.smooth > 0) j["smooth_labels_voxels"] = p.labels.smooth;
+    if (p.element == ElementType::tet) j["improve_effort"] = p.improve ? "normal" : "off";
     return j;
   }
   nlohmann::json j = {{"mode", to_string(p.region.mode)}, {"iso", p.region.iso1},
