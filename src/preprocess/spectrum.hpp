@@ -4,9 +4,9 @@
 //
 // The field is the samples' piecewise-linear interpolant on the Freudenthal split of each voxel
 // cell into 6 tets around its main diagonal (the contour spectrum's own setting). Per tet every
-// quantity is exact: F is linear there, so the section F = α is a triangle or a quadrilateral whose
-// area is computed from its corners, the volume above α follows from the same crossings, and
-// |∇F| is constant. Under refinement of the sampling this converges to the trilinear field's
+// quantity is exact and closed-form in the four sorted values alone: F is linear there, so the
+// volume below α is the CDF of a quadratic B-spline with those knots, the section's area is |∇F|
+// times its density (coarea), and |∇F| is constant. Under refinement of the sampling this converges to the trilinear field's
 // figures. On a 65³ sphere SDF the volume is within 0.1% of 4/3πr³ at a radius of 25 voxels and
 // 1.3% at 6 (the interpolant rounds the cone of |x| at the centre), the area within half that.
 //
