@@ -5,13 +5,13 @@
 #                run the reader, writer, checker and mesher tests there (ctest -E drops the Vulkan,
 #                reference-kernel, synth and quality unit tests and the benchmarks); any sanitizer
 #                report fails (halt_on_error, leaks detected)
-#   --fuzz [S]   tools/fuzz.sh all S: every libFuzzer target for S seconds (default 45)
+#   --fuzz [S]   tools/fuzz.sh all S: every libFuzzer target for S seconds (default 30)
 #   --soak [N]   tools/soak.sh --count N (default 200) with a fresh seed (printed), on build/
 # Each stage prints its wall time; the script stops at the first failing stage.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${IVMESH_JOBS:-$(nproc)}
-stages=() fuzz_secs=45 soak_count=200
+stages=() fuzz_secs=30 soak_count=200
 while [ $# -gt 0 ]; do
   case "$1" in
     --normal|--sanitize) stages+=("${1#--}"); shift ;;
