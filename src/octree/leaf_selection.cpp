@@ -12,6 +12,7 @@
 #include "octree/ref/morton.hpp"
 #include "octree/ref/qef_leaf.hpp"
 #include "octree/ref/select_merge.hpp"
+#include "octree/size_limits.hpp"
 
 namespace ivmesh {
 namespace {
@@ -48,9 +49,9 @@ struct Grid {
 // trilinear field) and the size limits stay here; the merge rules are ref/select_merge's.
 class Selector {
  public:
-  Selector(const FieldSampler& s, const SelectionParams& p, int out1_surface) : s_(s), p_(p) {
+  Selector(const FieldSampler& s, const SelectionParams& p, int out1_surface)
+      : s_(s), p_(p), top_(levels_of(s)), limits_(p, voxel_cells(s), top_) {
     for (int a = 0; a < 3; ++a) nv_[a] = s.volume().dims[a] - 1;
-    top_ = ref::octree_levels(nv_[0], nv_[1], nv_[2]);
     for (int m = 0; m <= top_; ++m) {
       Grid g;
       for (int a = 0; a < 3; ++a) g.d[a] = (nv_[a] + (int64_t(1) << m) - 1) >> m;
@@ -70,17 +71,22 @@ class Selector {
   SelectMergeInput take_input() { return std::move(in_); }
 
  private:
-  double size_limit(int m, int64_t a, int64_t b, int64_t c) const;
+  static std::array<int64_t, 3> voxel_cells(const FieldSampler& s) {
+    return {s.volume().dims[0] - 1, s.volume().dims[1] - 1, s.volume().dims[2] - 1};
+  }
+  static int levels_of(const FieldSampler& s) {
+    const auto c = voxel_cells(s);
+    return ref::octree_levels(c[0], c[1], c[2]);
+  }
   double iso_offset(int m, uint32_t key, const double x[3]) const;
-  void set_field_min();
 
   const FieldSampler& s_;
   const SelectionParams& p_;
   int64_t nv_[3];
   int top_;
+  SizeLimits limits_;
   std::vector<Grid> grids_;
-  SelectMergeInput in_;                        // in_.flags[m ≥ 1]: flags per cell
-  std::vector<std::vector<float>> field_min_;  // [m]: least size-field value over the cell's samples
+  SelectMergeInput in_;  // in_.flags[m ≥ 1]: flags per cell
 };
 
 // First-order distance (voxels) of a cell's minimiser from the nearest of the region's isosurfaces.
@@ -99,17 +105,6 @@ double Selector::iso_offset(int m, uint32_t key, const double x[3]) const {
   double d = std::abs(f - r.iso1);
   if (r.mode == MeshMode::interval) d = std::min(d, std::abs(f - r.iso2));
   return d / std::max(g, 1e-12);
-}
-
-double Selector::size_limit(int m, int64_t a, int64_t b, int64_t c) const {
-  double limit = p_.max_size > 0 ? p_.max_size : 1e300;
-  const double s = double(int64_t(1) << m);
-  const Vec3 lo(double(a) * s, double(b) * s, double(c) * s), hi = lo + Vec3(s, s, s);
-  for (const RefineBox& r : p_.refine)
-    if (lo.x < r.hi.x && r.lo.x < hi.x && lo.y < r.hi.y && r.lo.y < hi.y && lo.z < r.hi.z && r.lo.z < hi.z)
-      limit = std::min(limit, r.size);
-  if (!field_min_.empty()) limit = std::min(limit, double(field_min_[size_t(m)][grids_[size_t(m)].at(a, b, c)]));
-  return limit;
 }
 
 void Selector::set_octree_flags(const OctreeResult& o) {
@@ -154,45 +149,17 @@ void Selector::set_octree_flags(const OctreeResult& o) {
   }
 }
 
-// Least size-field value over each cell's samples, level by level.
-void Selector::set_field_min() {
-  const Volume& f = *p_.size_field;
-  const Grid& g0 = grids_[0];
-  field_min_.assign(size_t(top_ + 1), {});
-  field_min_[0].resize(g0.size());
-  for (int64_t k = 0; k < g0.d[2]; ++k)
-    for (int64_t j = 0; j < g0.d[1]; ++j)
-      for (int64_t i = 0; i < g0.d[0]; ++i) {
-        float v = 1e30f;
-        for (int q = 0; q < 8; ++q)
-          v = std::min(v, f.data[size_t((i + (q & 1)) + f.dims[0] * ((j + ((q >> 1) & 1)) + f.dims[1] * (k + (q >> 2))))]);
-        field_min_[0][g0.at(i, j, k)] = v;
-      }
-  for (int m = 1; m <= top_; ++m) {
-    const Grid &g = grids_[size_t(m)], &gc = grids_[size_t(m - 1)];
-    field_min_[size_t(m)].assign(g.size(), 1e30f);
-    for (int64_t c = 0; c < gc.d[2]; ++c)
-      for (int64_t b = 0; b < gc.d[1]; ++b)
-        for (int64_t a = 0; a < gc.d[0]; ++a) {
-          float& v = field_min_[size_t(m)][g.at(a >> 1, b >> 1, c >> 1)];
-          v = std::min(v, field_min_[size_t(m - 1)][gc.at(a, b, c)]);
-        }
-  }
-}
-
 // kSelTooBig where a level-m cell is larger than --max-size, a --refine box or the size field
 // allow (after set_octree_flags).
 void Selector::set_size_flags() {
-  if (p_.size_field) set_field_min();
   for (int m = 1; m <= top_; ++m) {
-    const double s = double(int64_t(1) << m);
-    if (p_.refine.empty() && !p_.size_field && !(p_.max_size > 0 && s > p_.max_size)) continue;
+    if (!limits_.limits_level(m)) continue;
     const Grid& g = grids_[size_t(m)];
     parallel_slabs(size_t(g.d[2]), thread_count(), [&](int, size_t cb, size_t ce) {
       for (int64_t c = int64_t(cb); c < int64_t(ce); ++c)
         for (int64_t b = 0; b < g.d[1]; ++b)
           for (int64_t a = 0; a < g.d[0]; ++a)
-            if (s > size_limit(m, a, b, c)) in_.flags[size_t(m)][g.at(a, b, c)] |= uint8_t(ref::kSelTooBig);
+            if (limits_.too_big(m, a, b, c)) in_.flags[size_t(m)][g.at(a, b, c)] |= uint8_t(ref::kSelTooBig);
     });
   }
 }
@@ -267,11 +234,7 @@ bool LevelMinimizers::find(const Leaf& l, Vec3& x) const {
 
 SelectMergeInput select_merge_input(const FieldSampler& sampler, const OctreeResult& octree,
                                     const SelectionParams& params, int out1_surface) {
-  if (params.size_field) {
-    for (int a = 0; a < 3; ++a)
-      if (params.size_field->dims[a] != sampler.volume().dims[a])
-        throw usage_error("--size-field: its grid must match the volume's dims");
-  }
+  check_size_field(params, sampler.volume().dims);
   Selector sel(sampler, params, out1_surface);
   sel.set_octree_flags(octree);
   sel.set_size_flags();
