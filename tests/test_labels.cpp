@@ -281,6 +281,68 @@ TEST_CASE("labels: selection, minimum size, determinism and refusals", "[labels]
   }
 }
 
+namespace {
+// The longest edge of the tets of regions `where` picks by centroid.
+double longest_tet_edge(const Mesh& m, const std::function<bool(Vec3)>& where) {
+  double worst = 0;
+  for (size_t t = 0; t < m.num_tets(); ++t) {
+    Vec3 p[4], c(0, 0, 0);
+    for (int q = 0; q < 4; ++q) p[q] = Vec3(m.x[m.tets[4 * t + size_t(q)]], m.y[m.tets[4 * t + size_t(q)]], m.z[m.tets[4 * t + size_t(q)]]), c = c + 0.25 * p[q];
+    if (!where(c)) continue;
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) worst = std::max(worst, norm(p[a] - p[b]));
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("labels: --max-size, --refine and --size-field bound the uniform regions' cells", "[labels]") {
+  // Two slabs of 40³ samples: big uniform regions, coarse cells of 8 voxels and more by default.
+  const Volume v = label_image(40, [](int, int, int k) { return k < 20 ? 1 : 2; });
+  const LabelVolume lv = make_label_volume(v, {});
+  auto all = [](Vec3) { return true; };
+  const Mesh free = mesh_labels(lv);
+  INFO("longest edge without limits " << longest_tet_edge(free, all));
+  REQUIRE(longest_tet_edge(free, all) > 8);
+  // A leaf of edge S is coned to its centre from triangles of its faces: edges ≤ √2·S; the voxel
+  // cells at the interface are cut on their Kuhn tets: edges ≤ √3.
+  SelectionParams cap;
+  cap.max_size = 2;
+  const Mesh capped = mesh_labels(lv, nullptr, &cap);
+  check_labels_mesh(capped);
+  CHECK(longest_tet_edge(capped, all) <= 2 * std::sqrt(2.0) + 1e-9);
+  CHECK(capped.num_tets() > free.num_tets());
+
+  SelectionParams box;
+  box.refine.push_back({{4, 4, 4}, {16, 16, 16}, 1.0});  // index space
+  const Mesh refined = mesh_labels(lv, nullptr, &box);
+  check_labels_mesh(refined);
+  auto inside = [](Vec3 x) { return x.x > 5 && x.x < 15 && x.y > 5 && x.y < 15 && x.z > 5 && x.z < 15; };
+  CHECK(longest_tet_edge(refined, inside) <= std::sqrt(3.0) + 1e-9);
+  CHECK(longest_tet_edge(refined, [](Vec3 x) { return x.x > 24 && x.z > 24; }) > 4);
+
+  SelectionParams graded;
+  Volume field = v;
+  for (int64_t k = 0; k < 40; ++k)
+    for (int64_t j = 0; j < 40; ++j)
+      for (int64_t i = 0; i < 40; ++i) field.at(i, j, k) = i < 20 ? 2.0f : 16.0f;
+  graded.size_field = &field;
+  const Mesh g = mesh_labels(lv, nullptr, &graded);
+  check_labels_mesh(g);
+  CHECK(longest_tet_edge(g, [](Vec3 x) { return x.x < 18; }) <= 2 * std::sqrt(2.0) + 1e-9);
+  CHECK(longest_tet_edge(g, [](Vec3 x) { return x.x > 22; }) > 4);
+  // The regions stay as they were: the limits only split uniform cells.
+  const auto before = check_labels_mesh(free);
+  for (const Mesh* m : {&capped, &refined, &g}) {
+    const auto facts = check_labels_mesh(*m);
+    for (int l : {1, 2}) CHECK(facts.at(l).volume == Approx(before.at(l).volume).epsilon(1e-12));
+  }
+  Volume wrong = field;
+  wrong.dims[0] = 39;
+  graded.size_field = &wrong;
+  CHECK_THROWS_WITH(mesh_labels(lv, nullptr, &graded), Catch::Contains("--size-field"));
+}
+
 TEST_CASE("labels: the frog, every tissue a closed region", "[labels][data]") {
 #ifdef IVMESH_SHARED_DIR
   const std::string path = std::string(IVMESH_SHARED_DIR) + "/data/frog_tissue_labels.nrrd";

@@ -53,16 +53,9 @@ std::vector<std::string> tol_list_from(const Args& args) {
 
 namespace {
 
-void parse_selection(const Args& args, MeshParams& p) {
+// --max-size, --min-size, --refine, --size-field.
+void parse_sizes(const Args& args, MeshParams& p) {
   SelectionParams& s = p.selection;
-  p.tol_explicit = args.has("tol");
-  const std::vector<std::string> tols = tol_list_from(args);
-  s.tol = parse_double(tols[0], "--tol");
-  for (const std::string& t : tols) {
-    const double v = parse_double(t, "--tol");
-    if (v < 0) throw usage_error("--tol: " + t + " is negative; give a tolerance >= 0 in voxels (0: uniform)");
-  }
-  s.error = args.get_choice("error", "qef", {"eq5", "qef"}) == "eq5" ? ErrorMeasure::eq5 : ErrorMeasure::qef;
   s.max_size = args.get_double("max-size", 0, 1, 1e6);
   s.min_size = args.get_double("min-size", 0, 1, 1e6);
   for (const std::string& r : args.get_all("refine")) {
@@ -82,10 +75,23 @@ void parse_selection(const Args& args, MeshParams& p) {
   }
 }
 
+void parse_selection(const Args& args, MeshParams& p) {
+  SelectionParams& s = p.selection;
+  p.tol_explicit = args.has("tol");
+  const std::vector<std::string> tols = tol_list_from(args);
+  s.tol = parse_double(tols[0], "--tol");
+  for (const std::string& t : tols) {
+    const double v = parse_double(t, "--tol");
+    if (v < 0) throw usage_error("--tol: " + t + " is negative; give a tolerance >= 0 in voxels (0: uniform)");
+  }
+  s.error = args.get_choice("error", "qef", {"eq5", "qef"}) == "eq5" ? ErrorMeasure::eq5 : ErrorMeasure::qef;
+  parse_sizes(args, p);
+}
+
 // --mode labels: no isovalue; tets or the interfaces alone; the label selection.
 MeshParams label_params_from(const Args& args, const std::string& command, MeshParams p) {
   for (const char* o : {"iso", "iso2", "below", "outer", "radius", "no-topology", "max-splits", "improve-effort", "error",
-                        "refine", "size-field", "max-size", "min-size", "no-pillow"})
+                        "min-size", "no-pillow"})
     if (args.has(o)) throw usage_error(command + ": --" + o + " is not for --mode labels");
   const std::string el = args.get_choice("element", "tet", {"tet", "tri"});
   p.element = el == "tri" ? ElementType::tri : ElementType::tet;
@@ -101,6 +107,7 @@ MeshParams label_params_from(const Args& args, const std::string& command, MeshP
     }
     if (p.labels.keep.empty() || args.get("labels").back() == ',') throw usage_error("--labels: expected L1,L2,...");
   }
+  parse_sizes(args, p);  // max-size, refine, size-field: the coarse cells of uniform regions
   p.labels.min_voxels = args.get_int("min-voxels", 1, 1, int64_t(1) << 50);
   p.labels.smooth = args.get_double("smooth-labels", 0, 1e-3, 100);
   return p;

@@ -47,9 +47,11 @@ void validate_params(const MeshParams& p) {
   if (p.region.mode == MeshMode::labels) {
     if (p.element != ElementType::tet && p.element != ElementType::tri)
       throw usage_error("--mode labels makes tets (--element tet) or the interfaces alone (--element tri)");
-    if (p.tol_explicit || has_size_option(p))
-      throw usage_error("--mode labels takes no --tol or size option yet: interfaces stay at voxel resolution and "
-                        "uniform regions are coarse cells");
+    if (p.tol_explicit)
+      throw usage_error("--mode labels takes no --tol: interfaces stay at voxel resolution (the size options "
+                        "--max-size, --refine and --size-field bound the coarse cells of uniform regions)");
+    if (s.min_size > 0)
+      throw usage_error("--mode labels takes no --min-size: cells with several labels stay voxel cells");
   }
 }
 
@@ -312,6 +314,8 @@ std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams 
   if (params.region.mode == MeshMode::labels) {
     if (tols.size() > 1) throw usage_error("--mode labels takes no --tol list");
     validate_params(params);
+    for (const auto& b : params.refine) params.selection.refine.push_back(to_index_box(b, volume));
+    params.selection.size_field = params.size_field.get();
     std::vector<MeshResult> out;
     out.push_back(mesh_label_volume(volume, params, progress));
     return out;

@@ -15,6 +15,15 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// --max-size, --min-size, --refine, --size-field, where given.
+void add_size_options(const MeshParams& p, nlohmann::json& j) {
+  if (p.selection.max_size > 0) j["max_size_voxels"] = p.selection.max_size;
+  if (p.selection.min_size > 0) j["min_size_voxels"] = p.selection.min_size;
+  for (const auto& b : p.refine)
+    j["refine"].push_back({{"lo", b.lo}, {"hi", b.hi}, {"size_voxels", b.size}, {"box_unit", "physical"}});
+  if (p.size_field) j["size_field"] = "given (voxels)";
+}
+
 }  // namespace
 
 nlohmann::json mesh_parameters_json(const MeshParams& p, const std::string& out) {
@@ -22,6 +31,7 @@ nlohmann::json mesh_parameters_json(const MeshParams& p, const std::string& out)
     nlohmann::json j = {{"mode", "labels"}, {"element", to_string(p.element)}, {"output", out}, {"min_voxels", p.labels.min_voxels}};
     if (!p.labels.keep.empty()) j["labels"] = p.labels.keep;
     if (p.labels.smooth > 0) j["smooth_labels_voxels"] = p.labels.smooth;
+    add_size_options(p, j);
     return j;
   }
   nlohmann::json j = {{"mode", to_string(p.region.mode)}, {"iso", p.region.iso1},
@@ -31,11 +41,7 @@ nlohmann::json mesh_parameters_json(const MeshParams& p, const std::string& out)
   if (p.region.mode == MeshMode::interval) j["iso2"] = p.region.iso2;
   if (p.element == ElementType::tet) j["improve_effort"] = !p.improve ? "off" : p.improve_effort == ImproveEffort::high ? "high" : "normal";
   if (p.region.mode == MeshMode::exterior) j["outer"] = p.region.outer == OuterKind::box ? "box" : "sphere";
-  if (p.selection.max_size > 0) j["max_size_voxels"] = p.selection.max_size;
-  if (p.selection.min_size > 0) j["min_size_voxels"] = p.selection.min_size;
-  for (const auto& b : p.refine)
-    j["refine"].push_back({{"lo", b.lo}, {"hi", b.hi}, {"size_voxels", b.size}, {"box_unit", "physical"}});
-  if (p.size_field) j["size_field"] = "given (voxels)";
+  add_size_options(p, j);
   return j;
 }
 

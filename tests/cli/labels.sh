@@ -4,7 +4,7 @@
 # no inverted tet and no face shared three times; every region of the VTU's `region` array is one
 # of the image's labels; a second run gives the same bytes; --element tri writes the interfaces
 # alone; a float volume, an unknown --labels value and options of other modes exit 2 with one
-# line and no output file; --min-voxels names what it dropped.
+# line and no output file; --min-voxels names what it dropped; --max-size refines the regions.
 set -u
 source "$(dirname "${BASH_SOURCE[0]}")/common.bash"
 cli_setup labels meshfacts
@@ -67,6 +67,16 @@ expect_refusal "a float volume" "$tmp/f.raw" --raw --dims 28,28,28 --type float3
 expect_refusal "an unknown label" "${LAB[@]}" --mode labels --labels 1,5
 expect_refusal "--iso in labels mode" "${LAB[@]}" --mode labels --iso 1
 expect_refusal "--tol in labels mode" "${LAB[@]}" --mode labels --tol 0.5
+expect_refusal "--min-size in labels mode" "${LAB[@]}" --mode labels --min-size 2
+# The size options bound the uniform regions' cells: more tets, the same regions.
+"$IVMESH" mesh "${LAB[@]}" --mode labels --max-size 1 --refine 0,0,0,9,9,9 -o "$tmp/s.vtu" --report "$tmp/s.json" --quiet \
+  || fail "labels --max-size exited $?"
+"$PY" - "$tmp/r.json" "$tmp/s.json" <<'PYCODE' || fail "--max-size 1 did not refine the labels mesh"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert b["check"]["valid"] and b["counts"]["tets"] > a["counts"]["tets"], (a["counts"], b["counts"])
+assert b["parameters"]["max_size_voxels"] == 1, b["parameters"]
+PYCODE
 expect_refusal "--element hex in labels mode" "${LAB[@]}" --mode labels --element hex
 expect_refusal "--labels without labels mode" "${LAB[@]}" --iso 0.5 --labels 1
 cli_finish

@@ -341,9 +341,9 @@ Mesh Emitter::take(LabelMeshStats* stats) {
 
 }  // namespace
 
-Mesh mesh_labels(const LabelVolume& labels, LabelMeshStats* stats) {
+Mesh mesh_labels(const LabelVolume& labels, LabelMeshStats* stats, const SelectionParams* limits) {
   auto t0 = std::chrono::steady_clock::now();
-  const LabelOctree tree(labels);
+  const LabelOctree tree(labels, limits);
   if (stats) stats->octree_ms = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
   Emitter e(labels, tree);

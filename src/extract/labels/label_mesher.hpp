@@ -11,6 +11,7 @@
 
 #include "core/mesh.hpp"
 #include "extract/labels/label_volume.hpp"
+#include "octree/leaf_selection.hpp"
 
 namespace ivmesh {
 
@@ -19,6 +20,7 @@ struct LabelMeshStats {
   double octree_ms = 0, extract_ms = 0;
 };
 
-Mesh mesh_labels(const LabelVolume& labels, LabelMeshStats* stats = nullptr);
+// limits: the size options in index space (SelectionParams' max_size, refine, size_field), or none.
+Mesh mesh_labels(const LabelVolume& labels, LabelMeshStats* stats = nullptr, const SelectionParams* limits = nullptr);
 
 }  // namespace ivmesh

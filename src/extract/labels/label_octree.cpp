@@ -1,6 +1,7 @@
 #include "extract/labels/label_octree.hpp"
 
 #include <algorithm>
+#include <memory>
 
 namespace ivmesh {
 
@@ -13,7 +14,7 @@ uint16_t combine(uint16_t a, uint16_t b) {
 
 }  // namespace
 
-LabelOctree::LabelOctree(const LabelVolume& labels) : v_(&labels) {
+LabelOctree::LabelOctree(const LabelVolume& labels, const SelectionParams* limits) : v_(&labels) {
   std::array<int64_t, 3> c{};
   for (int a = 0; a < 3; ++a) c[size_t(a)] = std::max<int64_t>(labels.dims[size_t(a)] - 1, 1);
   cells_.push_back(c);
@@ -25,7 +26,12 @@ LabelOctree::LabelOctree(const LabelVolume& labels) : v_(&labels) {
   label_.resize(cells_.size());
   state_.resize(cells_.size());
   build_labels();
-  choose_leaves();
+  if (limits && limits->sized()) {
+    check_size_field(*limits, labels.dims);
+    choose_leaves(std::make_unique<SizeLimits>(*limits, cells_[0], top_).get());
+  } else {
+    choose_leaves(nullptr);
+  }
   balance();
 }
 
@@ -70,10 +76,18 @@ void LabelOctree::build_labels() {
   }
 }
 
-// Top-down: a cell is a leaf when it is uniform (or void); mixed cells are split to level 0.
-void LabelOctree::choose_leaves() {
+// Whether the level-l cell (l ≥ 1) splits: it is mixed, or a region's cell larger than the size
+// options allow (outside and void cells make no tets and stay whole).
+bool LabelOctree::splits(const SizeLimits* limits, int l, int64_t i, int64_t j, int64_t k) const {
+  const uint16_t x = label(l, i, j, k);
+  return x == kLabelMixed || (limits && x != kLabelVoid && x != 0 && limits->too_big(l, i, j, k));
+}
+
+// Top-down: a cell is a leaf when it is uniform (or void) and within the size limits; mixed cells
+// are split to level 0.
+void LabelOctree::choose_leaves(const SizeLimits* limits) {
   for (int l = 1; l <= top_; ++l) state_[size_t(l)].assign(label_[size_t(l)].size(), kCovered);
-  state_[size_t(top_)][0] = label_[size_t(top_)][0] == kLabelMixed && top_ > 0 ? kInternal : kLeaf;
+  state_[size_t(top_)][0] = top_ > 0 && splits(limits, top_, 0, 0, 0) ? kInternal : kLeaf;
   for (int l = top_; l >= 2; --l) {
     const auto& c = cells_[size_t(l)];
     for (int64_t k = 0; k < c[2]; ++k)
@@ -83,7 +97,7 @@ void LabelOctree::choose_leaves() {
           for (int ch = 0; ch < 8; ++ch) {
             const int64_t ci = 2 * i + (ch & 1), cj = 2 * j + ((ch >> 1) & 1), ck = 2 * k + ((ch >> 2) & 1);
             if (!inside(l - 1, ci, cj, ck)) continue;
-            state_[size_t(l - 1)][at(l - 1, ci, cj, ck)] = label(l - 1, ci, cj, ck) == kLabelMixed ? kInternal : kLeaf;
+            state_[size_t(l - 1)][at(l - 1, ci, cj, ck)] = splits(limits, l - 1, ci, cj, ck) ? kInternal : kLeaf;
           }
         }
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "extract/labels/label_volume.hpp"
+#include "octree/size_limits.hpp"
 
 namespace ivmesh {
 
@@ -17,7 +18,9 @@ constexpr uint16_t kLabelMixed = 0xFFFF;  // a cell whose samples carry several 
 
 class LabelOctree {
  public:
-  explicit LabelOctree(const LabelVolume& labels);
+  // limits: the size options (--max-size, --refine, --size-field), or none; a uniform cell larger
+  // than they allow is split like a mixed one.
+  explicit LabelOctree(const LabelVolume& labels, const SelectionParams* limits = nullptr);
 
   int levels() const { return top_ + 1; }
   // Cells per axis at level l (level 0: one per voxel cell).
@@ -49,7 +52,8 @@ class LabelOctree {
   uint8_t state(int l, int64_t i, int64_t j, int64_t k) const { return state_[size_t(l)][at(l, i, j, k)]; }
   uint16_t voxel_label(int64_t i, int64_t j, int64_t k) const;
   void build_labels();
-  void choose_leaves();
+  void choose_leaves(const SizeLimits* limits);
+  bool splits(const SizeLimits* limits, int l, int64_t i, int64_t j, int64_t k) const;
   void balance();
   void balance_neighbour(int l, const std::array<int64_t, 3>& n);
   void split_towards(int m, std::array<int64_t, 3> cell, int down_to);

@@ -51,7 +51,7 @@ MeshResult mesh_label_volume(const Volume& volume, const MeshParams& params, con
   pr.end(r.timings_ms["labels"], {{"regions", double(lv.present().size())}});
   pr.begin("extract");  // the label octree and the tets (reported apart in timings_ms)
   LabelMeshStats st;
-  r.mesh = mesh_labels(lv, &st);
+  r.mesh = mesh_labels(lv, &st, &params.selection);
   r.timings_ms["octree"] = st.octree_ms;
   r.timings_ms["extract"] = st.extract_ms;
   r.counters = st.counters;
