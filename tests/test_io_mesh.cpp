@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -288,6 +289,17 @@ TEST_CASE("xdmf: one volume element type, three grids over one .h5, nothing else
   CHECK(x.find("TopologyType=\"Triangle\" NumberOfElements=\"12\"") != std::string::npos);
   CHECK(x.find(">t.h5:/tag/values<") != std::string::npos);  // relative to the .xdmf
   CHECK(fs::file_size(dir.file("t.h5")) > 8 * 3 * 8);
+  // Reproducible: no object header records a time (HDF5 stamps creation and modification times,
+  // as 32-bit seconds, unless told not to), so a second write gives the same bytes.
+  const std::string h5 = slurp(dir.file("t.h5"));
+  const auto now = uint32_t(std::time(nullptr));
+  for (size_t i = 0; i + 4 <= h5.size(); ++i) {
+    uint32_t v;
+    std::memcpy(&v, h5.data() + i, 4);
+    if (v + 600 >= now && v <= now + 600) FAIL("t.h5 holds a time stamp at byte " << i);
+  }
+  write_mesh(dir.file("t.xdmf"), tet_cube());
+  CHECK(slurp(dir.file("t.h5")) == h5);
   write_mesh(dir.file("h.xdmf"), hex_pair());
   CHECK(slurp(dir.file("h.xdmf")).find("TopologyType=\"Hexahedron\"") != std::string::npos);
   CHECK(slurp(dir.file("h.xdmf")).find("TopologyType=\"Quadrilateral\"") != std::string::npos);

@@ -7,7 +7,8 @@
 //                  once mesh.topology.create_connectivity(2, 3) exists.
 // HDF5: /mesh/geometry (N x 3 float64), /mesh/topology (M x 4|8), /mesh/region (M), /tag/topology
 // (F x 3|4), /tag/values (F); indices Int32 when they fit, else Int64; values Int32. Both files go
-// through AtomicFile (the .h5 first, then the .xdmf that names it).
+// through AtomicFile (the .h5 first, then the .xdmf that names it). No object records its times,
+// so the same mesh gives a byte-identical .h5.
 // Labels mode: the cell tags ("region") are the tets' labels and the facet tags ("tag") the
 // triangles' interface numbers (Mesh::tri_tag: the label pairs' ranks in (A, B) order; the pairs
 // themselves are in the .msh, .vtu and .mesh writers' output).
@@ -43,15 +44,27 @@ void check(herr_t rc, const std::string& path) {
   if (rc < 0) throw resource_error(path + ": HDF5 write failed (disk full?)");
 }
 
+// An object creation property list that records no times: HDF5 stamps every object header with
+// its creation and modification times by default, so the same mesh would give a different .h5 on
+// every run.
+hid_t untimed(hid_t plist, const std::string& path) {
+  if (plist >= 0) check(H5Pset_obj_track_times(plist, 0), path);
+  return plist;
+}
+
+void make_group(hid_t file, const char* name, const std::string& path) {
+  H5 gcpl(untimed(H5Pcreate(H5P_GROUP_CREATE), path), H5Pclose, path);
+  H5 group(H5Gcreate2(file, name, H5P_DEFAULT, gcpl, H5P_DEFAULT), H5Gclose, path);
+}
+
 // A rows x cols dataset (1-D when cols is 1) of file type `ftype` from `data` of memory type
 // `mtype` (HDF5 converts, e.g. uint32 indices to Int32/Int64).
 void write_dataset(hid_t file, const std::string& path, const char* name, hid_t ftype, hid_t mtype, const void* data,
                    hsize_t rows, hsize_t cols) {
   const hsize_t dims[2] = {rows, cols};
   H5 space(H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr), H5Sclose, path);
-  H5 lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose, path);
-  check(H5Pset_create_intermediate_group(lcpl, 1), path);
-  H5 set(H5Dcreate2(file, name, ftype, space, lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, path);
+  H5 dcpl(untimed(H5Pcreate(H5P_DATASET_CREATE), path), H5Pclose, path);
+  H5 set(H5Dcreate2(file, name, ftype, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose, path);
   if (rows > 0) check(H5Dwrite(set, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), path);
 }
 
@@ -59,9 +72,8 @@ void write_dataset(hid_t file, const std::string& path, const char* name, hid_t 
 void write_geometry(hid_t file, const std::string& path, const Mesh& m) {
   const hsize_t n = m.num_vertices(), dims[2] = {n, 3};
   H5 space(H5Screate_simple(2, dims, nullptr), H5Sclose, path);
-  H5 lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose, path);
-  check(H5Pset_create_intermediate_group(lcpl, 1), path);
-  H5 set(H5Dcreate2(file, "/mesh/geometry", H5T_IEEE_F64LE, space, lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, path);
+  H5 dcpl(untimed(H5Pcreate(H5P_DATASET_CREATE), path), H5Pclose, path);
+  H5 set(H5Dcreate2(file, "/mesh/geometry", H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose, path);
   if (n == 0) return;
   H5 mem(H5Screate_simple(1, &n, nullptr), H5Sclose, path);
   const std::vector<double>* cols[3] = {&m.x, &m.y, &m.z};
@@ -109,6 +121,8 @@ void write_h5(const std::string& h5path, const std::string& temp, const Mesh& me
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become one-line Errors, not HDF5 stacks on stderr
   const hid_t itype = p.wide ? H5T_STD_I64LE : H5T_STD_I32LE;
   H5 file(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, h5path);
+  make_group(file, "/mesh", h5path);
+  make_group(file, "/tag", h5path);
   write_geometry(file, h5path, mesh);
   write_dataset(file, h5path, "/mesh/topology", itype, H5T_NATIVE_UINT32, p.cells->data(), p.nc, p.per);
   write_dataset(file, h5path, "/mesh/region", H5T_STD_I32LE, H5T_NATIVE_INT32, p.region.data(), p.nc, 1);
