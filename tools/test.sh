@@ -23,8 +23,9 @@ done
 [ ${#stages[@]} -gt 0 ] || stages=(normal sanitize fuzz soak)
 
 # Test-only readers and tools on top of the build's packages (demo.sh does without them): VTK's VTU
-# and PLY readers, dolfinx for the XDMF Poisson test (about 200 packages), dpkg-dev for cpack.
-bash tools/install_deps.sh python3-vtk9 python3-dolfinx dpkg-dev
+# and PLY readers, dolfinx for the XDMF Poisson test (about 200 packages), h5py for meshio's XDMF
+# reader (the meshio round trip), dpkg-dev for cpack.
+bash tools/install_deps.sh python3-vtk9 python3-dolfinx python3-h5py dpkg-dev
 
 # The sanitized subset: everything except these (their code is not a reader, writer, checker or
 # mesher, or it is the GPU driver's, whose leaks are not ours; cli.soak_regressions meshes millions

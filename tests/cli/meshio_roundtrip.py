@@ -144,6 +144,33 @@ m = meshio.read(os.path.join(T, "out_mixed.obj"))
 check(per_type(m) == {"triangle": 12, "quad": 5}, f"out_mixed.obj: {per_type(m)}")
 check(np.array_equal(m.points, ref.points), "out_mixed.obj: coordinates")
 
+# XDMF: meshio 5 reads a Domain of one Grid only ("Only supports one grid right now"), while dolfinx
+# reads the cell and facet tags from sibling Grids (read_meshtags(mesh, "tag")), so meshio refuses
+# the whole file. Its reader does read the "mesh" Grid's data, handed that Grid alone: points,
+# tets and region straight from the .h5.
+import xml.etree.ElementTree as ET  # noqa: E402
+try:
+    import h5py  # noqa: F401 (meshio's XDMF reader needs it for the HDF5 data)
+except ImportError:
+    h5py = None
+    print("h5py not installed: skipping the XDMF check (tools/test.sh installs python3-h5py)")
+if h5py:
+    xdmf = os.path.join(T, "out_tets.xdmf")
+    try:
+        meshio.xdmf.read(xdmf)  # meshio.read would print the refusal and exit
+        check(False, "meshio now reads the three-grid XDMF: round-trip all of it")
+    except meshio.ReadError as e:
+        check("one grid" in str(e), f"out_tets.xdmf: meshio's refusal: {e}")
+    tree = ET.parse(xdmf)
+    domain = tree.getroot().find("Domain")
+    for g in [g for g in domain if g.get("Name") != "mesh"]:
+        domain.remove(g)
+    tree.write(os.path.join(T, "out_tets_mesh_grid.xdmf"))
+    m = meshio.read(os.path.join(T, "out_tets_mesh_grid.xdmf"))
+    check(np.array_equal(m.points, ref.points), "out_tets.xdmf: coordinates are bit-exact")
+    check(np.array_equal(conn(m, "tetra"), conn(ref, "tetra")), "out_tets.xdmf: tetra connectivity")
+    check(per_type(m, "region") == {"tetra": REGION["tetra"]}, f"out_tets.xdmf: region {per_type(m, 'region')}")
+
 # Foreign dialects through ivmesh: meshio's zlib-compressed VTU, ascii VTU, MSH 4.1 and MEDIT.
 def via_ivmesh(src, name):
     out = os.path.join(T, "back_" + name + ".mesh")

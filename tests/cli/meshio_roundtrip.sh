@@ -79,6 +79,7 @@ PYEOF
 for f in mixed.vtu mixed.msh mixed.mesh mixed.inp mixed.stl mixed.ply mixed.obj tets.off; do
   "$IVMESH" convert "$T/${f%%.*}.mesh" "$T/out_$f"
 done
+"$IVMESH" convert "$T/tets.mesh" "$T/out_tets.xdmf"  # XDMF holds one volume element type
 "$IVMESH" convert "$T/mixed.mesh" "$T/out_b64.vtu" --base64
 "$IVMESH" convert "$T/mixed.mesh" "$T/out_raw.vtu" --no-compress
 grep -q 'compressor="vtkZLibDataCompressor"' "$T/out_mixed.vtu"
