@@ -41,6 +41,10 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/io/mesh_xdmf.cpp PROPERTIES
   INCLUDE_DIRECTORIES "${HDF5_C_INCLUDE_DIRS};${HDF5_INCLUDE_DIRS}" COMPILE_DEFINITIONS "${HDF5_C_DEFINITIONS}")
 target_link_libraries(ivmesh_lib PRIVATE ${HDF5_C_LIBRARIES})
+# libpng (Debian libpng-dev) encodes the slice pictures (ivmesh slice, mesh --preview); only
+# src/pictures/png_writer.cpp includes it.
+find_package(PNG REQUIRED)
+target_link_libraries(ivmesh_lib PRIVATE PNG::PNG)
 # The reference kernels must match the shaders bit for bit: no FMA contraction there (nor in the
 # Jacobi eigen-solve of core/qef.cpp, which the qef_solve twin shares).
 file(GLOB_RECURSE IVMESH_REF_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/octree/ref/*.cpp)

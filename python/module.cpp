@@ -42,6 +42,7 @@
 #include "io/volume_detail.hpp"
 #include "io/volume_reader.hpp"
 #include "io/volume_writer.hpp"
+#include "pictures/slice_scene.hpp"
 #include "pipeline/mesh_pipeline.hpp"
 #include "preprocess/spectrum.hpp"
 
@@ -586,6 +587,27 @@ PYBIND11_MODULE(_ivmesh, m) {
       },
       py::arg("mesh"), py::arg("path"), py::kw_only(), py::arg("compress") = true, py::arg("base64") = false,
       py::arg("ply_ascii") = false);
+
+  m.def(
+      "slice",
+      [](const PyMesh& m, const std::string& path, const std::shared_ptr<PyVolume>& volume, const py::object& axis_o,
+         const py::object& at, const py::object& colour_o) {
+        // As `ivmesh slice`, with its messages.
+        const int axis = axis_from_name(choice(axis_o, "axis", "z", {"x", "y", "z"}));
+        const bool by_quality = choice(colour_o, "color", "region", {"region", "quality"}) == "quality";
+        if (!is_slice_picture_extension(path)) throw usage_error("slice: --out " + path + ": the picture must be .png or .svg");
+        check_output_path("slice", "", path);
+        const Volume* v = volume ? &volume->volume : nullptr;
+        const double plane = at.is_none() ? centre_plane(m.mesh, v, axis) : number(at, "at");
+        if (!m.mesh.has_volume_elements()) throw input_error("slice: no tets or hexes to cut (a surface mesh)");
+        py::gil_scoped_release nogil;
+        const SliceScene scene =
+            make_slice_scene(m.mesh, v, axis, plane, by_quality ? SliceColour::quality : SliceColour::region);
+        write_slice_picture(path, scene);
+        return std::make_pair(scene.cut.tets_cut, scene.cut.hexes_cut);
+      },
+      py::arg("mesh"), py::arg("path"), py::arg("volume") = nullptr, py::kw_only(), py::arg("axis") = py::none(),
+      py::arg("at") = py::none(), py::arg("color") = py::none());
 
   m.def(
       "read_mesh",

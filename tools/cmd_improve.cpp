@@ -12,6 +12,7 @@
 #include "io/mesh_writer.hpp"
 #include "io/volume_reader.hpp"
 #include "output_paths.hpp"
+#include "output_dir.hpp"
 #include "plots_option.hpp"
 #include "progress_printer.hpp"
 #include "quality/hex_improve.hpp"
@@ -49,7 +50,7 @@ int cmd_improve(const std::vector<std::string>& argv) {
   o.effort = args.get_choice("improve-effort", "normal", {"normal", "high"}) == "high" ? ImproveEffort::high
                                                                                      : ImproveEffort::normal;
   o.iso2 = args.has("iso2") ? parse_double(args.get("iso2"), "--iso2") : o.iso1;
-  if (args.has("plots")) prepare_plots_dir(args.get("plots"));
+  if (args.has("plots")) prepare_output_dir("improve", "--plots", args.get("plots"));
   const ProgressFn progress = progress_printer(args, "improve");
   CliStage read_stage(progress, "read");
   Mesh mesh = read_mesh(in);
@@ -106,7 +107,7 @@ int cmd_improve(const std::vector<std::string>& argv) {
                   before["joe_liu"]["min"].get<double>(), after["joe_liu"]["min"].get<double>(),
                   check["valid"].get<bool>() ? "valid" : "INVALID");
     }
-    print_plots(plots);
+    print_output_list("plots", plots);
   }
   if (!check["valid"].get<bool>()) {
     std::fprintf(stderr, "ivmesh: warning: the mesh written to %s failed the checker\n", out.c_str());

@@ -11,7 +11,9 @@
 #include "backend_options.hpp"
 #include "mesh_options.hpp"
 #include "output_paths.hpp"
+#include "output_dir.hpp"
 #include "plots_option.hpp"
+#include "preview_option.hpp"
 #include "progress_printer.hpp"
 #include "cli.hpp"
 #include "core/error.hpp"
@@ -122,8 +124,8 @@ double auto_isovalue(const Volume& volume, const ProgressFn& progress) {
 
 // Transform, check, write and report one mesh; the exit code (1: the checker failed it).
 int finish(const Args& args, const std::string& input, const Volume& volume, const MeshParams& p, MeshResult& r,
-           const std::string& out, const std::string& report_path, const std::string& plots_dir, double read_ms,
-           const ProgressFn& progress) {
+           const std::string& out, const std::string& report_path, const std::string& plots_dir,
+           const std::string& preview_dir, double read_ms, const ProgressFn& progress) {
   FinishOptions fo;
   fo.check = !args.has("no-check");
   fo.output = out;
@@ -148,7 +150,13 @@ int finish(const Args& args, const std::string& input, const Volume& volume, con
     std::fprintf(stderr, "ivmesh: %s\n", r.backend_note.c_str());
   std::vector<std::string> plots;
   if (!plots_dir.empty()) plots = write_plots(plots_dir, r.quality_before, r.quality_after);
-  if (!args.has("quiet")) print_summary(input, out, volume, report, check, r), print_plots(plots);
+  std::vector<std::string> previews;
+  if (!preview_dir.empty()) previews = write_previews(preview_dir, r.mesh, volume);  // r.mesh: physical now
+  if (!args.has("quiet")) {
+    print_summary(input, out, volume, report, check, r);
+    print_output_list("plots", plots);
+    print_output_list("preview", previews);
+  }
   if (!check.is_null() && !check["valid"].get<bool>()) {
     std::fprintf(stderr, "ivmesh: warning: the mesh written to %s failed the checker (see --report)\n", out.c_str());
     return 1;
@@ -180,6 +188,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
       {"quiet", false, "print nothing on success (no summary, no progress lines)"},
       verbose_option_spec(),
       plots_option_spec(),
+      preview_option_spec(),
   };
   spec.insert(spec.end(), own.begin(), own.end());
   const auto backend_specs = backend_option_specs("auto");
@@ -219,7 +228,12 @@ int cmd_mesh(const std::vector<std::string>& argv) {
     if (p.element != ElementType::tet) throw usage_error("mesh: --plots is for --element tet (dihedral angles and Joe-Liu)");
     if (tols.size() > 1 && args.get("plots").find("{tol}") == std::string::npos)
       throw usage_error("mesh: several tolerances need {tol} in --plots too");
-    for (const std::string& t : tol_text) prepare_plots_dir(with_tol(args.get("plots"), t));
+    for (const std::string& t : tol_text) prepare_output_dir("mesh", "--plots", with_tol(args.get("plots"), t));
+  }
+  if (args.has("preview")) {
+    if (tols.size() > 1 && args.get("preview").find("{tol}") == std::string::npos)
+      throw usage_error("mesh: several tolerances need {tol} in --preview too");
+    for (const std::string& t : tol_text) prepare_output_dir("mesh", "--preview", with_tol(args.get("preview"), t));
   }
 
   const ProgressFn progress = progress_printer(args, "mesh");
@@ -236,7 +250,8 @@ int cmd_mesh(const std::vector<std::string>& argv) {
     const std::string report = args.has("report") ? with_tol(args.get("report"), tol_text[i]) : "";
     rc = std::max(rc, finish(args, input, volume, p, results[i], with_tol(out, tol_text[i]), report,
                              args.has("plots") ? with_tol(args.get("plots"), tol_text[i]) : "",
-                             i == 0 ? read_ms : 0, progress));
+                             args.has("preview") ? with_tol(args.get("preview"), tol_text[i]) : "", i == 0 ? read_ms : 0,
+                             progress));
     results[i] = MeshResult{};  // written: free it before the next
   }
   return rc;

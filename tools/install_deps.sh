@@ -5,6 +5,7 @@ set -euo pipefail
 pkgs=(g++ clang libclang-rt-14-dev cmake ninja-build pkg-config zlib1g-dev libvulkan-dev mesa-vulkan-drivers glslang-tools
       libglm-dev catch2 nlohmann-json3-dev vulkan-tools python3 python3-numpy python3-meshio libhdf5-dev
       pybind11-dev python3-dev  # the Python module (python/)
+      libpng-dev  # ivmesh slice and mesh --preview write PNG pictures
       librsvg2-bin "$@")  # rsvg-convert: to look at the --plots SVGs as PNG
 missing=()
 for p in "${pkgs[@]}"; do

@@ -21,7 +21,7 @@ from ._ivmesh import Mesh, Volume
 
 __version__ = _ivmesh.__version__
 __all__ = ["Volume", "Mesh", "read_volume", "write_volume", "mesh", "check", "write", "read_mesh",
-           "print_progress"]
+           "slice", "print_progress"]
 
 Volume.__doc__ = """A scalar volume: Volume(array, spacing=(1, 1, 1), origin=(0, 0, 0), direction=None, nan_as=None).
 
@@ -153,6 +153,16 @@ def write(mesh, path, compress=True, base64=False, ply_ascii=False):
     surfaces .off .stl .ply .obj; atomically (a temporary beside it, renamed when complete).
     compress=False is --no-compress (VTU), base64=True --base64, ply_ascii=True --ply-ascii."""
     _ivmesh.write(mesh, _os.fspath(path), compress=compress, base64=base64, ply_ascii=ply_ascii)
+
+
+def slice(mesh, path, volume=None, axis="z", at=None, color="region"):
+    """Draws the mesh's cut through one plane as `ivmesh slice` does (.png or .svg by extension):
+    over the volume's voxel plane `at` along axis "x", "y" or "z" (default its middle plane) when
+    a volume is given, else at the physical coordinate `at` on white. color="quality" fills by
+    min dihedral (tets) or scaled Jacobian (hexes). Returns (tets cut, hexes cut)."""
+    if volume is not None:
+        volume = _volume_of(volume, "slice")
+    return _ivmesh.slice(mesh, _os.fspath(path), volume, axis=axis, at=at, color=color)
 
 
 def check(mesh, volume=None, iso=None, iso2=None, progress=None):

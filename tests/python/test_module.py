@@ -90,6 +90,23 @@ class CliEquality(Base):
         self.assertEqual(m.report["counts"]["tets"], len(m.tets))
         self.assertEqual(sorted(set(m.triangle_tag.tolist())), [1])
 
+    def test_slice_same_as_cli(self):
+        vol = ivmesh.Volume(torus(), spacing=(0.8, 1.0, 1.3), origin=(5.0, -3.0, 2.0))
+        nrrd, vtu = self.path("t.nrrd"), self.path("t.vtu")
+        ivmesh.write_volume(vol, nrrd)
+        m = ivmesh.mesh(vol, iso=0)
+        ivmesh.write(m, vtu)
+        tets, hexes = ivmesh.slice(m, self.path("py.png"), vol, axis="y", at=13)
+        self.assertGreater(tets, 100)
+        self.assertEqual(hexes, 0)
+        rc, out, err = run_cli("slice", vtu, "--volume", nrrd, "--axis", "y", "--at", "13", "--out", self.path("cli.png"))
+        self.assertEqual(rc, 0, err)
+        self.assertIn("%d tets and 0 hexes cut" % tets, out)
+        self.assertTrue(filecmp.cmp(self.path("py.png"), self.path("cli.png"), shallow=False), "slice() differs from the CLI's")
+        with self.assertRaisesRegex(ValueError, r"--axis: 'w' is not one of x\|y\|z"):
+            ivmesh.slice(m, self.path("no.png"), vol, axis="w")
+        self.assertFalse(os.path.exists(self.path("no.png")))
+
     def test_other_options(self):
         vol = ivmesh.Volume(torus(), spacing=(1.0, 1.2, 0.9), origin=(-1.0, 0.5, 0.0))
         cases = [
