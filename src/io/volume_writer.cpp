@@ -10,17 +10,14 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "io/atomic_file.hpp"
 #include "io/gzip.hpp"
 
 namespace ivmesh {
 
 namespace {
-std::string num(double d) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", d);
-  return buf;
-}
+std::string num(double d) { return format_number(d, "%.17g"); }
 }  // namespace
 
 void write_nrrd(const std::string& path, const Volume& volume, bool gzip) {

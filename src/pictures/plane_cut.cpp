@@ -93,33 +93,36 @@ bool append_polygon(const double* pts, int k, PlaneCut& out, CutPolygon poly) {
 
 Vec3 position(const Mesh& m, uint32_t v) { return {m.x[v], m.y[v], m.z[v]}; }
 
-void cut_tets(const Mesh& m, const Cutter& c, size_t b, size_t e, PlaneCut& out) {
-  std::array<double, 8> pts{};
+// Elements [b, e) of one type (N corners, edge list of NE edges); `quality` gives an element's
+// figure from its corners' positions.
+template <int N, size_t NE, typename Quality>
+size_t cut_cells(const std::vector<uint32_t>& conn, const std::vector<int32_t>& region, const int (*edges)[2],
+                 const Mesh& m, const Cutter& c, size_t b, size_t e, bool hex, Quality quality, PlaneCut& out) {
+  std::array<double, 2 * NE> pts{};
+  size_t cut = 0;
   for (size_t t = b; t < e; ++t) {
-    const uint32_t* v = &m.tets[4 * t];
-    if (!c.spans(v, 4)) continue;
-    const int k = c.crossings<4>(v, kTetEdges, 6, pts);
+    const uint32_t* v = &conn[size_t(N) * t];
+    if (!c.spans(v, N)) continue;
+    const int k = c.crossings<NE>(v, edges, NE, pts);
+    std::array<Vec3, N> p;
+    for (int i = 0; i < N; ++i) p[size_t(i)] = position(m, v[i]);
     CutPolygon poly;
-    poly.region = t < m.tet_region.size() ? m.tet_region[t] : 0;
-    poly.quality = tet_dihedral_range(position(m, v[0]), position(m, v[1]), position(m, v[2]), position(m, v[3]))[0];
-    out.tets_cut += append_polygon(pts.data(), k, out, poly);
+    poly.region = t < region.size() ? region[t] : 0;
+    poly.quality = quality(p);
+    poly.hex = hex;
+    cut += append_polygon(pts.data(), k, out, poly);
   }
+  return cut;
+}
+
+void cut_tets(const Mesh& m, const Cutter& c, size_t b, size_t e, PlaneCut& out) {
+  auto min_dihedral = [](const std::array<Vec3, 4>& p) { return tet_dihedral_range(p[0], p[1], p[2], p[3])[0]; };
+  out.tets_cut += cut_cells<4, 6>(m.tets, m.tet_region, kTetEdges, m, c, b, e, false, min_dihedral, out);
 }
 
 void cut_hexes(const Mesh& m, const Cutter& c, size_t b, size_t e, PlaneCut& out) {
-  std::array<double, 24> pts{};
-  for (size_t h = b; h < e; ++h) {
-    const uint32_t* v = &m.hexes[8 * h];
-    if (!c.spans(v, 8)) continue;
-    const int k = c.crossings<12>(v, kHexEdges, 12, pts);
-    CutPolygon poly;
-    poly.region = h < m.hex_region.size() ? m.hex_region[h] : 0;
-    poly.hex = true;
-    std::array<Vec3, 8> p;
-    for (int i = 0; i < 8; ++i) p[size_t(i)] = position(m, v[i]);
-    poly.quality = hex_scaled_jacobian(p);
-    out.hexes_cut += append_polygon(pts.data(), k, out, poly);
-  }
+  auto jacobian = [](const std::array<Vec3, 8>& p) { return hex_scaled_jacobian(p); };
+  out.hexes_cut += cut_cells<8, 12>(m.hexes, m.hex_region, kHexEdges, m, c, b, e, true, jacobian, out);
 }
 
 // Boundary faces (triangles, then quads) crossing the plane: one segment each.

@@ -1,4 +1,4 @@
-// The cut of a mesh's volume elements by one grid plane (DESIGN §1 "pictures"): every tet and hex
+// The cut of a mesh's volume elements by one grid plane (`ivmesh slice`): every tet and hex
 // whose extent along the plane's axis spans the plane gives one convex polygon, in the plane's two
 // in-plane coordinates. Coordinates are the volume's voxel index space (the mesh, in physical
 // coordinates as written, is mapped back through Volume::to_index), so the polygons lie on the

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/format.hpp"
+
 namespace ivmesh {
 
 namespace {
@@ -36,12 +38,6 @@ void draw_cut(Raster& r, const SliceScene& s, const SliceLayout& l) {
   for (const auto& seg : s.cut.outline) r.line(l.x(seg[0]), l.y(seg[1]), l.x(seg[2]), l.y(seg[3]), kBlack);
 }
 
-std::string num(double v, const char* f) {
-  char b[32];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
 void draw_legend(Raster& r, const SliceScene& s, const SliceLayout& l) {
   const int x = l.view_w + 16;
   r.fill_rect(l.view_w, 0, l.legend_w, l.height, kWhite);
@@ -59,7 +55,7 @@ void draw_legend(Raster& r, const SliceScene& s, const SliceLayout& l) {
   for (int kind = 0; kind < 2; ++kind) {
     if (kind == 0 ? !s.has_tets && s.has_hexes : !s.has_hexes) continue;
     for (int j = 0; j < bar; ++j) r.fill_rect(bx, top + j, 18, 1, ramp_colour(1.0 - double(j) / (bar - 1)));
-    r.text(bx, top - 14, kind == 0 ? num(kTetQualityMax, "%.1f") : "1", kBlack);
+    r.text(bx, top - 14, kind == 0 ? format_number(kTetQualityMax, "%.1f") : "1", kBlack);
     r.text(bx, top + bar + 6, "0", kBlack);
     bx += 60;
   }

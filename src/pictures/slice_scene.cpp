@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace ivmesh {
 
@@ -14,11 +15,7 @@ namespace {
 
 const char kAxisNames[] = "xyz";
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+std::string num(double v) { return format_number(v, "%.6g"); }
 
 // Without a volume: the mesh's coordinate range along each axis.
 std::array<std::array<double, 2>, 3> mesh_bounds(const Mesh& m) {

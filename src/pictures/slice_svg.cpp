@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/format.hpp"
 #include "io/base64.hpp"
 #include "pictures/png_writer.hpp"
 
@@ -11,11 +12,7 @@ namespace ivmesh {
 
 namespace {
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.5g", v);
-  return b;
-}
+std::string num(double v) { return format_number(v, "%.5g"); }
 
 std::string hex(Rgb c) {
   char b[8];

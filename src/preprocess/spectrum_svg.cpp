@@ -4,17 +4,15 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/format.hpp"
+
 namespace ivmesh {
 
 namespace {
 
 constexpr double kWidth = 800, kLeft = 90, kRight = 20, kTop = 40, kPanel = 170, kGap = 30;
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string num(double v) { return format_number(v, "%.4g"); }
 
 std::string escape(const std::string& t) {
   std::string o;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/format.hpp"
+
 namespace ivmesh {
 namespace {
 
@@ -12,11 +14,7 @@ constexpr double kW = 720, kH = 430, kLeft = 80, kRight = 700, kTop = 70, kBotto
 constexpr const char* kBeforeColour = "#9a9a9a";
 constexpr const char* kAfterColour = "#1f6fb4";
 
-std::string num(double v, const char* f = "%.4g") {
-  char b[32];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
+std::string num(double v, const char* f = "%.4g") { return format_number(v, f); }
 
 struct Axis {
   double lo, hi, top;  // x range; y: log10(1 + count) up to `top`
