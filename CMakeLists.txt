@@ -41,11 +41,15 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/io/mesh_xdmf.cpp PROPERTIES
   INCLUDE_DIRECTORIES "${HDF5_C_INCLUDE_DIRS};${HDF5_INCLUDE_DIRS}" COMPILE_DEFINITIONS "${HDF5_C_DEFINITIONS}")
 target_link_libraries(ivmesh_lib PRIVATE ${HDF5_C_LIBRARIES})
-# The reference kernels must match the shaders bit for bit: no FMA contraction there (nor in the
-# Jacobi eigen-solve of core/qef.cpp, which the qef_solve twin shares).
+# The reference kernels (octree/ref, preprocess/ref) must match the shaders bit for bit: no FMA
+# contraction there (nor in the Jacobi eigen-solve of core/qef.cpp, which the qef_solve twin shares).
 file(GLOB_RECURSE IVMESH_REF_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/octree/ref/*.cpp)
 list(APPEND IVMESH_REF_SOURCES ${CMAKE_SOURCE_DIR}/src/core/qef.cpp)
 set_source_files_properties(${IVMESH_REF_SOURCES} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# The filter twins' row loops select between computed values (flushes, exp_neg's cut-off); GCC
+# vectorizes them only when FP operations may be assumed not to trap, which changes no value.
+file(GLOB_RECURSE IVMESH_FILTER_REF_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/preprocess/ref/*.cpp)
+set_source_files_properties(${IVMESH_FILTER_REF_SOURCES} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math")
 
 # ---- Vulkan compute backend (DESIGN §2): host/ layer + shaders/ --------------------------------
 # host/*.cpp is built into the library with the Vulkan headers and the repository root as PRIVATE

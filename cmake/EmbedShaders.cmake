@@ -39,13 +39,15 @@ function(ivmesh_embed_shaders target)
     find_program(Vulkan_GLSLANG_VALIDATOR_EXECUTABLE glslangValidator REQUIRED)
   endif()
   set(spvs "")
+  # Shared GLSL text (#include "x.glsl", GL_GOOGLE_include_directive): every shader depends on it.
+  file(GLOB includes CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.glsl)
   foreach(src ${ARGN})
     get_filename_component(name ${src} NAME_WE)
     set(spv ${CMAKE_BINARY_DIR}/shaders/${name}.spv)
     add_custom_command(OUTPUT ${spv}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/shaders
       COMMAND ${Vulkan_GLSLANG_VALIDATOR_EXECUTABLE} -V --target-env vulkan1.1 -o ${spv} ${src}
-      DEPENDS ${src}
+      DEPENDS ${src} ${includes}
       COMMENT "glslangValidator shaders/${name}.comp"
       VERBATIM)
     list(APPEND spvs ${spv})
