@@ -70,5 +70,6 @@ int cmd_convert(const std::vector<std::string>& argv);
 int cmd_compare(const std::vector<std::string>& argv);
 int cmd_improve(const std::vector<std::string>& argv);
 int cmd_spectrum(const std::vector<std::string>& argv);
+int cmd_denoise(const std::vector<std::string>& argv);
 
 }  // namespace ivmesh::cli

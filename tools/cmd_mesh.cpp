@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "backend_options.hpp"
+#include "denoise_options.hpp"
 #include "mesh_options.hpp"
 #include "output_paths.hpp"
 #include "plots_option.hpp"
@@ -20,6 +22,7 @@
 #include "io/mesh_writer.hpp"
 #include "io/volume_reader.hpp"
 #include "pipeline/mesh_pipeline.hpp"
+#include "preprocess/denoise.hpp"
 #include "preprocess/spectrum.hpp"
 #include "volume_options.hpp"
 
@@ -120,11 +123,37 @@ double auto_isovalue(const Volume& volume, const ProgressFn& progress) {
   return s.suggested[0];
 }
 
+// --denoise [--bilateral ..] [--diffusion ..]: the parameters (the default estimated when neither
+// is given), or none; --bilateral or --diffusion alone is a usage Error.
+std::optional<DenoiseParams> denoise_from(const Args& args, const MeshParams& p) {
+  if (!args.has("denoise")) {
+    for (const char* o : {"bilateral", "diffusion"})
+      if (args.has(o)) throw usage_error(std::string("mesh: --") + o + " needs --denoise");
+    return std::nullopt;
+  }
+  if (p.region.mode == MeshMode::labels) throw usage_error("mesh: --denoise is not for --mode labels (it would blur the labels)");
+  return denoise_params_from(args);
+}
+
+// The denoised volume, meshed and checked in place of the one read; the parameters on stderr.
+Volume denoise_stage(const Args& args, const Volume& volume, const DenoiseParams& dp, const MeshParams& p,
+                     const ProgressFn& progress, DenoiseReport& rep) {
+  CliStage stage(progress, "denoise");
+  BackendChoice choice;
+  choice.requested = p.backend;
+  choice.device = p.device;
+  Volume out = denoise(volume, dp, choice, &rep);
+  stage.done();
+  if (!args.has("quiet")) std::fprintf(stderr, "ivmesh: %s\n", denoise_summary(rep).c_str());
+  return out;
+}
+
 // Transform, check, write and report one mesh; the exit code (1: the checker failed it).
 int finish(const Args& args, const std::string& input, const Volume& volume, const MeshParams& p, MeshResult& r,
            const std::string& out, const std::string& report_path, const std::string& plots_dir, double read_ms,
-           const ProgressFn& progress) {
+           const nlohmann::json& denoised, const ProgressFn& progress) {
   FinishOptions fo;
+  fo.denoise = denoised;
   fo.check = !args.has("no-check");
   fo.output = out;
   fo.write.vtu_base64 = args.has("base64");
@@ -178,12 +207,12 @@ int cmd_mesh(const std::vector<std::string>& argv) {
       {"ply-ascii", false, "PLY: ascii with a per-face tag instead of binary little endian (no tags)"},
       {"no-check", false, "skip the checker (no check in the report)"},
       {"quiet", false, "print nothing on success (no summary, no progress lines)"},
+      {"denoise", false, "denoise the volume first, as ivmesh denoise: --bilateral, --diffusion, or the default estimated from the data"},
       verbose_option_spec(),
       plots_option_spec(),
   };
   spec.insert(spec.end(), own.begin(), own.end());
-  const auto backend_specs = backend_option_specs("auto");
-  spec.insert(spec.end(), backend_specs.begin(), backend_specs.end());
+  for (auto v : {backend_option_specs("auto"), denoise_option_specs()}) spec.insert(spec.end(), v.begin(), v.end());
   Args args("mesh", argv, spec, 1, 1, "mesh INPUT --iso A [--mode M] [--iso2 B] [--element E] --out FILE [options]");
   if (args.help_requested()) {
     std::printf("%s", args.help_text().c_str());
@@ -193,6 +222,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   MeshParams p = mesh_params_from(args, "mesh");
   p.backend = backend_from(args, Backend::automatic);
   p.device = device_from(args);
+  const std::optional<DenoiseParams> denoising = denoise_from(args, p);
   if (!args.has("out")) throw usage_error("mesh: --out FILE is required");
   const std::string out = args.get("out");
   if (!is_mesh_write_extension(out))
@@ -225,18 +255,21 @@ int cmd_mesh(const std::vector<std::string>& argv) {
   const ProgressFn progress = progress_printer(args, "mesh");
   auto t0 = std::chrono::steady_clock::now();
   CliStage read_stage(progress, "read");
-  const Volume volume = read_volume(input, volume_options_from(args));
+  Volume volume = read_volume(input, volume_options_from(args));
   read_stage.done({{"samples", double(volume.size())}});
   const double read_ms = ms_since(t0);
+  DenoiseReport denoised;
+  if (denoising) volume = denoise_stage(args, volume, *denoising, p, progress, denoised);
   if (args.get("iso") == "auto") p.region.iso1 = auto_isovalue(volume, progress);
   std::vector<MeshResult> results = mesh_volume_tolerances(volume, p, tols, progress);
+  if (denoising) results[0].timings_ms["denoise"] = denoised.total_ms;
   int rc = 0;
   for (size_t i = 0; i < results.size(); ++i) {
     p.selection.tol = tols[i];
     const std::string report = args.has("report") ? with_tol(args.get("report"), tol_text[i]) : "";
     rc = std::max(rc, finish(args, input, volume, p, results[i], with_tol(out, tol_text[i]), report,
                              args.has("plots") ? with_tol(args.get("plots"), tol_text[i]) : "",
-                             i == 0 ? read_ms : 0, progress));
+                             i == 0 ? read_ms : 0, denoising ? denoise_json(denoised) : nlohmann::json(), progress));
     results[i] = MeshResult{};  // written: free it before the next
   }
   return rc;

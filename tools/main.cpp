@@ -29,6 +29,7 @@ const Subcommand kSubcommands[] = {
     {"improve", ivmesh::cli::cmd_improve, "improve an existing tet mesh (.vtu .msh .mesh) against a volume"},
     {"convert", ivmesh::cli::cmd_convert, "convert a mesh between formats (.vtu .msh .mesh -> any)"},
     {"spectrum", ivmesh::cli::cmd_spectrum, "area, volume and gradient integral per isovalue; suggested isovalues"},
+    {"denoise", ivmesh::cli::cmd_denoise, "bilateral filter and Perona-Malik diffusion of a volume (default: estimated)"},
     {"compare", ivmesh::cli::cmd_compare, "run the CPU and Vulkan backends on one input and compare every array"},
 };
 

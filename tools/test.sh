@@ -32,8 +32,9 @@ bash tools/install_deps.sh python3-vtk9 python3-dolfinx dpkg-dev
 # the 129³ analytic tolerance sweep runs the mesher code the adaptive phantom test covers, twelve
 # times over; the spectrum of the whole CT head is the small spectrum tests' code on 7 M cells;
 # the hex pillowing test meshes the torus 33³ and the phantom 65³ three times each, code the small
-# hex tests run; the frog's labels mesh is the small labels tests' code on 4 M tets).
-SAN_EXCLUDE='^vulkan|^cli.vulkan|^ref::|^ref kernels|^synth:|^quality:|bench|soak_regressions|^adaptive sphere|^spectrum: the CT|^hex: pillowing and smoothing|^labels: the frog'
+# hex tests run; the frog's labels mesh is the small labels tests' code on 4 M tets; denoising the
+# CT head's upper half is the small denoise tests' code on 3.5 M samples, then two bone meshes).
+SAN_EXCLUDE='^vulkan|^cli.vulkan|^ref::|^ref kernels|^synth:|^quality:|bench|soak_regressions|^adaptive sphere|^spectrum: the CT|^hex: pillowing and smoothing|^labels: the frog|^denoise: the CT'
 
 stage_normal() {
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null

@@ -76,6 +76,7 @@ nlohmann::json finish_mesh(const Volume& volume, const MeshParams& p, MeshResult
   report["memory"] = {{"peak_rss_bytes", peak_rss_bytes()}};  // the whole run so far: read, mesh, check, write
   report["parameters"] = mesh_parameters_json(p, options.output);
   report["parameters"]["adaptive"] = r.adaptive;
+  if (!options.denoise.is_null()) report["parameters"]["denoise"] = options.denoise;
   report["counts"] = {{"vertices", r.mesh.num_vertices()}, {"tets", r.mesh.num_tets()},
                       {"hexes", r.mesh.num_hexes()}, {"triangles", r.mesh.num_tris()},
                       {"quads", r.mesh.num_quads()}};

@@ -18,6 +18,7 @@ struct FinishOptions {
   MeshWriteOptions write;
   std::string input;        // the report's input.file
   double read_ms = 0;       // the report's timings_ms.read
+  nlohmann::json denoise;   // the report's parameters.denoise (preprocess/denoise.hpp), null: none
   ProgressFn progress;      // hears the transform, check and write stages (core/progress.hpp)
 };
 
