@@ -43,6 +43,7 @@
 #include "io/volume_reader.hpp"
 #include "io/volume_writer.hpp"
 #include "pipeline/mesh_pipeline.hpp"
+#include "preprocess/denoise.hpp"
 #include "preprocess/spectrum.hpp"
 
 namespace py = pybind11;
@@ -288,14 +289,37 @@ MeshParams::PhysicalBox refine_box(const py::object& o) {
   return b;
 }
 
+// bilateral=(sigma_s, sigma_r), diffusion=(iters, K): as tools/denoise_options.cpp, same messages.
+DenoiseParams denoise_params(const py::object& bilateral, const py::object& diffusion) {
+  auto pair = [](const py::object& o, const char* what) {
+    std::array<double, 2> v{};
+    if (!py::isinstance<py::sequence>(o) || py::isinstance<py::str>(o) || py::len(o) != 2)
+      throw usage_error(std::string("--") + what + ": expected a pair of numbers");
+    for (size_t i = 0; i < 2; ++i) v[i] = number(o[py::int_(i)], what);
+    return v;
+  };
+  DenoiseParams p;
+  if (!bilateral.is_none()) {
+    const auto v = pair(bilateral, "bilateral");
+    p.bilateral = BilateralParams{v[0], v[1]};
+  }
+  if (!diffusion.is_none()) {
+    const auto v = pair(diffusion, "diffusion");
+    p.diffusion = diffusion_params(v[0], v[1]);
+  }
+  validate_denoise(p);
+  return p;
+}
+
 py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, const py::object& mode_o,
                 const py::object& iso2, bool below, const py::object& element_o, const py::object& outer_o,
                 const py::object& radius, bool topology, const py::object& max_splits, const py::object& tol,
                 const py::object& error, const py::object& max_size, const py::object& min_size,
                 const py::object& refine, const py::object& size_field, bool improve,
                 const py::object& improve_effort, const py::object& backend, const py::object& device, bool check,
-                const py::object& progress) {
-  const Volume& volume = vol->volume;
+                const py::object& progress, bool denoise_first, const py::object& bilateral, const py::object& diffusion) {
+  Volume volume_denoised;
+  const Volume* source = &vol->volume;
   // As tools/mesh_options.cpp (mesh_params_from), with its messages.
   MeshParams p;
   const std::string mode = choice(mode_o, "mode", "interior", {"interior", "exterior", "interval", "surface"});
@@ -365,6 +389,10 @@ py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, con
   }
   p.backend = parse_backend(choice(backend, "backend", "auto", {"vulkan", "cpu", "auto"}));
   if (!device.is_none()) p.device = int(ranged(device, "device", 0, 1000000));
+  if (!denoise_first && (!bilateral.is_none() || !diffusion.is_none()))
+    throw usage_error(std::string("mesh: --") + (bilateral.is_none() ? "diffusion" : "bilateral") + " needs --denoise");
+  const DenoiseParams dp = denoise_first ? denoise_params(bilateral, diffusion) : DenoiseParams{};
+  DenoiseReport denoised;
   for (double t : tols) {
     p.selection.tol = t;
     validate_params(p);
@@ -375,6 +403,16 @@ py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, con
   std::vector<nlohmann::json> reports;
   {
     py::gil_scoped_release nogil;
+    if (denoise_first) {  // as `mesh --denoise`: the denoised volume is meshed and checked
+      Progress pr(&sink);
+      pr.begin("denoise");
+      BackendChoice bc;
+      bc.requested = p.backend, bc.device = p.device;
+      volume_denoised = denoise(vol->volume, dp, bc, &denoised);
+      source = &volume_denoised;
+      pr.end(denoised.total_ms);
+    }
+    const Volume& volume = *source;
     if (iso_auto) {  // as `mesh --iso auto`: the contour spectrum's strongest suggestion
       Progress pr(&sink);
       pr.begin("spectrum");
@@ -386,6 +424,7 @@ py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, con
       p.region.iso1 = s.suggested[0];
     }
     results = mesh_volume_tolerances(volume, p, tols, sink);
+    if (denoise_first) results[0].timings_ms["denoise"] = denoised.total_ms;
     for (size_t i = 0; i < results.size(); ++i) {
       p.selection.tol = tols[i];
       FinishOptions fo;
@@ -393,6 +432,7 @@ py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, con
       fo.input = vol->source;
       fo.read_ms = i == 0 ? vol->read_ms : 0;
       fo.progress = sink;
+      if (denoise_first) fo.denoise = denoise_json(denoised);
       reports.push_back(finish_mesh(volume, p, results[i], fo));
     }
   }
@@ -539,7 +579,26 @@ PYBIND11_MODULE(_ivmesh, m) {
         py::arg("element"), py::arg("outer"), py::arg("radius"), py::arg("topology"), py::arg("max_splits"),
         py::arg("tol"), py::arg("error"), py::arg("max_size"), py::arg("min_size"), py::arg("refine"),
         py::arg("size_field"), py::arg("improve"), py::arg("improve_effort"), py::arg("backend"),
-        py::arg("device"), py::arg("check"), py::arg("progress"));
+        py::arg("device"), py::arg("check"), py::arg("progress"), py::arg("denoise"), py::arg("bilateral"),
+        py::arg("diffusion"));
+  m.def(
+      "_denoise",
+      [](const std::shared_ptr<PyVolume>& vol, const py::object& bilateral, const py::object& diffusion,
+         const py::object& backend, const py::object& device) {
+        const DenoiseParams dp = denoise_params(bilateral, diffusion);
+        BackendChoice bc;
+        bc.requested = parse_backend(choice(backend, "backend", "auto", {"vulkan", "cpu", "auto"}));
+        if (!device.is_none()) bc.device = int(ranged(device, "device", 0, 1000000));
+        auto out = std::make_shared<PyVolume>();
+        DenoiseReport rep;
+        {
+          py::gil_scoped_release nogil;
+          out->volume = denoise(vol->volume, dp, bc, &rep);
+        }
+        out->source = vol->source;
+        return py::make_tuple(out, json_to_py(denoise_json(rep)));
+      },
+      py::arg("volume"), py::arg("bilateral"), py::arg("diffusion"), py::arg("backend"), py::arg("device"));
 
   m.def(
       "check",

@@ -20,7 +20,7 @@ from . import _ivmesh
 from ._ivmesh import Mesh, Volume
 
 __version__ = _ivmesh.__version__
-__all__ = ["Volume", "Mesh", "read_volume", "write_volume", "mesh", "check", "write", "read_mesh",
+__all__ = ["Volume", "Mesh", "read_volume", "write_volume", "denoise", "mesh", "check", "write", "read_mesh",
            "print_progress"]
 
 Volume.__doc__ = """A scalar volume: Volume(array, spacing=(1, 1, 1), origin=(0, 0, 0), direction=None, nan_as=None).
@@ -125,6 +125,7 @@ _MESH_OPTIONS = {
     "topology": True, "max_splits": None, "tol": None, "error": None, "max_size": None,
     "min_size": None, "refine": None, "size_field": None, "improve": True, "improve_effort": None,
     "backend": None, "device": None, "check": True, "progress": None,
+    "denoise": False, "bilateral": None, "diffusion": None,
 }
 
 
@@ -135,6 +136,14 @@ def read_volume(path, **options):
     (raw files), nan_as=None (replace NaN/Inf samples; default: refuse them), max_memory=0 (bytes;
     0: half the RAM)."""
     return _ivmesh.read_volume(_os.fspath(path), **options)
+
+
+def denoise(volume, bilateral=None, diffusion=None, backend=None, device=None):
+    """Denoises a volume as `ivmesh denoise` does and returns (Volume, parameters): bilateral=
+    (sigma_s voxels, sigma_r data units) first, then diffusion=(iterations, K) Perona-Malik steps;
+    with neither, the default estimated from the data (README, Denoising). parameters is the dict
+    `mesh --denoise` puts in its report (the values used, the estimate, the backend)."""
+    return _ivmesh._denoise(_volume_of(volume, "denoise"), bilateral, diffusion, backend, device)
 
 
 def write_volume(volume, path, gzip=True):
@@ -229,6 +238,10 @@ def mesh(volume, iso=None, **options):
       backend="auto"       auto | cpu | vulkan (the mesh is the same on each)
       device=None          the Vulkan device index
       check=True           run the checker: report["check"] (--no-check: False)
+      denoise=False        denoise the volume first (as denoise()); the mesh and its check are of
+                           the denoised volume, report["parameters"]["denoise"] says how
+      bilateral=None       with denoise: (sigma_s, sigma_r), as --bilateral
+      diffusion=None       with denoise: (iterations, K), as --diffusion (neither: the default)
       progress=None        a callable given one dict per stage event: {"stage", "kind" ("begin",
                            "update", "end"), "fraction"} and at the end "ms" and "counts"; True
                            prints one line per finished stage on sys.stderr (print_progress)

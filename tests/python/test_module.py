@@ -241,6 +241,22 @@ class Arrays(Base):
         self.assertTrue(-8 < m.report["parameters"]["iso"] < 4)
         self.assertEqual(events[0]["stage"], "spectrum")
 
+    def test_denoise(self):
+        a = torus()
+        d, params = ivmesh.denoise(a, bilateral=(1, 0.5), backend="cpu")
+        self.assertEqual(d.array.shape, a.shape)
+        self.assertEqual(params["bilateral"], {"sigma_s_voxels": 1, "sigma_r": 0.5})
+        self.assertGreater(float(np.abs(d.array - a).max()), 0)
+        m = ivmesh.mesh(a, iso=0, element="tri", mode="surface", denoise=True, bilateral=(1, 0.5), backend="cpu")
+        self.assertIn("denoise", m.report["timings_ms"])
+        self.assertEqual(m.report["parameters"]["denoise"]["bilateral"]["sigma_r"], 0.5)
+        with self.assertRaisesRegex(ValueError, "--bilateral: SIGMA_S .* must be a positive number"):
+            ivmesh.denoise(a, bilateral=(0, 1))
+        with self.assertRaisesRegex(ValueError, "--diffusion: ITERS must be a whole number"):
+            ivmesh.mesh(a, iso=0, denoise=True, diffusion=(2.5, 1))
+        with self.assertRaisesRegex(ValueError, "--bilateral needs --denoise"):
+            ivmesh.mesh(a, iso=0, bilateral=(1, 1))
+
 
 class Errors(Base):
     def test_nan_volume(self):
