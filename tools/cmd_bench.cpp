@@ -6,6 +6,7 @@
 // reference (speedup_vs_reference = CPU time / Vulkan time). Timing targets live here, never in tests.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -18,6 +19,8 @@
 #include "core/parallel.hpp"
 #include "extract/mesher.hpp"
 #include "octree/octree.hpp"
+#include "preprocess/denoise.hpp"
+#include "preprocess/filters.hpp"
 #include "preprocess/spectrum.hpp"
 #include "io/volume_reader.hpp"
 #include "mesh_options.hpp"
@@ -84,6 +87,44 @@ int bench_labels(const Volume& volume, const std::string& input, const MeshParam
     std::printf("bench %s: labels %.0f ms (%zu tets, %zu regions); one surface at 0.5 %.0f ms (%zu tets); ratio %.2f\n",
                 input.c_str(), labels_ms, labels_tets, regions, one_ms, one_tets, j["labels_over_one_surface"].get<double>());
   return 0;
+}
+
+// The denoising filters at the default's parameters (preprocess/denoise.hpp; bilateral σ_s = 1, so
+// radius 2): best of `repeat` on the chosen backend, and on the CPU path too when that was a device.
+nlohmann::json bench_filters(const Volume& volume, Backend backend, int device, int repeat) {
+  const DenoiseParams d = default_denoise(estimate_noise(volume));
+  auto cpu_now = [] {  // process CPU time, ms: what the wall time is on a busy machine
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
+  };
+  struct Timed {
+    double ms = 1e300, cpu_ms = 0;
+    BackendChoice choice;
+  };
+  auto time = [&](Backend b, const char* what) {
+    Timed t;
+    t.choice.requested = b, t.choice.device = device;
+    for (int r = 0; r < repeat; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = cpu_now();
+      if (what[0] == 'b') run_bilateral(volume, d.bilateral->sigma_s, d.bilateral->sigma_r, t.choice);
+      else run_diffusion(volume, d.diffusion->iterations, d.diffusion->k, t.choice);
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (ms < t.ms) t.ms = ms, t.cpu_ms = cpu_now() - c0;
+    }
+    return t;
+  };
+  nlohmann::json j = {{"bilateral", {{"sigma_s_voxels", 1}, {"sigma_r", d.bilateral->sigma_r}}},
+                      {"diffusion", {{"iterations", d.diffusion->iterations}, {"k", d.diffusion->k}}}};
+  for (const char* f : {"bilateral", "diffusion"}) {
+    const Timed t = time(backend, f);
+    j[f]["ms"] = t.ms, j[f]["process_cpu_ms"] = t.cpu_ms;
+    j[f]["backend"] = backend_name(t.choice.used), j[f]["device"] = t.choice.device_name;
+    for (const auto& [k, v] : t.choice.device_ms) j[f]["device_ms"][k] = v;
+    if (t.choice.used == Backend::vulkan) j[f]["cpu_path_ms"] = time(Backend::cpu, f).ms;
+  }
+  return j;
 }
 
 }  // namespace
@@ -214,6 +255,7 @@ int cmd_bench(const std::vector<std::string>& argv) {
     contour_spectrum(volume, SpectrumParams{});
     j["spectrum_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - ts).count();
   }
+  j["filters"] = bench_filters(volume, p.backend, p.device, repeat);
   j["peak_rss_bytes"] = peak_rss_bytes();
   j["voxels_per_s"] = best["total"] > 0 ? voxels / (best["total"] / 1000.0) : 0.0;
   if (args.has("json")) {
@@ -246,6 +288,15 @@ int cmd_bench(const std::vector<std::string>& argv) {
               j["adaptive"].get<bool>() ? "adaptive" : "uniform", p.selection.tol, mesher,
               best.count("improve") ? (", improve " + std::to_string(int(best["improve"])) + " ms apart").c_str() : "");
   std::printf("  contour spectrum, 256 isovalues: %.1f ms\n", j["spectrum_ms"].get<double>());
+  for (const char* f : {"bilateral", "diffusion"}) {
+    const auto& b = j["filters"][f];
+    const bool bil = f[0] == 'b';
+    std::printf("  %s %s %.4g: %.1f ms (%.1f ms of CPU) on %s", f, bil ? "sigma_s 1 (radius 2), sigma_r" : "10 steps, K",
+                b[bil ? "sigma_r" : "k"].get<double>(), b["ms"].get<double>(), b["process_cpu_ms"].get<double>(),
+                b["device"].get<std::string>().c_str());
+    if (b.contains("cpu_path_ms")) std::printf(" (cpu path %.1f ms)", b["cpu_path_ms"].get<double>());
+    std::printf("\n");
+  }
   if (j.contains("tolerances"))
     for (const auto& t : j["tolerances"])
       std::printf("  --tol list: tol %-6s %9zu tets  %8.1f ms in the list, %8.1f ms alone (%.2f)\n",
