@@ -3,7 +3,8 @@
 // shaders/exp_neg.glsl is this file in GLSL, the same operations in the same order (a library exp
 // differs between libm and the shader compiler). Range reduction e^(−x) = 2^(−t), t = x·log2 e,
 // 2^(−t) = 2^(−n) · 2^(−f) with n = ⌊t⌋, f = t − n, and 2^(−f) = e^(−f ln 2) by its Taylor
-// polynomial of degree 7 (relative error < 2e-6); 2^(−n) is built from its exponent bits.
+// polynomial of degree 7 (relative error < 2e-6; < 3e-6 in all with the rounding of t); 2^(−n) is
+// built from its exponent bits.
 // x ≥ kExpNegCut gives 0: weights below e^(−16) ≈ 1.1e-7 do not matter to a filter, and keeping
 // every nonzero weight ≥ 1.1e-7 keeps the products in the kernels away from subnormals.
 //
