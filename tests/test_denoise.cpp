@@ -125,12 +125,14 @@ TEST_CASE("denoise: the default estimate finds the noise and the contrast", "[de
 }
 
 TEST_CASE("denoise: impossible parameters and NaN samples are refused", "[denoise]") {
-  for (auto b : {BilateralParams{0, 1}, BilateralParams{1, -1}, BilateralParams{NAN, 1}, BilateralParams{9, 1}}) {
+  for (auto b : {BilateralParams{0, 1}, BilateralParams{1, -1}, BilateralParams{NAN, 1}, BilateralParams{9, 1},
+                 BilateralParams{1, 1e-30}}) {
     DenoiseParams p;
     p.bilateral = b;
     CHECK_THROWS_AS(validate_denoise(p), Error);
   }
-  for (auto d : {DiffusionParams{0, 1}, DiffusionParams{3, 0}, DiffusionParams{3, INFINITY}}) {
+  for (auto d :
+       {DiffusionParams{0, 1}, DiffusionParams{3, 0}, DiffusionParams{3, INFINITY}, DiffusionParams{3, 1e-30}}) {
     DenoiseParams p;
     p.diffusion = d;
     CHECK_THROWS_AS(validate_denoise(p), Error);

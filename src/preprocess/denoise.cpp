@@ -53,9 +53,12 @@ std::vector<double> laplacian_residuals(const Volume& v) {
   return r;
 }
 
+// Positive and finite; ranges and thresholds below 1e-18 would overflow the kernels' float
+// coefficients 1/(2σ_r²) and 1/K².
 void require_positive(double v, const char* option, const char* what) {
   if (!(v > 0) || !std::isfinite(v))
     throw usage_error(std::string(option) + ": " + what + " must be a positive number");
+  if (v < 1e-18) throw usage_error(std::string(option) + ": " + what + " must be at least 1e-18");
 }
 
 }  // namespace
@@ -116,6 +119,8 @@ Volume denoise(const Volume& v, const DenoiseParams& given, BackendChoice& choic
     rep.estimate = estimate_noise(v);
     p = default_denoise(*rep.estimate);
     rep.ms["estimate"] = ms_since(t0);
+    if (!(rep.estimate->scale >= 1e-18) || !std::isfinite(rep.estimate->scale))
+      throw input_error("denoise: the volume's values are too small for the estimated default; give --bilateral or --diffusion");
   }
   validate_denoise(p);
   rep.used = p;
