@@ -42,7 +42,9 @@
 #include "io/volume_detail.hpp"
 #include "io/volume_reader.hpp"
 #include "io/volume_writer.hpp"
+#include "pictures/slice_scene.hpp"
 #include "pipeline/mesh_pipeline.hpp"
+#include "preprocess/denoise.hpp"
 #include "preprocess/spectrum.hpp"
 
 namespace py = pybind11;
@@ -288,8 +290,27 @@ MeshParams::PhysicalBox refine_box(const py::object& o) {
   return b;
 }
 
-py::object run_mesh(const std::shared_ptr<PyVolume>& vol, MeshParams p, const std::vector<double>& tols,
-                    const py::object& tol, bool iso_auto, bool check, const py::object& progress);
+// bilateral=(sigma_s, sigma_r), diffusion=(iters, K): as tools/denoise_options.cpp, same messages.
+DenoiseParams denoise_params(const py::object& bilateral, const py::object& diffusion) {
+  auto pair = [](const py::object& o, const char* what) {
+    std::array<double, 2> v{};
+    if (!py::isinstance<py::sequence>(o) || py::isinstance<py::str>(o) || py::len(o) != 2)
+      throw usage_error(std::string("--") + what + ": expected a pair of numbers");
+    for (size_t i = 0; i < 2; ++i) v[i] = number(o[py::int_(i)], what);
+    return v;
+  };
+  DenoiseParams p;
+  if (!bilateral.is_none()) {
+    const auto v = pair(bilateral, "bilateral");
+    p.bilateral = BilateralParams{v[0], v[1]};
+  }
+  if (!diffusion.is_none()) {
+    const auto v = pair(diffusion, "diffusion");
+    p.diffusion = diffusion_params(v[0], v[1]);
+  }
+  validate_denoise(p);
+  return p;
+}
 
 // mode="labels", as tools/mesh_options.cpp (label_params_from): no isovalue; tets or the
 // interfaces alone; the label selection, minimum size and smoothing.
@@ -310,7 +331,6 @@ void label_params(MeshParams& p, const py::object& iso, const py::object& elemen
   }
   if (!min_voxels.is_none()) p.labels.min_voxels = int64_t(ranged(min_voxels, "min-voxels", 1, double(int64_t(1) << 50)));
   if (!smooth_labels.is_none()) p.labels.smooth = ranged(smooth_labels, "smooth-labels", 1e-3, 100);
-  validate_params(p);
 }
 
 py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, const py::object& mode_o,
@@ -319,9 +339,10 @@ py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, con
                 const py::object& error, const py::object& max_size, const py::object& min_size,
                 const py::object& refine, const py::object& size_field, bool improve,
                 const py::object& improve_effort, const py::object& backend, const py::object& device, bool check,
-                const py::object& progress, const py::object& labels, const py::object& min_voxels,
-                const py::object& smooth_labels) {
-  const Volume& volume = vol->volume;
+                const py::object& progress, bool denoise_first, const py::object& bilateral, const py::object& diffusion,
+                const py::object& labels, const py::object& min_voxels, const py::object& smooth_labels) {
+  Volume volume_denoised;
+  const Volume* source = &vol->volume;
   // As tools/mesh_options.cpp (mesh_params_from), with its messages.
   MeshParams p;
   const std::string mode = choice(mode_o, "mode", "interior", {"interior", "exterior", "interval", "surface", "labels"});
@@ -330,54 +351,56 @@ py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, con
                   : mode == "interval" ? MeshMode::interval
                   : mode == "labels"   ? MeshMode::labels
                                        : MeshMode::surface;
-  if (mode == "labels") {
+  bool iso_auto = false;
+  if (mode == "labels") {  // as label_params_from: the isosurface options are refused
     const std::pair<const py::object*, const char*> other[] = {
-        {&iso2, "iso2"},         {&outer_o, "outer"},         {&radius, "radius"},     {&max_splits, "max-splits"},
-        {&tol, "tol"},           {&error, "error"},           {&max_size, "max-size"}, {&min_size, "min-size"},
-        {&refine, "refine"},     {&size_field, "size-field"}, {&improve_effort, "improve-effort"}};
+        {&iso2, "iso2"},         {&outer_o, "outer"},     {&radius, "radius"},  {&max_splits, "max-splits"},
+        {&error, "error"},       {&min_size, "min-size"}, {&improve_effort, "improve-effort"}};
     for (const auto& [o, name] : other)
       if (!o->is_none()) throw usage_error(std::string("mesh: --") + name + " is not for --mode labels");
-    if (below || !topology) throw usage_error(std::string("mesh: --") + (below ? "below" : "no-topology") + " is not for --mode labels");
+    if (below || !topology || denoise_first)
+      throw usage_error(std::string("mesh: --") + (below ? "below" : !topology ? "no-topology" : "denoise") +
+                        " is not for --mode labels");
     label_params(p, iso, element_o, improve, labels, min_voxels, smooth_labels);
-    return run_mesh(vol, p, {p.selection.tol}, py::none(), false, check, progress);
-  }
-  for (const auto& [o, name] : {std::pair{&labels, "labels"}, {&min_voxels, "min-voxels"}, {&smooth_labels, "smooth-labels"}})
-    if (!o->is_none()) throw usage_error(std::string("mesh: --") + name + " is for --mode labels");
-  if (iso.is_none()) throw usage_error("mesh: --iso is required");
-  const bool iso_auto = py::isinstance<py::str>(iso) && iso.cast<std::string>() == "auto";
-  if (iso_auto) {
-    if (mode == "interval") throw usage_error("mesh: --iso auto is not for interval mode; give --iso and --iso2");
   } else {
-    p.region.iso1 = number(iso, "iso");
+    for (const auto& [o, name] : {std::pair{&labels, "labels"}, {&min_voxels, "min-voxels"}, {&smooth_labels, "smooth-labels"}})
+      if (!o->is_none()) throw usage_error(std::string("mesh: --") + name + " is for --mode labels");
+    if (iso.is_none()) throw usage_error("mesh: --iso is required");
+    iso_auto = py::isinstance<py::str>(iso) && iso.cast<std::string>() == "auto";
+    if (iso_auto) {
+      if (mode == "interval") throw usage_error("mesh: --iso auto is not for interval mode; give --iso and --iso2");
+    } else {
+      p.region.iso1 = number(iso, "iso");
+    }
+    if (p.region.mode == MeshMode::interval) {
+      if (iso2.is_none()) throw usage_error("mesh: interval mode needs --iso2");
+      p.region.iso2 = number(iso2, "iso2");
+    } else if (!iso2.is_none()) {
+      throw usage_error("mesh: --iso2 is only for --mode interval");
+    }
+    p.region.below = below;
+    const std::string el = choice(element_o, "element", p.region.mode == MeshMode::surface ? "tri" : "tet",
+                                  {"tet", "hex", "tri", "quad"});
+    p.element = el == "tet" ? ElementType::tet : el == "hex" ? ElementType::hex : el == "tri" ? ElementType::tri : ElementType::quad;
+    p.region.outer = choice(outer_o, "outer", "sphere", {"sphere", "box"}) == "box" ? OuterKind::box : OuterKind::sphere;
+    if (!outer_o.is_none() && p.region.mode != MeshMode::exterior)
+      throw usage_error("mesh: --outer is only for --mode exterior");
+    if (!radius.is_none()) {
+      p.region.sphere_radius = ranged(radius, "radius", 1e-300, 1e300);
+      if (p.region.mode != MeshMode::exterior || p.region.outer != OuterKind::sphere)
+        throw usage_error("mesh: --radius is only for --mode exterior --outer sphere");
+    }
+    p.topology_subdivision = topology;
+    p.improve = improve;
+    if (!improve && p.element != ElementType::tet)
+      throw usage_error("mesh: --no-improve is only for --element tet (hexes and surfaces have no improvement stage)");
+    p.improve_effort = choice(improve_effort, "improve-effort", "normal", {"normal", "high"}) == "high"
+                           ? ImproveEffort::high
+                           : ImproveEffort::normal;
+    if (!improve_effort.is_none() && (p.element != ElementType::tet || !p.improve))
+      throw usage_error("mesh: --improve-effort is only for --element tet with the improvement on");
+    if (!max_splits.is_none()) p.max_splits = size_t(ranged(max_splits, "max-splits", 1, 1e15));
   }
-  if (p.region.mode == MeshMode::interval) {
-    if (iso2.is_none()) throw usage_error("mesh: interval mode needs --iso2");
-    p.region.iso2 = number(iso2, "iso2");
-  } else if (!iso2.is_none()) {
-    throw usage_error("mesh: --iso2 is only for --mode interval");
-  }
-  p.region.below = below;
-  const std::string el = choice(element_o, "element", p.region.mode == MeshMode::surface ? "tri" : "tet",
-                                {"tet", "hex", "tri", "quad"});
-  p.element = el == "tet" ? ElementType::tet : el == "hex" ? ElementType::hex : el == "tri" ? ElementType::tri : ElementType::quad;
-  p.region.outer = choice(outer_o, "outer", "sphere", {"sphere", "box"}) == "box" ? OuterKind::box : OuterKind::sphere;
-  if (!outer_o.is_none() && p.region.mode != MeshMode::exterior)
-    throw usage_error("mesh: --outer is only for --mode exterior");
-  if (!radius.is_none()) {
-    p.region.sphere_radius = ranged(radius, "radius", 1e-300, 1e300);
-    if (p.region.mode != MeshMode::exterior || p.region.outer != OuterKind::sphere)
-      throw usage_error("mesh: --radius is only for --mode exterior --outer sphere");
-  }
-  p.topology_subdivision = topology;
-  p.improve = improve;
-  if (!improve && p.element != ElementType::tet)
-    throw usage_error("mesh: --no-improve is only for --element tet (hexes and surfaces have no improvement stage)");
-  p.improve_effort = choice(improve_effort, "improve-effort", "normal", {"normal", "high"}) == "high"
-                         ? ImproveEffort::high
-                         : ImproveEffort::normal;
-  if (!improve_effort.is_none() && (p.element != ElementType::tet || !p.improve))
-    throw usage_error("mesh: --improve-effort is only for --element tet with the improvement on");
-  if (!max_splits.is_none()) p.max_splits = size_t(ranged(max_splits, "max-splits", 1, 1e15));
   const std::vector<double> tols = tolerances(tol);
   p.tol_explicit = !tol.is_none();
   p.selection.tol = tols[0];
@@ -405,21 +428,30 @@ py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, con
   }
   p.backend = parse_backend(choice(backend, "backend", "auto", {"vulkan", "cpu", "auto"}));
   if (!device.is_none()) p.device = int(ranged(device, "device", 0, 1000000));
+  if (!denoise_first && (!bilateral.is_none() || !diffusion.is_none()))
+    throw usage_error(std::string("mesh: --") + (bilateral.is_none() ? "diffusion" : "bilateral") + " needs --denoise");
+  const DenoiseParams dp = denoise_first ? denoise_params(bilateral, diffusion) : DenoiseParams{};
+  DenoiseReport denoised;
   for (double t : tols) {
     p.selection.tol = t;
     validate_params(p);
   }
-  return run_mesh(vol, p, tols, tol, iso_auto, check, progress);
-}
 
-py::object run_mesh(const std::shared_ptr<PyVolume>& vol, MeshParams p, const std::vector<double>& tols,
-                    const py::object& tol, bool iso_auto, bool check, const py::object& progress) {
-  const Volume& volume = vol->volume;
   const ProgressFn sink = python_progress(progress);
   std::vector<MeshResult> results;
   std::vector<nlohmann::json> reports;
   {
     py::gil_scoped_release nogil;
+    if (denoise_first) {  // as `mesh --denoise`: the denoised volume is meshed and checked
+      Progress pr(&sink);
+      pr.begin("denoise");
+      BackendChoice bc;
+      bc.requested = p.backend, bc.device = p.device;
+      volume_denoised = denoise(vol->volume, dp, bc, &denoised);
+      source = &volume_denoised;
+      pr.end(denoised.total_ms);
+    }
+    const Volume& volume = *source;
     if (iso_auto) {  // as `mesh --iso auto`: the contour spectrum's strongest suggestion
       Progress pr(&sink);
       pr.begin("spectrum");
@@ -431,6 +463,7 @@ py::object run_mesh(const std::shared_ptr<PyVolume>& vol, MeshParams p, const st
       p.region.iso1 = s.suggested[0];
     }
     results = mesh_volume_tolerances(volume, p, tols, sink);
+    if (denoise_first) results[0].timings_ms["denoise"] = denoised.total_ms;
     for (size_t i = 0; i < results.size(); ++i) {
       p.selection.tol = tols[i];
       FinishOptions fo;
@@ -438,6 +471,7 @@ py::object run_mesh(const std::shared_ptr<PyVolume>& vol, MeshParams p, const st
       fo.input = vol->source;
       fo.read_ms = i == 0 ? vol->read_ms : 0;
       fo.progress = sink;
+      if (denoise_first) fo.denoise = denoise_json(denoised);
       reports.push_back(finish_mesh(volume, p, results[i], fo));
     }
   }
@@ -584,8 +618,26 @@ PYBIND11_MODULE(_ivmesh, m) {
         py::arg("element"), py::arg("outer"), py::arg("radius"), py::arg("topology"), py::arg("max_splits"),
         py::arg("tol"), py::arg("error"), py::arg("max_size"), py::arg("min_size"), py::arg("refine"),
         py::arg("size_field"), py::arg("improve"), py::arg("improve_effort"), py::arg("backend"),
-        py::arg("device"), py::arg("check"), py::arg("progress"), py::arg("labels"), py::arg("min_voxels"),
-        py::arg("smooth_labels"));
+        py::arg("device"), py::arg("check"), py::arg("progress"), py::arg("denoise"), py::arg("bilateral"),
+        py::arg("diffusion"), py::arg("labels"), py::arg("min_voxels"), py::arg("smooth_labels"));
+  m.def(
+      "_denoise",
+      [](const std::shared_ptr<PyVolume>& vol, const py::object& bilateral, const py::object& diffusion,
+         const py::object& backend, const py::object& device) {
+        const DenoiseParams dp = denoise_params(bilateral, diffusion);
+        BackendChoice bc;
+        bc.requested = parse_backend(choice(backend, "backend", "auto", {"vulkan", "cpu", "auto"}));
+        if (!device.is_none()) bc.device = int(ranged(device, "device", 0, 1000000));
+        auto out = std::make_shared<PyVolume>();
+        DenoiseReport rep;
+        {
+          py::gil_scoped_release nogil;
+          out->volume = denoise(vol->volume, dp, bc, &rep);
+        }
+        out->source = vol->source;
+        return py::make_tuple(out, json_to_py(denoise_json(rep)));
+      },
+      py::arg("volume"), py::arg("bilateral"), py::arg("diffusion"), py::arg("backend"), py::arg("device"));
 
   m.def(
       "check",
@@ -632,6 +684,27 @@ PYBIND11_MODULE(_ivmesh, m) {
       },
       py::arg("mesh"), py::arg("path"), py::kw_only(), py::arg("compress") = true, py::arg("base64") = false,
       py::arg("ply_ascii") = false);
+
+  m.def(
+      "slice",
+      [](const PyMesh& m, const std::string& path, const std::shared_ptr<PyVolume>& volume, const py::object& axis_o,
+         const py::object& at, const py::object& colour_o) {
+        // As `ivmesh slice`, with its messages.
+        const int axis = axis_from_name(choice(axis_o, "axis", "z", {"x", "y", "z"}));
+        const bool by_quality = choice(colour_o, "color", "region", {"region", "quality"}) == "quality";
+        if (!is_slice_picture_extension(path)) throw usage_error("slice: --out " + path + ": the picture must be .png or .svg");
+        check_output_path("slice", "", path);
+        const Volume* v = volume ? &volume->volume : nullptr;
+        const double plane = at.is_none() ? centre_plane(m.mesh, v, axis) : number(at, "at");
+        if (!m.mesh.has_volume_elements()) throw input_error("slice: no tets or hexes to cut (a surface mesh)");
+        py::gil_scoped_release nogil;
+        const SliceScene scene =
+            make_slice_scene(m.mesh, v, axis, plane, by_quality ? SliceColour::quality : SliceColour::region);
+        write_slice_picture(path, scene);
+        return std::make_pair(scene.cut.tets_cut, scene.cut.hexes_cut);
+      },
+      py::arg("mesh"), py::arg("path"), py::arg("volume") = nullptr, py::kw_only(), py::arg("axis") = py::none(),
+      py::arg("at") = py::none(), py::arg("color") = py::none());
 
   m.def(
       "read_mesh",

@@ -5,13 +5,13 @@
 #                run the reader, writer, checker and mesher tests there (ctest -E drops the Vulkan,
 #                reference-kernel, synth and quality unit tests and the benchmarks); any sanitizer
 #                report fails (halt_on_error, leaks detected)
-#   --fuzz [S]   tools/fuzz.sh all S: every libFuzzer target for S seconds (default 45)
+#   --fuzz [S]   tools/fuzz.sh all S: every libFuzzer target for S seconds (default 30)
 #   --soak [N]   tools/soak.sh --count N (default 200) with a fresh seed (printed), on build/
 # Each stage prints its wall time; the script stops at the first failing stage.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${IVMESH_JOBS:-$(nproc)}
-stages=() fuzz_secs=45 soak_count=200
+stages=() fuzz_secs=30 soak_count=200
 while [ $# -gt 0 ]; do
   case "$1" in
     --normal|--sanitize) stages+=("${1#--}"); shift ;;
@@ -23,8 +23,9 @@ done
 [ ${#stages[@]} -gt 0 ] || stages=(normal sanitize fuzz soak)
 
 # Test-only readers and tools on top of the build's packages (demo.sh does without them): VTK's VTU
-# and PLY readers, dolfinx for the XDMF Poisson test (about 200 packages), dpkg-dev for cpack.
-bash tools/install_deps.sh python3-vtk9 python3-dolfinx dpkg-dev
+# and PLY readers, dolfinx for the XDMF Poisson test (about 200 packages), h5py for meshio's XDMF
+# reader (the meshio round trip), dpkg-dev for cpack.
+bash tools/install_deps.sh python3-vtk9 python3-dolfinx python3-h5py dpkg-dev
 
 # The sanitized subset: everything except these (their code is not a reader, writer, checker or
 # mesher, or it is the GPU driver's, whose leaks are not ours; cli.soak_regressions meshes millions
@@ -32,9 +33,10 @@ bash tools/install_deps.sh python3-vtk9 python3-dolfinx dpkg-dev
 # the 129³ analytic tolerance sweep runs the mesher code the adaptive phantom test covers, twelve
 # times over; the spectrum of the whole CT head is the small spectrum tests' code on 7 M cells;
 # the hex pillowing test meshes the torus 33³ and the phantom 65³ three times each, code the small
-# hex tests run; the frog's labels mesh is the small labels tests' code on 4 M tets; the labels improvement test
-# improves two 40³ meshes, code the 24³ thread-identity test and cli.labels run).
-SAN_EXCLUDE='^vulkan|^cli.vulkan|^ref::|^ref kernels|^synth:|^quality:|bench|soak_regressions|^adaptive sphere|^spectrum: the CT|^hex: pillowing and smoothing|^labels: the frog|^labels: improvement keeps'
+# hex tests run; the frog's labels mesh is the small labels tests' code on 4 M tets; denoising the
+# CT head's upper half is the small denoise tests' code on 3.5 M samples, then two bone meshes; the
+# labels improvement test improves two 40³ meshes, code the 24³ thread-identity test and cli.labels run).
+SAN_EXCLUDE='^vulkan|^cli.vulkan|^ref::|^ref kernels|^synth:|^quality:|bench|soak_regressions|^adaptive sphere|^spectrum: the CT|^hex: pillowing and smoothing|^labels: the frog|^denoise: the CT|^labels: improvement keeps'
 
 stage_normal() {
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null

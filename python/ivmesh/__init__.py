@@ -20,8 +20,8 @@ from . import _ivmesh
 from ._ivmesh import Mesh, Volume
 
 __version__ = _ivmesh.__version__
-__all__ = ["Volume", "Mesh", "read_volume", "write_volume", "mesh", "check", "write", "read_mesh",
-           "print_progress"]
+__all__ = ["Volume", "Mesh", "read_volume", "write_volume", "denoise", "mesh", "check", "write", "read_mesh",
+           "slice", "print_progress"]
 
 Volume.__doc__ = """A scalar volume: Volume(array, spacing=(1, 1, 1), origin=(0, 0, 0), direction=None, nan_as=None).
 
@@ -125,6 +125,7 @@ _MESH_OPTIONS = {
     "topology": True, "max_splits": None, "tol": None, "error": None, "max_size": None,
     "min_size": None, "refine": None, "size_field": None, "improve": True, "improve_effort": None,
     "backend": None, "device": None, "check": True, "progress": None,
+    "denoise": False, "bilateral": None, "diffusion": None,
     "labels": None, "min_voxels": None, "smooth_labels": None,
 }
 
@@ -136,6 +137,14 @@ def read_volume(path, **options):
     (raw files), nan_as=None (replace NaN/Inf samples; default: refuse them), max_memory=0 (bytes;
     0: half the RAM)."""
     return _ivmesh.read_volume(_os.fspath(path), **options)
+
+
+def denoise(volume, bilateral=None, diffusion=None, backend=None, device=None):
+    """Denoises a volume as `ivmesh denoise` does and returns (Volume, parameters): bilateral=
+    (sigma_s voxels, sigma_r data units) first, then diffusion=(iterations, K) Perona-Malik steps;
+    with neither, the default estimated from the data (README, Denoising). parameters is the dict
+    `mesh --denoise` puts in its report (the values used, the estimate, the backend)."""
+    return _ivmesh._denoise(_volume_of(volume, "denoise"), bilateral, diffusion, backend, device)
 
 
 def write_volume(volume, path, gzip=True):
@@ -154,6 +163,16 @@ def write(mesh, path, compress=True, base64=False, ply_ascii=False):
     surfaces .off .stl .ply .obj; atomically (a temporary beside it, renamed when complete).
     compress=False is --no-compress (VTU), base64=True --base64, ply_ascii=True --ply-ascii."""
     _ivmesh.write(mesh, _os.fspath(path), compress=compress, base64=base64, ply_ascii=ply_ascii)
+
+
+def slice(mesh, path, volume=None, axis="z", at=None, color="region"):
+    """Draws the mesh's cut through one plane as `ivmesh slice` does (.png or .svg by extension):
+    over the volume's voxel plane `at` along axis "x", "y" or "z" (default its middle plane) when
+    a volume is given, else at the physical coordinate `at` on white. color="quality" fills by
+    min dihedral (tets) or scaled Jacobian (hexes). Returns (tets cut, hexes cut)."""
+    if volume is not None:
+        volume = _volume_of(volume, "slice")
+    return _ivmesh.slice(mesh, _os.fspath(path), volume, axis=axis, at=at, color=color)
 
 
 def check(mesh, volume=None, iso=None, iso2=None, progress=None):
@@ -231,6 +250,10 @@ def mesh(volume, iso=None, **options):
       backend="auto"       auto | cpu | vulkan (the mesh is the same on each)
       device=None          the Vulkan device index
       check=True           run the checker: report["check"] (--no-check: False)
+      denoise=False        denoise the volume first (as denoise()); the mesh and its check are of
+                           the denoised volume, report["parameters"]["denoise"] says how
+      bilateral=None       with denoise: (sigma_s, sigma_r), as --bilateral
+      diffusion=None       with denoise: (iterations, K), as --diffusion (neither: the default)
       labels=None          labels mode: mesh only these labels, e.g. [1, 3, 7] (default: all)
       min_voxels=None      labels mode: drop regions of fewer samples (report["labels"]["dropped"])
       smooth_labels=None   labels mode: Gaussian sigma (voxels) of each label's indicator

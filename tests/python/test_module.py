@@ -90,6 +90,23 @@ class CliEquality(Base):
         self.assertEqual(m.report["counts"]["tets"], len(m.tets))
         self.assertEqual(sorted(set(m.triangle_tag.tolist())), [1])
 
+    def test_slice_same_as_cli(self):
+        vol = ivmesh.Volume(torus(), spacing=(0.8, 1.0, 1.3), origin=(5.0, -3.0, 2.0))
+        nrrd, vtu = self.path("t.nrrd"), self.path("t.vtu")
+        ivmesh.write_volume(vol, nrrd)
+        m = ivmesh.mesh(vol, iso=0)
+        ivmesh.write(m, vtu)
+        tets, hexes = ivmesh.slice(m, self.path("py.png"), vol, axis="y", at=13)
+        self.assertGreater(tets, 100)
+        self.assertEqual(hexes, 0)
+        rc, out, err = run_cli("slice", vtu, "--volume", nrrd, "--axis", "y", "--at", "13", "--out", self.path("cli.png"))
+        self.assertEqual(rc, 0, err)
+        self.assertIn("%d tets and 0 hexes cut" % tets, out)
+        self.assertTrue(filecmp.cmp(self.path("py.png"), self.path("cli.png"), shallow=False), "slice() differs from the CLI's")
+        with self.assertRaisesRegex(ValueError, r"--axis: 'w' is not one of x\|y\|z"):
+            ivmesh.slice(m, self.path("no.png"), vol, axis="w")
+        self.assertFalse(os.path.exists(self.path("no.png")))
+
     def test_other_options(self):
         vol = ivmesh.Volume(torus(), spacing=(1.0, 1.2, 0.9), origin=(-1.0, 0.5, 0.0))
         cases = [
@@ -267,6 +284,22 @@ class Arrays(Base):
         self.assertTrue(m.report["check"]["valid"])
         self.assertTrue(-8 < m.report["parameters"]["iso"] < 4)
         self.assertEqual(events[0]["stage"], "spectrum")
+
+    def test_denoise(self):
+        a = torus()
+        d, params = ivmesh.denoise(a, bilateral=(1, 0.5), backend="cpu")
+        self.assertEqual(d.array.shape, a.shape)
+        self.assertEqual(params["bilateral"], {"sigma_s_voxels": 1, "sigma_r": 0.5})
+        self.assertGreater(float(np.abs(d.array - a).max()), 0)
+        m = ivmesh.mesh(a, iso=0, element="tri", mode="surface", denoise=True, bilateral=(1, 0.5), backend="cpu")
+        self.assertIn("denoise", m.report["timings_ms"])
+        self.assertEqual(m.report["parameters"]["denoise"]["bilateral"]["sigma_r"], 0.5)
+        with self.assertRaisesRegex(ValueError, "--bilateral: SIGMA_S .* must be a positive number"):
+            ivmesh.denoise(a, bilateral=(0, 1))
+        with self.assertRaisesRegex(ValueError, "--diffusion: ITERS must be a whole number"):
+            ivmesh.mesh(a, iso=0, denoise=True, diffusion=(2.5, 1))
+        with self.assertRaisesRegex(ValueError, "--bilateral needs --denoise"):
+            ivmesh.mesh(a, iso=0, bilateral=(1, 1))
 
 
 class Errors(Base):
