@@ -292,6 +292,12 @@ TEST_CASE("hex: genus-3 plate 49^3 and nested spheres (interval): valid, the ana
     const HexRun r = mesh_hex(c.volume, region_of(c), c.name);
     check_hex(r);
     CHECK(genus_list(r.report) == std::vector<int>{3});
+    // The pillow layer is taken out here (twisted layer hexes at the holes' sharp rims, issue 18),
+    // and the report says with how many hexes at or below 0 it was.
+    CHECK(r.result.counters.at("pillow_undone") == 1);
+    CHECK(r.result.counters.at("pillow_undone_inverted") > 0);
+    CHECK(r.result.counters.at("pillow_undone_worst") <= 0);
+    CHECK(r.result.counters.at("improve_worst_after") > 0);
   }
   {
     const AnalyticCase c = make_shell(33, 5.3, 12.2);
@@ -474,6 +480,7 @@ TEST_CASE("hex: pillowing and smoothing raise the torus and the phantom to a sca
     CHECK(q["iso_distance_vox"]["max"].get<double>() <= raw.report["iso_distance_vox"]["max"].get<double>() + 1e-9);
     // One layer hex per boundary quad, and no hex with two faces on the boundary left.
     CHECK(imp.result.counters.at("pillow_done") == 1);
+    CHECK(imp.result.counters.at("pillow_undone_inverted") == 0);
     CHECK(imp.result.mesh.num_hexes() == raw.result.mesh.num_hexes() + raw.result.mesh.num_quads());
     CHECK(hexes_with_faces_on_boundary(raw.result.mesh, 2) > 0);
     CHECK(hexes_with_faces_on_boundary(imp.result.mesh, 2) == 0);

@@ -60,6 +60,7 @@ HexImproveStats improve_hexes(Mesh& m, const Volume& vol, const ImproveOptions& 
   refresh(c, q, again);
   st.worst_after = *std::min_element(q.begin(), q.end());
   st.bad_after = size_t(std::count_if(q.begin(), q.end(), [](double x) { return x < kHexImproveTarget; }));
+  st.inverted_after = size_t(std::count_if(q.begin(), q.end(), [](double x) { return !(x > 0); }));
   return st;
 }
 
@@ -78,6 +79,8 @@ HexQualityStats pillow_and_improve_hexes(Mesh& m, const Volume& vol, const Impro
   if (st.pillow.done && !(st.improve.worst_after > 0)) {
     m = std::move(before);
     st.pillow_undone = true;
+    st.undone_inverted = st.improve.inverted_after;
+    st.undone_worst = st.improve.worst_after;
     st.improve = improve_hexes(m, vol, o);
   }
   st.pillow_ms = ms(t1 - t0);

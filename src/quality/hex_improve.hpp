@@ -30,6 +30,7 @@ struct HexImproveStats {
   size_t passes = 0;
   size_t fixed_features = 0;  // boundary vertices kept for a sharp feature
   size_t bad_before = 0, bad_after = 0;       // hexes below kHexImproveTarget
+  size_t inverted_after = 0;                   // hexes at or below 0 (a corner or a central tet)
   double worst_before = 0, worst_after = 0;   // lowest scaled Jacobian
 };
 
@@ -44,6 +45,10 @@ HexImproveStats improve_hexes(Mesh& index_mesh, const Volume& volume, const Impr
 struct HexQualityStats {
   PillowStats pillow;
   bool pillow_undone = false;
+  // Where undone, what the smoothed pillowed mesh had: its hexes at or below 0 and its worst
+  // (where the layer fails, to look at; the mesh returned has neither).
+  size_t undone_inverted = 0;
+  double undone_worst = 0;
   HexImproveStats improve;
   double pillow_ms = 0, improve_ms = 0;
 };

@@ -32,7 +32,7 @@ for f in files[:2]:
     assert c, f
     real = {k for k, v in c.items() if not isinstance(v, int)}
     assert real <= {"hex_min_scaled_jacobian", "hex_min_scaled_jacobian_raw", "improve_worst_before",
-                    "improve_worst_after"}, (f, real)
+                    "improve_worst_after", "pillow_undone_worst"}, (f, real)
     assert all(isinstance(v, (int, float)) for v in c.values()), c
 PYCODE
 
