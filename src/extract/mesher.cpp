@@ -197,6 +197,7 @@ void hex_improve_stage(MeshResult& r, const Volume& volume, const MeshParams& pa
       {"pillow_undone", double(st.pillow_undone)},
       {"pillow_undone_inverted", double(st.undone_inverted)},
       {"pillow_undone_worst", st.undone_worst},
+      {"pillow_quads_smoothed", double(st.quads_smoothed)},
       {"pillow_hexes", double(st.pillow.layer_hexes)},
       {"pillow_shallower", double(st.pillow.shallower)},
       {"improve_projected", double(hs.projected)},

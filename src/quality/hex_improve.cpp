@@ -1,9 +1,11 @@
 #include "quality/hex_improve.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 
 #include "quality/improve_context.hpp"
+#include "quality/objective.hpp"
 
 namespace ivmesh {
 
@@ -23,6 +25,17 @@ std::vector<uint32_t> bad_vertices_worst_first(const Context& c, const std::vect
   std::vector<uint32_t> order;
   for (const auto& k : key) order.push_back(k.second);
   return order;
+}
+
+// The lowest scaled Jacobian over all hex corners in physical space (the checker's minimum).
+double worst_corner(const Mesh& m, const Frame& f) {
+  double w = 1e300;
+  for (size_t h = 0; h < m.num_hexes(); ++h) {
+    std::array<Vec3, 8> p;
+    for (int i = 0; i < 8; ++i) p[size_t(i)] = f.apply(vpos(m, m.hexes[8 * h + size_t(i)]));
+    w = std::min(w, hex_corner_quality(p, f.sign));
+  }
+  return w;
 }
 
 void refresh(const Context& c, std::vector<double>& q, const std::vector<uint32_t>& verts) {
@@ -70,13 +83,22 @@ HexQualityStats pillow_and_improve_hexes(Mesh& m, const Volume& vol, const Impro
   HexQualityStats st;
   const auto t0 = clock::now();
   Mesh before;
+  const Frame frame(vol);
+  double raw_worst = 0;  // the mesh's lowest scaled Jacobian before the layer
   if (pillow) {
     before = m;
+    raw_worst = worst_corner(m, frame);
+    Context c(m, vol, o.iso1, o.iso2, true);
+    c.take_levels();
+    st.quads_smoothed = smooth_boundary_quads(c, kQuadSweeps);
     st.pillow = pillow_boundary(m);
+    if (!st.pillow.done) m = before;  // the quad smoothing served the layer only
   }
   const auto t1 = clock::now();
   st.improve = improve_hexes(m, vol, o);
-  if (st.pillow.done && !(st.improve.worst_after > 0)) {
+  // The layer stays only where no hex is at or below 0 by the smoothing's measure and the lowest
+  // scaled Jacobian is above the mesh's before the layer.
+  if (st.pillow.done && !(st.improve.worst_after > 0 && worst_corner(m, frame) > raw_worst)) {
     m = std::move(before);
     st.pillow_undone = true;
     st.undone_inverted = st.improve.inverted_after;

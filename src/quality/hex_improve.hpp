@@ -23,6 +23,7 @@ namespace ivmesh {
 
 inline constexpr double kHexImproveTarget = 0.5;
 inline constexpr int kHexPasses = 8;
+inline constexpr int kQuadSweeps = 8;  // boundary-quad smoothing sweeps before pillowing
 
 struct HexImproveStats {
   size_t projected = 0;       // surface vertices put onto (or toward) their isosurface
@@ -37,13 +38,15 @@ struct HexImproveStats {
 // options.effort high runs kHighEffort times the passes.
 HexImproveStats improve_hexes(Mesh& index_mesh, const Volume& volume, const ImproveOptions& options);
 
-// The hex quality stage of `mesh --element hex` and `improve`: the pillow layer (quality/pillow.hpp,
-// unless pillow is false), then improve_hexes. Where the pillowed mesh still has a hex at or below
-// 0 by the smoothing's measure (an inverted central tet of a twisted layer hex, on coarse sharp
-// features), the layer is taken out again and the mesh as it was smoothed instead: never a worse
-// mesh than without it.
+// The hex quality stage of `mesh --element hex` and `improve`: the boundary quads' darts and folds
+// smoothed (quad_smooth.cpp), the pillow layer (quality/pillow.hpp, unless pillow is false), then
+// improve_hexes. Where the smoothed pillowed mesh has a hex at or below 0 by the smoothing's
+// measure (an inverted central tet of a twisted layer hex counts), or a lowest scaled Jacobian no
+// better than the mesh's before the layer, the layer is taken out again and the mesh as it was
+// smoothed instead: never a worse mesh than without it.
 struct HexQualityStats {
   PillowStats pillow;
+  size_t quads_smoothed = 0;  // boundary-vertex moves of the quad smoothing before the layer
   bool pillow_undone = false;
   // Where undone, what the smoothed pillowed mesh had: its hexes at or below 0 and its worst
   // (where the layer fails, to look at; the mesh returned has neither).

@@ -101,5 +101,9 @@ std::vector<uint32_t> project_boundary(Context& c, double target);
 bool smooth_vertex(Context& c, uint32_t v);
 // The same for a vertex of a hex mesh, judged by its hexes' scaled Jacobian (hex_smooth.cpp).
 bool smooth_hex_vertex(Context& c, uint32_t v);
+// Boundary quads of a hex mesh below this worst corner sine are smoothed before pillowing.
+inline constexpr double kQuadSmoothTarget = 0.15;
+// Up to `sweeps` sweeps of boundary-quad smoothing (quad_smooth.cpp); returns the moves kept.
+size_t smooth_boundary_quads(Context& c, int sweeps);
 
 }  // namespace ivmesh::improve_detail
