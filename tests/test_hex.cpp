@@ -492,6 +492,24 @@ TEST_CASE("hex: pillowing and smoothing raise the torus and the phantom to a sca
   }
 }
 
+TEST_CASE("hex: pillowing and smoothing keep the layer on the phantom 129^3", "[hex]") {
+  // Here the raw boundary quads have darts and folds (the cavity, the hole's rims): without the
+  // quad smoothing before pillowing, layer hexes stayed twisted and the whole layer was taken
+  // out (min scaled Jacobian 0.031). The goal 0.2 is not reached yet: darts of former boundary
+  // hexes where the hole wall runs at 45° to the grid stay near 0.16 (issue 18).
+  AnalyticCase c;
+  c.name = "phantom_129";
+  c.volume = make_phantom(129);
+  const HexRun imp = mesh_hex(c.volume, region_of(c), c.name);
+  check_hex(imp);
+  const json& q = imp.report;
+  CHECK(imp.result.counters.at("pillow_done") == 1);
+  CHECK(imp.result.counters.at("pillow_quads_smoothed") > 0);
+  CHECK(q["quality"]["scaled_jacobian"]["min"].get<double>() >= 0.15);
+  CHECK(genus_list(q) == std::vector<int>{0, 1});
+  CHECK(q["iso_distance_vox"]["max"].get<double>() <= 0.46);  // the raw mesh's 0.4599
+}
+
 TEST_CASE("hex: pillowing skips a non-manifold boundary and leaves the mesh as it was", "[hex]") {
   // Without the in-set repair the padded Fig. 11 cell's two corners share one vertex: one copy of it
   // could not serve both, so no layer is inserted.

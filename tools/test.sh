@@ -31,8 +31,8 @@ bash tools/install_deps.sh python3-vtk9 python3-dolfinx dpkg-dev
 # of tets, minutes under ASan, and replays soak cases the soak stage covers on the normal build;
 # the 129³ analytic tolerance sweep runs the mesher code the adaptive phantom test covers, twelve
 # times over; the spectrum of the whole CT head is the small spectrum tests' code on 7 M cells;
-# the hex pillowing test meshes the torus 33³ and the phantom 65³ three times each, code the small
-# hex tests run; the frog's labels mesh is the small labels tests' code on 4 M tets).
+# the hex pillowing tests mesh the torus 33³ and the phantom 65³ three times each and the phantom
+# 129³ once, code the small hex tests run; the frog's labels mesh is the small labels tests' code on 4 M tets).
 SAN_EXCLUDE='^vulkan|^cli.vulkan|^ref::|^ref kernels|^synth:|^quality:|bench|soak_regressions|^adaptive sphere|^spectrum: the CT|^hex: pillowing and smoothing|^labels: the frog'
 
 stage_normal() {
