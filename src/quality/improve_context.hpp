@@ -101,8 +101,10 @@ std::vector<uint32_t> project_boundary(Context& c, double target);
 bool smooth_vertex(Context& c, uint32_t v);
 // The same for a vertex of a hex mesh, judged by its hexes' scaled Jacobian (hex_smooth.cpp).
 bool smooth_hex_vertex(Context& c, uint32_t v);
-// Boundary quads of a hex mesh below this worst corner sine are smoothed before pillowing.
-inline constexpr double kQuadSmoothTarget = 0.15;
+// Boundary quads of a hex mesh below this worst corner sine are smoothed before pillowing, while
+// no hex at the vertex falls below kQuadSmoothHexFloor or what it was (the goal of issue 18).
+inline constexpr double kQuadSmoothTarget = 0.35;
+inline constexpr double kQuadSmoothHexFloor = 0.2;
 // Up to `sweeps` sweeps of boundary-quad smoothing (quad_smooth.cpp); returns the moves kept.
 size_t smooth_boundary_quads(Context& c, int sweeps);
 

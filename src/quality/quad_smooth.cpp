@@ -4,15 +4,16 @@
 // staircase of a curved surface have darts (corners near 180°) and folds that the hex smoothing
 // cannot open afterwards (judged by whole hexes, its moves stall). Each boundary vertex that may
 // move (quality/vertex_roles.hpp: on its surface, plane or feature curve) goes to the centroid of
-// its quad neighbours, or halfway, where its quads' worst corner rises and no hex at it falls
-// to kPillowFloor (or below what it was), nor does its distance from the isosurface grow past
-// kProjectFrom or what it was (the boundary stays as near). Sequential in vertex order: deterministic.
+// its quad neighbours, or halfway, where its quads' worst corner rises, its hexes' worst stays
+// above kQuadSmoothHexFloor or what it was, whichever is lower (moves that trade the hexes for the
+// quads leave the copies no room, and the layer fails), and its distance from the isosurface does
+// not grow past kProjectFrom or what it was (the boundary stays as near). Sequential in vertex
+// order: deterministic.
 #include <algorithm>
 
 #include "core/field.hpp"
 #include "quality/improve_context.hpp"
 #include "quality/objective.hpp"
-#include "quality/pillow.hpp"
 
 namespace ivmesh::improve_detail {
 namespace {
@@ -70,7 +71,7 @@ size_t smooth_boundary_quads(Context& c, int sweeps) {
       if (quads.size(v) == 0 || c.roles.role[v] == Role::fixed) continue;
       const double before = quads_min(v);
       if (before >= kQuadSmoothTarget) continue;
-      const double hex_floor = std::min(hex_corners_min(c.m, c.hexes, v), kPillowFloor);
+      const double hex_floor = std::min(hex_corners_min(c.m, c.hexes, v), kQuadSmoothHexFloor);
       std::vector<uint32_t> nb;
       for (const uint32_t* f = quads.begin(v); f != quads.end(v); ++f) {
         const uint32_t* q = &c.m.quads[4 * size_t(*f)];
