@@ -71,12 +71,12 @@ void add_tet(std::array<double, 4> f, std::array<int, 4> fb, double vt, double g
     }
   }
   if (fb[2] > fb[1]) {  // h > 0
-    const double r20 = 1 / d20, c = 3 / d30, q = (r20 + 1 / d31) / h, below1 = d10 * d10 * r20 * (c / 3);
+    const double r20 = 1 / d20, c = 3 / d30, q = (r20 + 1 / d31) / h, q3 = q / 3, below1 = d10 * d10 * r20 * (c / 3);
     const double ka = g * vt * c;
     for (int b = fb[1]; b < fb[2]; ++b) {
       const double t = bins.at(b) - f[1];
       const double area = ka * ((d10 + 2 * t) * r20 - q * t * t);
-      const double below = below1 + c * ((d10 * t + t * t) * r20 - q * t * t * t / 3);
+      const double below = below1 + c * ((d10 * t + t * t) * r20 - q3 * t * t * t);
       s.area[size_t(b)] += area, s.grad[size_t(b)] += g * area;
       s.volume[size_t(b)] += std::max(vt * (1 - below), 0.0);
     }
@@ -95,8 +95,8 @@ void add_tet(std::array<double, 4> f, std::array<int, 4> fb, double vt, double g
 // of the axes. Corner q = x + 2y + 4z has its sample at row[q >> 1][i + (q & 1)] and its first bin
 // above at bin_row[q >> 1][...]. A tet with no isovalue strictly inside (its corners' first bins
 // above all equal) counts whole.
-void add_cell(const float* const row[4], const uint16_t* const bin_row[4], int64_t i, const double sp[3], const Bins& bins,
-              Sums& s) {
+void add_cell(const float* const row[4], const uint16_t* const bin_row[4], int64_t i, const double sp[3],
+              const double inv_sp2[3], const Bins& bins, Sums& s) {
   double c[8];
   int cb[8];
   for (int q = 0; q < 8; ++q) c[q] = row[q >> 1][i + (q & 1)], cb[q] = bin_row[q >> 1][i + (q & 1)];
@@ -109,14 +109,17 @@ void add_cell(const float* const row[4], const uint16_t* const bin_row[4], int64
       s.full[size_t(cb[0])] -= 1;
       continue;
     }
-    const double g0 = (c[c1] - c[0]) / sp[pm[0]], g1 = (c[c2] - c[c1]) / sp[pm[1]], g2 = (c[7] - c[c2]) / sp[pm[2]];
-    add_tet({c[0], c[c1], c[c2], c[7]}, {cb[0], cb[c1], cb[c2], cb[7]}, vt, std::sqrt(g0 * g0 + g1 * g1 + g2 * g2), bins, s);
+    // |∇F|² from the path's three steps, each along one axis (no division: 18 per cell cost 25%).
+    const double e0 = c[c1] - c[0], e1 = c[c2] - c[c1], e2 = c[7] - c[c2];
+    const double g2 = e0 * e0 * inv_sp2[pm[0]] + e1 * e1 * inv_sp2[pm[1]] + e2 * e2 * inv_sp2[pm[2]];
+    add_tet({c[0], c[c1], c[c2], c[7]}, {cb[0], cb[c1], cb[c2], cb[7]}, vt, std::sqrt(g2), bins, s);
   }
 }
 
 // Cell planes [k0, k1): the first bins above of their samples' planes k0..k1, then the cells.
 void add_planes(const Volume& v, int64_t k0, int64_t k1, const double sp[3], const Bins& bins, Sums& s) {
   const size_t plane = size_t(v.dims[0] * v.dims[1]);
+  const double inv_sp2[3] = {1 / (sp[0] * sp[0]), 1 / (sp[1] * sp[1]), 1 / (sp[2] * sp[2])};
   std::vector<uint16_t> first(plane * size_t(k1 - k0 + 1));
   const float* at = &v.data[v.index(0, 0, k0)];
   for (size_t q = 0; q < first.size(); ++q) first[q] = uint16_t(bins.first_above(at[q]));
@@ -127,7 +130,7 @@ void add_planes(const Volume& v, int64_t k0, int64_t k1, const double sp[3], con
       const size_t base = v.index(0, 0, k0);
       const float* const row[4] = {&v.data[r[0]], &v.data[r[1]], &v.data[r[2]], &v.data[r[3]]};
       const uint16_t* const bin_row[4] = {&first[r[0] - base], &first[r[1] - base], &first[r[2] - base], &first[r[3] - base]};
-      for (int64_t i = 0; i + 1 < v.dims[0]; ++i) add_cell(row, bin_row, i, sp, bins, s);
+      for (int64_t i = 0; i + 1 < v.dims[0]; ++i) add_cell(row, bin_row, i, sp, inv_sp2, bins, s);
     }
 }
 
