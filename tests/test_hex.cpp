@@ -292,6 +292,12 @@ TEST_CASE("hex: genus-3 plate 49^3 and nested spheres (interval): valid, the ana
     const HexRun r = mesh_hex(c.volume, region_of(c), c.name);
     check_hex(r);
     CHECK(genus_list(r.report) == std::vector<int>{3});
+    // The pillow layer is taken out here (twisted layer hexes at the holes' sharp rims, issue 18),
+    // and the report says with how many hexes at or below 0 it was.
+    CHECK(r.result.counters.at("pillow_undone") == 1);
+    CHECK(r.result.counters.at("pillow_undone_inverted") > 0);
+    CHECK(r.result.counters.at("pillow_undone_worst") <= 0);
+    CHECK(r.result.counters.at("improve_worst_after") > 0);
   }
   {
     const AnalyticCase c = make_shell(33, 5.3, 12.2);
@@ -474,6 +480,7 @@ TEST_CASE("hex: pillowing and smoothing raise the torus and the phantom to a sca
     CHECK(q["iso_distance_vox"]["max"].get<double>() <= raw.report["iso_distance_vox"]["max"].get<double>() + 1e-9);
     // One layer hex per boundary quad, and no hex with two faces on the boundary left.
     CHECK(imp.result.counters.at("pillow_done") == 1);
+    CHECK(imp.result.counters.at("pillow_undone_inverted") == 0);
     CHECK(imp.result.mesh.num_hexes() == raw.result.mesh.num_hexes() + raw.result.mesh.num_quads());
     CHECK(hexes_with_faces_on_boundary(raw.result.mesh, 2) > 0);
     CHECK(hexes_with_faces_on_boundary(imp.result.mesh, 2) == 0);
@@ -483,6 +490,24 @@ TEST_CASE("hex: pillowing and smoothing raise the torus and the phantom to a sca
     check_hex(flat);
     CHECK(flat.report["quality"]["scaled_jacobian"]["min"].get<double>() < 0.2);
   }
+}
+
+TEST_CASE("hex: pillowing and smoothing keep the layer on the phantom 129^3", "[hex]") {
+  // Here the raw boundary quads have darts and folds (the cavity, the hole's rims): without the
+  // quad smoothing before pillowing, layer hexes stayed twisted and the whole layer was taken
+  // out (min scaled Jacobian 0.031). The goal 0.2 is not reached yet: darts of former boundary
+  // hexes where the hole wall runs at 45° to the grid stay near 0.16 (issue 18).
+  AnalyticCase c;
+  c.name = "phantom_129";
+  c.volume = make_phantom(129);
+  const HexRun imp = mesh_hex(c.volume, region_of(c), c.name);
+  check_hex(imp);
+  const json& q = imp.report;
+  CHECK(imp.result.counters.at("pillow_done") == 1);
+  CHECK(imp.result.counters.at("pillow_quads_smoothed") > 0);
+  CHECK(q["quality"]["scaled_jacobian"]["min"].get<double>() >= 0.15);
+  CHECK(genus_list(q) == std::vector<int>{0, 1});
+  CHECK(q["iso_distance_vox"]["max"].get<double>() <= 0.46);  // the raw mesh's 0.4599
 }
 
 TEST_CASE("hex: pillowing skips a non-manifold boundary and leaves the mesh as it was", "[hex]") {
