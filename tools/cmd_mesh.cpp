@@ -27,13 +27,10 @@
 #include "preprocess/denoise.hpp"
 #include "preprocess/spectrum.hpp"
 #include "volume_options.hpp"
+#include "core/stopwatch.hpp"
 
 namespace ivmesh::cli {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 std::string fmt(const nlohmann::json& v, const char* f = "%.4g") {
   if (!v.is_number()) return "-";

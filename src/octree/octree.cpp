@@ -15,14 +15,11 @@
 #include "octree/ref/qef_solve.hpp"
 #include "octree/ref/reduce_level.hpp"
 #include "octree/ref/scan.hpp"
+#include "core/stopwatch.hpp"
 
 namespace ivmesh {
 
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 void octree_cpu(const Volume& v, const OctreeRequest& req, OctreeResult& r) {
   const int slabs = thread_count();

@@ -27,6 +27,7 @@
 #include "octree/ref/decimate.hpp"
 #include "octree/ref/morton.hpp"
 #include "octree/ref/qef_leaf.hpp"
+#include "core/stopwatch.hpp"
 
 namespace ivmesh::detail {
 
@@ -35,10 +36,6 @@ namespace {
 using detail::k_poison;
 constexpr uint64_t k_cell_align = 64;  // per-cell windows start at multiples of this many cells
 constexpr uint64_t k_qef_bytes = 8 * ref::kQefStride;  // the widest per-cell element
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 struct MortonPush {
   uint32_t cx, cy, cz, base, n, interval, code_base;

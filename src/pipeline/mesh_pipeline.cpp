@@ -6,14 +6,11 @@
 #include "check/checker.hpp"
 #include "core/memory.hpp"
 #include "core/version.hpp"
+#include "core/stopwatch.hpp"
 
 namespace ivmesh {
 
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // --max-size, --min-size, --refine, --size-field, where given.
 void add_size_options(const MeshParams& p, nlohmann::json& j) {

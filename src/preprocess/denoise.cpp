@@ -8,13 +8,10 @@
 
 #include "core/error.hpp"
 #include "preprocess/filters.hpp"
+#include "core/stopwatch.hpp"
 
 namespace ivmesh {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // At most this many samples feed the medians and percentiles (an even stride over the volume).
 constexpr size_t kEstimateSamples = size_t(1) << 21;

@@ -7,16 +7,13 @@
 #include "core/vec3.hpp"
 #include "extract/labels/kuhn_split.hpp"
 #include "extract/labels/label_octree.hpp"
+#include "core/stopwatch.hpp"
 
 namespace ivmesh {
 
 namespace {
 
 using P3 = std::array<int64_t, 3>;
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 int offset_code(const P3& d) { return int(d[0] + 2 * d[1] + 4 * d[2]); }
 

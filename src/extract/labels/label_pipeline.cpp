@@ -6,14 +6,11 @@
 #include "extract/labels/label_mesher.hpp"
 #include "quality/improve.hpp"
 #include "quality/summary.hpp"
+#include "core/stopwatch.hpp"
 
 namespace ivmesh {
 
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // The interface triangles alone, with only the vertices they use.
 void keep_interfaces(Mesh& m) {
