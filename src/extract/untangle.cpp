@@ -74,11 +74,7 @@ struct Items {
       return joe_liu_cubed(vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]));
     }
     const size_t p = i - nt;
-    auto normal = [&](uint32_t t) {
-      const uint32_t* c = &m.tris[3 * t];
-      return cross(vpos(m, c[1]) - vpos(m, c[0]), vpos(m, c[2]) - vpos(m, c[0]));
-    };
-    const Vec3 na = normal(pair_tris[2 * p]), nb = normal(pair_tris[2 * p + 1]);
+    const Vec3 na = tri_normal(m, pair_tris[2 * p]), nb = tri_normal(m, pair_tris[2 * p + 1]);
     const double l = norm(na) * norm(nb);
     return l > 0 && dot(na, nb) < -(1.0 - kFoldCos) * l ? -1.0 : 1.0;
   }

@@ -31,11 +31,6 @@ double Context::star_ratio2(uint32_t v) const {
 
 namespace {
 
-Vec3 tri_normal(const Mesh& m, uint32_t t) {
-  const uint32_t* c = &m.tris[3 * size_t(t)];
-  return cross(vpos(m, c[1]) - vpos(m, c[0]), vpos(m, c[2]) - vpos(m, c[0]));
-}
-
 double cosine(Vec3 a, Vec3 b) {
   const double l = norm(a) * norm(b);
   return l > 0 ? dot(a, b) / l : -1.0;
@@ -122,10 +117,7 @@ bool Context::onto_level(double alpha, Vec3& p, double max_jump) const {
 
 std::vector<Vec3> Context::face_normals(uint32_t v) const {
   std::vector<Vec3> n;
-  for (const uint32_t* t = tris.begin(v); t != tris.end(v); ++t) {
-    const uint32_t* c = &m.tris[3 * size_t(*t)];
-    n.push_back(cross(vpos(m, c[1]) - vpos(m, c[0]), vpos(m, c[2]) - vpos(m, c[0])));
-  }
+  for (const uint32_t* t = tris.begin(v); t != tris.end(v); ++t) n.push_back(tri_normal(m, *t));
   return n;
 }
 

@@ -14,6 +14,11 @@ namespace ivmesh {
 
 inline Vec3 vpos(const Mesh& m, uint32_t v) { return {m.x[v], m.y[v], m.z[v]}; }
 inline void set_pos(Mesh& m, uint32_t v, Vec3 p) { m.x[v] = p.x, m.y[v] = p.y, m.z[v] = p.z; }
+// Boundary triangle t's normal, twice its area long (corners in their stored turn).
+inline Vec3 tri_normal(const Mesh& m, size_t t) {
+  const uint32_t* c = &m.tris[3 * t];
+  return cross(vpos(m, c[1]) - vpos(m, c[0]), vpos(m, c[2]) - vpos(m, c[0]));
+}
 
 template <class T>
 void sort_unique(std::vector<T>& a) {
