@@ -28,11 +28,6 @@ bool on_box(const Mesh& m, const Volume& vol, uint32_t v) {
   return false;
 }
 
-Vec3 tri_normal(const Mesh& m, uint32_t f) {
-  const uint32_t* c = &m.tris[3 * size_t(f)];
-  return cross(vpos(m, c[1]) - vpos(m, c[0]), vpos(m, c[2]) - vpos(m, c[0]));
-}
-
 // The direction of the crease through v when its triangles lie in exactly two planes through it
 // (a voxel step's or chamfer's edge: moving along it keeps every triangle in its plane); zero
 // otherwise.
@@ -100,13 +95,14 @@ VertexRoles label_vertex_roles(const Mesh& m, const Volume& vol, bool curved) {
       if (region[v] >= 0) r.role[v] = Role::interior;
       continue;
     }
-    const auto [n, slide] = pair[v] >= 0 && !on_box(m, vol, v) ? slide_plane(m, tris, v, curved) : std::pair{Vec3{}, 0.0};
+    const bool one_interface = pair[v] >= 0 && !on_box(m, vol, v);
+    const auto [n, slide] = one_interface ? slide_plane(m, tris, v, curved) : std::pair{Vec3{}, 0.0};
     r.curve_at[v] = vpos(m, v);
     if (slide > 0) {
       r.role[v] = Role::tangent, r.tangent_n[v] = n, r.slide[v] = slide;
       continue;
     }
-    const Vec3 d = pair[v] >= 0 && !on_box(m, vol, v) ? crease_direction(m, tris, v) : Vec3{};
+    const Vec3 d = one_interface ? crease_direction(m, tris, v) : Vec3{};
     if (norm(d) > 0) r.role[v] = Role::curve, r.curve_dir[v] = d, r.slide[v] = std::numeric_limits<double>::infinity();
     else ++r.features;
   }
