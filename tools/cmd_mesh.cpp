@@ -197,6 +197,20 @@ std::string with_tol(const std::string& path, const std::string& tol) {
   return s;
 }
 
+// The folder of --plots or --preview for one tolerance's mesh ("" without the option).
+std::string tol_dir(const Args& args, const char* option, const std::string& tol) {
+  return args.has(option) ? with_tol(args.get(option), tol) : "";
+}
+
+// Each tolerance's folder of --plots or --preview, made and probed before any work.
+void prepare_tol_dirs(const Args& args, const char* option, const std::vector<std::string>& tol_text) {
+  if (!args.has(option)) return;
+  const std::string flag = std::string("--") + option;
+  if (tol_text.size() > 1 && args.get(option).find("{tol}") == std::string::npos)
+    throw usage_error("mesh: several tolerances need {tol} in " + flag + " too");
+  for (const std::string& t : tol_text) prepare_output_dir("mesh", flag, tol_dir(args, option, t));
+}
+
 }  // namespace
 
 int cmd_mesh(const std::vector<std::string>& argv) {
@@ -251,17 +265,9 @@ int cmd_mesh(const std::vector<std::string>& argv) {
     check_output_path("mesh", "--out", with_tol(out, t));
     if (args.has("report")) check_output_path("mesh", "--report", with_tol(args.get("report"), t));
   }
-  if (args.has("plots")) {
-    if (p.element != ElementType::tet) throw usage_error("mesh: --plots is for --element tet (dihedral angles and Joe-Liu)");
-    if (tols.size() > 1 && args.get("plots").find("{tol}") == std::string::npos)
-      throw usage_error("mesh: several tolerances need {tol} in --plots too");
-    for (const std::string& t : tol_text) prepare_output_dir("mesh", "--plots", with_tol(args.get("plots"), t));
-  }
-  if (args.has("preview")) {
-    if (tols.size() > 1 && args.get("preview").find("{tol}") == std::string::npos)
-      throw usage_error("mesh: several tolerances need {tol} in --preview too");
-    for (const std::string& t : tol_text) prepare_output_dir("mesh", "--preview", with_tol(args.get("preview"), t));
-  }
+  if (args.has("plots") && p.element != ElementType::tet)
+    throw usage_error("mesh: --plots is for --element tet (dihedral angles and Joe-Liu)");
+  for (const char* option : {"plots", "preview"}) prepare_tol_dirs(args, option, tol_text);
 
   const ProgressFn progress = progress_printer(args, "mesh");
   auto t0 = std::chrono::steady_clock::now();
@@ -279,8 +285,7 @@ int cmd_mesh(const std::vector<std::string>& argv) {
     p.selection.tol = tols[i];
     const std::string report = args.has("report") ? with_tol(args.get("report"), tol_text[i]) : "";
     rc = std::max(rc, finish(args, input, volume, p, results[i], with_tol(out, tol_text[i]), report,
-                             args.has("plots") ? with_tol(args.get("plots"), tol_text[i]) : "",
-                             args.has("preview") ? with_tol(args.get("preview"), tol_text[i]) : "", i == 0 ? read_ms : 0,
+                             tol_dir(args, "plots", tol_text[i]), tol_dir(args, "preview", tol_text[i]), i == 0 ? read_ms : 0,
                              denoising ? denoise_json(denoised) : nlohmann::json(), progress));
     results[i] = MeshResult{};  // written: free it before the next
   }
