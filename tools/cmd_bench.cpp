@@ -6,7 +6,6 @@
 // reference (speedup_vs_reference = CPU time / Vulkan time). Timing targets live here, never in tests.
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -17,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/memory.hpp"
 #include "core/parallel.hpp"
+#include "core/stopwatch.hpp"
 #include "extract/mesher.hpp"
 #include "octree/octree.hpp"
 #include "preprocess/denoise.hpp"
@@ -98,11 +98,6 @@ int bench_labels(const Volume& volume, const std::string& input, const MeshParam
 // radius 2): best of `repeat` on the chosen backend, and on the CPU path too when that was a device.
 nlohmann::json bench_filters(const Volume& volume, Backend backend, int device, int repeat) {
   const DenoiseParams d = default_denoise(estimate_noise(volume));
-  auto cpu_now = [] {  // process CPU time, ms: what the wall time is on a busy machine
-    timespec ts{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-  };
   struct Timed {
     double ms = 1e300, cpu_ms = 0;
     BackendChoice choice;
@@ -112,11 +107,11 @@ nlohmann::json bench_filters(const Volume& volume, Backend backend, int device, 
     t.choice.requested = b, t.choice.device = device;
     for (int r = 0; r < repeat; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
-      const double c0 = cpu_now();
+      const double c0 = process_cpu_ms();
       if (what[0] == 'b') run_bilateral(volume, d.bilateral->sigma_s, d.bilateral->sigma_r, t.choice);
       else run_diffusion(volume, d.diffusion->iterations, d.diffusion->k, t.choice);
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      if (ms < t.ms) t.ms = ms, t.cpu_ms = cpu_now() - c0;
+      if (ms < t.ms) t.ms = ms, t.cpu_ms = process_cpu_ms() - c0;
     }
     return t;
   };

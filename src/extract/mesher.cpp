@@ -3,9 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
-#include <ctime>
 
 #include "core/error.hpp"
+#include "core/stopwatch.hpp"
 #include "extract/dual_context.hpp"
 #include "extract/hex_untangle.hpp"
 #include "extract/hexahedralize.hpp"
@@ -107,7 +107,7 @@ namespace {
 // names the stage that the next lap ends (its time runs from the last lap).
 class StageClock {
  public:
-  StageClock(MeshResult& r, const ProgressFn& progress) : r_(&r), t0_(clock::now()), c0_(cpu_now()), progress_(&progress) {}
+  StageClock(MeshResult& r, const ProgressFn& progress) : r_(&r), t0_(clock::now()), c0_(process_cpu_ms()), progress_(&progress) {}
   void retarget(MeshResult& r) { r_ = &r; }
   void begin(const char* name) {
     if (progress_.active()) before_ = r_->counters, before_mesh_ = mesh_counts();
@@ -116,7 +116,7 @@ class StageClock {
   Progress& progress() { return progress_; }
   void lap(const char* name) {
     const auto t1 = clock::now();
-    const double c1 = cpu_now();
+    const double c1 = process_cpu_ms();
     const double ms = std::chrono::duration<double, std::milli>(t1 - t0_).count();
     r_->timings_ms[name] = ms;
     r_->cpu_ms[name] = c1 - c0_;
@@ -127,11 +127,6 @@ class StageClock {
 
  private:
   using clock = std::chrono::steady_clock;
-  static double cpu_now() {
-    timespec ts{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
-  }
   std::array<size_t, 5> mesh_counts() const {
     const Mesh& m = r_->mesh;
     return {m.num_vertices(), m.num_tets(), m.num_hexes(), m.num_tris(), m.num_quads()};
