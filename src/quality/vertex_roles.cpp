@@ -65,9 +65,8 @@ bool thin(const Mesh& m, const std::vector<uint32_t>& tris, const Volume& vol, s
 // Marks both ends of every boundary edge whose faces meet at a sharp angle (same tag: mixed tags
 // make the vertices fixed anyway), and lists those edges. Each edge is seen from its two faces;
 // both give the same answer.
-void mark_features(const Mesh& m, const std::vector<uint32_t>& tris, const Volume& vol, std::vector<uint8_t>& sharp,
-                   std::vector<std::pair<uint32_t, uint32_t>>& edges) {
-  const Stars tri_stars = build_stars(m.num_vertices(), tris, 3);
+void mark_features(const Mesh& m, const std::vector<uint32_t>& tris, const Stars& tri_stars, const Volume& vol,
+                   std::vector<uint8_t>& sharp, std::vector<std::pair<uint32_t, uint32_t>>& edges) {
   const double cos_limit = std::cos((180 - kFeatureDeg) * M_PI / 180);
   for (size_t t = 0; t < tris.size() / 3; ++t)
     for (int e = 0; e < 3; ++e) {
@@ -81,6 +80,54 @@ void mark_features(const Mesh& m, const std::vector<uint32_t>& tris, const Volum
         if (!(l > 0) || dot(na, nb) < cos_limit * l) sharp[a] = sharp[b] = 1, edges.push_back({a, b});
       }
     }
+}
+
+// Whether the sharp edges at v cut its fan of boundary triangles into sectors that are each flat
+// (every normal within kSectorFlatDeg of the sector's mean) and of at least kSectorTris
+// triangles: a QEF corner or edge between faces, as on the phantom, where every far-off feature
+// passes. A fan that turns in many sharp steps is a rough surface (most of a noisy CT's "features",
+// 81% of those over 0.25 voxel off the isosurface on the CT bone): its vertices slide instead.
+// False also for a single sharp edge (a crease's end), and a fan that is no simple cycle.
+constexpr double kSectorFlatDeg = 20;
+constexpr size_t kSectorTris = 2;
+bool flat_sectors(const Mesh& m, const std::vector<uint32_t>& tris, const Stars& tri_stars, const Volume& vol,
+                  const std::vector<std::pair<uint32_t, uint32_t>>& edges, const Stars& at, uint32_t v) {
+  const size_t n = tri_stars.size(v);
+  std::vector<uint32_t> spoke(n), next(n), tri(n);  // triangle k: v, spoke[k], next[k] in turn
+  for (size_t k = 0; k < n; ++k) {
+    const uint32_t t = tri_stars.begin(v)[k], *c = &tris[3 * size_t(t)];
+    const int i = c[0] == v ? 0 : c[1] == v ? 1 : 2;
+    spoke[k] = c[(i + 1) % 3], next[k] = c[(i + 2) % 3], tri[k] = t;
+  }
+  std::vector<size_t> order{0};  // the fan, walked from triangle 0 across its next spoke
+  while (order.size() <= n) {
+    const auto f = std::find(spoke.begin(), spoke.end(), next[order.back()]);
+    if (f == spoke.end()) return false;
+    if (size_t(f - spoke.begin()) == order[0]) break;
+    order.push_back(size_t(f - spoke.begin()));
+  }
+  if (order.size() != n) return false;
+  auto sharp_spoke = [&](uint32_t w) {
+    for (const uint32_t* e = at.begin(v); e != at.end(v); ++e)
+      if ((edges[*e].first ^ edges[*e].second ^ v) == w) return true;
+    return false;
+  };
+  std::vector<size_t> cuts;  // positions in `order` whose triangle starts a sector
+  for (size_t i = 0; i < n; ++i)
+    if (sharp_spoke(spoke[order[i]])) cuts.push_back(i);
+  if (cuts.size() < 2) return false;
+  const double cos_flat = std::cos(kSectorFlatDeg * M_PI / 180);
+  for (size_t s = 0; s < cuts.size(); ++s) {
+    const size_t b = cuts[s], e = s + 1 < cuts.size() ? cuts[s + 1] : cuts[0] + n;
+    if (e - b < kSectorTris) return false;
+    Vec3 mean{};
+    for (size_t i = b; i < e; ++i) mean = mean + physical_normal(m, tris, vol, tri[order[i % n]]);
+    for (size_t i = b; i < e; ++i) {
+      const Vec3 nt = physical_normal(m, tris, vol, tri[order[i % n]]);
+      if (!(dot(nt, mean) >= cos_flat * norm(nt) * norm(mean))) return false;
+    }
+  }
+  return true;
 }
 
 // The direction of the feature curve through v: between its two neighbours along sharp edges;
@@ -103,8 +150,12 @@ VertexRoles vertex_roles(const Mesh& m, const Volume& vol, bool curves) {
   for (size_t f = 0; f < b.tag.size(); ++f)
     for (int k = 0; k < 3; ++k) tags[b.tris[3 * f + size_t(k)]] |= uint8_t(1u << (b.tag[f] & 7));
   std::vector<std::pair<uint32_t, uint32_t>> edges;
-  mark_features(m, b.tris, vol, sharp, edges);
+  const Stars tri_stars = build_stars(nv, b.tris, 3);
+  mark_features(m, b.tris, tri_stars, vol, sharp, edges);
   const Stars at = build_stars(nv, edges.size(), 2, [&](size_t e, int k) { return k ? edges[e].second : edges[e].first; });
+  if (m.num_quads() == 0)  // tets: rough fans are no feature (hexes keep every sharp edge's, for their curves)
+    for (uint32_t v = 0; v < nv; ++v)
+      if (sharp[v] && !flat_sectors(m, b.tris, tri_stars, vol, edges, at, v)) sharp[v] = 0;
   VertexRoles r;
   r.role.assign(nv, Role::fixed);
   r.plane_axis.assign(nv, 0);

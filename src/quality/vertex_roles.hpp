@@ -2,7 +2,8 @@
 // vertices within their surface (tag 1 on F = α1, tag 2 on F = α2) or their cap plane (tag 4, on
 // the image extent); the rest stay: the outer boundary (tag 3), where tags meet, and sharp features
 // (a boundary edge whose two faces meet at less than kFeatureDeg, in physical space, as a QEF corner
-// or sharp edge makes them; sliver triangles, whose normals are noise, mark none). Vertices near a
+// or sharp edge makes them; sliver triangles, whose normals are noise, mark none; in tet meshes
+// only where those edges cut the vertex's fan into flat sectors, vertex_roles.cpp). Vertices near a
 // feature slide on their own level of F (improve_context.hpp), which keeps them on its planes.
 // A hex mesh's boundary is its quads, each judged as its two triangles across the 0-2 diagonal.
 #pragma once
