@@ -156,8 +156,11 @@ TEST_CASE("improve: the same mesh for 1 and 2 threads", "[improve]") {
   keep ? ::setenv("IVMESH_THREADS", keep->c_str(), 1) : ::unsetenv("IVMESH_THREADS");
   CHECK(one.counters.at("improve_smoothed") > 0);
   CHECK(one.counters.at("improve_flips23") + one.counters.at("improve_edge_removals") > 0);
+  INFO("boundary flips " << one.counters.at("improve_boundary_flips"));
+  CHECK(one.counters.at("improve_boundary_flips") > 0);
   CHECK(one.mesh.x == two.mesh.x);
   CHECK(one.mesh.y == two.mesh.y);
   CHECK(one.mesh.z == two.mesh.z);
   CHECK(one.mesh.tets == two.mesh.tets);
+  CHECK(one.mesh.tris == two.mesh.tris);
 }

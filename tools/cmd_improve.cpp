@@ -80,7 +80,7 @@ int cmd_improve(const std::vector<std::string>& argv) {
   improve_stage.done({{"projected", double(hex ? hq.improve.projected : st.projected)},
                       {"smoothed", double(hex ? hq.improve.smoothed : st.smoothed)},
                       {"contracted", double(st.contracted)}, {"flips23", double(st.flips23)},
-                      {"edge_removals", double(st.edge_removals)}});
+                      {"edge_removals", double(st.edge_removals)}, {"boundary_flips", double(st.boundary_flips)}});
   CliStage check_stage(progress, "check");
   CheckOptions co;
   co.volume = &volume;

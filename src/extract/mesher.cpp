@@ -93,7 +93,7 @@ void improve_counters(MeshResult& r, const ImproveStats& is) {
   const std::pair<const char*, double> counters[] = {
       {"projected", double(is.projected)},         {"smoothed", double(is.smoothed)},
       {"passes", double(is.passes)},               {"flips23", double(is.flips23)},
-      {"edge_removals", double(is.edge_removals)}, {"contracted", double(is.contracted)},
+      {"edge_removals", double(is.edge_removals)}, {"boundary_flips", double(is.boundary_flips)}, {"contracted", double(is.contracted)},
       {"topo_evaluations", double(is.topo_evaluations)},               {"budget_spent", double(is.budget_spent)},
       {"evaluations", double(is.evaluations)},     {"fixed_features", double(is.fixed_features)},
       {"bad_before", double(is.bad_before)},       {"bad_after", double(is.bad_after)},

@@ -6,6 +6,7 @@
 
 #include "core/parallel.hpp"
 #include "quality/flips.hpp"
+#include "quality/improve.hpp"
 
 namespace ivmesh::improve_detail {
 namespace {
@@ -175,6 +176,33 @@ double contraction_worst(const Context& c, uint32_t k, uint32_t r) {
   return after;
 }
 
+// For a tet too long for its shortest edge: the worst squared edge ratio of the two stars after r
+// goes onto k, kNone unless it falls below what it was, while the worst quality stays at least
+// min(what it was, kTargetQuality) and nothing inverts, turns over or folds.
+double contraction_ratio2(const Context& c, uint32_t k, uint32_t r) {
+  if (!may_remove(c, k, r)) return kNone;
+  double q_before = 1e300, q_after = 1e300, r2_before = 0, r2_after = 0;
+  for (const uint32_t* t = c.tets.begin(k); t != c.tets.end(k); ++t) {
+    const double q = c.tet_q(*t), r2 = tet_edge_ratio2(c.frame, c.m, *t);
+    q_before = std::min(q_before, q), r2_before = std::max(r2_before, r2);
+    if (!holds(tet_of(c, *t), 4, r)) q_after = std::min(q_after, q), r2_after = std::max(r2_after, r2);
+  }
+  for (const uint32_t* t = c.tets.begin(r); t != c.tets.end(r); ++t)
+    q_before = std::min(q_before, c.tet_q(*t)), r2_before = std::max(r2_before, tet_edge_ratio2(c.frame, c.m, *t));
+  const double floor = std::min(q_before, kTargetQuality);
+  for (const uint32_t* t = c.tets.begin(r); t != c.tets.end(r); ++t) {
+    const uint32_t* v = tet_of(c, *t);
+    if (holds(v, 4, k)) continue;
+    const Vec3 p[4] = {corner(c, v[0], k, r), corner(c, v[1], k, r), corner(c, v[2], k, r), corner(c, v[3], k, r)};
+    ++Context::evals;
+    q_after = std::min(q_after, tet_objective(c.frame, p[0], p[1], p[2], p[3]));
+    r2_after = std::max(r2_after, tet_edge_ratio2(c.frame, p[0], p[1], p[2], p[3]));
+    if (!(q_after > 0) || q_after < floor || !(r2_after < r2_before)) return kNone;
+  }
+  if (!faces_ok(c, k, r) || !link_condition(c, k, r)) return kNone;
+  return r2_after;
+}
+
 // The mean physical length of the edges at a and at b.
 double mean_edge(const Context& c, uint32_t a, uint32_t b) {
   double sum = 0;
@@ -207,6 +235,26 @@ Contraction best_contraction(const Context& c, size_t t) {
       const double w = contraction_worst(c, k, r);
       if (w > best.worst) best = {k, r, w};
     }
+  }
+  return best;
+}
+
+// Tet t's best contraction of its shortest edge by the edge ratio (contraction_ratio2, the lower
+// the better; its inverse is the score, larger better as for best_contraction).
+Contraction best_ratio_contraction(const Context& c, size_t t) {
+  static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+  const uint32_t* v = tet_of(c, uint32_t(t));
+  int shortest = 0;
+  double len[6];
+  for (int e = 0; e < 6; ++e) {
+    len[e] = norm2(c.frame.apply(vpos(c.m, v[kEdges[e][0]]) - vpos(c.m, v[kEdges[e][1]])));
+    if (len[e] < len[shortest]) shortest = e;
+  }
+  Contraction best;
+  const uint32_t a = v[kEdges[shortest][0]], b = v[kEdges[shortest][1]];
+  for (const auto& [k, r] : {std::pair{a, b}, std::pair{b, a}}) {
+    const double r2 = contraction_ratio2(c, k, r);
+    if (r2 != kNone && 1 / r2 > best.worst) best = {k, r, 1 / r2};
   }
   return best;
 }
@@ -245,9 +293,12 @@ void drop_dead_tris(Mesh& m) {
 
 }  // namespace
 
-ContractCounts contract_round(Context& c, std::vector<float>& q, const std::vector<size_t>& bad, size_t budget) {
+namespace {
+
+template <class Best>
+ContractCounts contract_with(Context& c, std::vector<float>& q, const std::vector<size_t>& bad, size_t budget, Best best) {
   ContractCounts n;
-  const std::vector<Contraction> found = search_in_blocks(c, bad, budget, n.evaluations, best_contraction);
+  const std::vector<Contraction> found = search_in_blocks(c, bad, budget, n.evaluations, best);
   std::vector<uint8_t> taken(c.m.num_vertices(), 0);
   auto star_verts = [&](uint32_t v, auto each) {
     for (const uint32_t* t = c.tets.begin(v); t != c.tets.end(v); ++t)
@@ -268,6 +319,16 @@ ContractCounts contract_round(Context& c, std::vector<float>& q, const std::vect
   c.tets = build_stars(c.m.num_vertices(), c.m.tets, 4);
   c.tris = build_stars(c.m.num_vertices(), c.m.tris, 3);
   return n;
+}
+
+}  // namespace
+
+ContractCounts contract_round(Context& c, std::vector<float>& q, const std::vector<size_t>& bad, size_t budget) {
+  return contract_with(c, q, bad, budget, best_contraction);
+}
+
+ContractCounts ratio_contract_round(Context& c, std::vector<float>& q, const std::vector<size_t>& tets, size_t budget) {
+  return contract_with(c, q, tets, budget, best_ratio_contraction);
 }
 
 void drop_unused_vertices(Mesh& m) {

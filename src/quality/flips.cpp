@@ -77,11 +77,12 @@ Flip best_flip(const Context& c, size_t t) {
   const uint32_t* v = &c.m.tets[4 * t];
   for (const auto& e : kEdges) {
     Flip f = remove_edge(c, v[e[0]], v[e[1]]);
-    if (!f.made.empty() && f.worst > best.worst) best = std::move(f);
+    if (f.none()) f = remove_boundary_edge(c, v[e[0]], v[e[1]]);
+    if (!f.none() && f.worst > best.worst) best = std::move(f);
   }
   for (int k = 0; k < 4; ++k) {
     Flip f = flip23(c, t, k);
-    if (!f.made.empty() && f.worst > best.worst) best = std::move(f);
+    if (!f.none() && f.worst > best.worst) best = std::move(f);
   }
   return best;
 }
@@ -104,6 +105,7 @@ void apply(Mesh& m, std::vector<float>& q, const Flip& f) {
     std::copy(f.made[i].begin(), f.made[i].end(), m.tets.begin() + std::ptrdiff_t(4 * slot));
     q[slot] = f.made_q[i];
   }
+  for (const auto& [face, corners] : f.faces) std::copy(corners.begin(), corners.end(), m.tris.begin() + std::ptrdiff_t(3 * size_t(face)));
 }
 
 }  // namespace
@@ -129,7 +131,7 @@ FlipCounts flip_round(Context& c, std::vector<float>& q, const std::vector<size_
   const std::vector<Flip> found = search_in_blocks(c, bad, budget + 1, n.evaluations, best_flip);
   std::vector<uint8_t> taken(c.m.num_vertices(), 0);
   for (const Flip& f : found) {
-    if (f.made.empty()) continue;
+    if (f.none()) continue;
     bool free = true;
     for (uint32_t t : f.gone)
       for (int k = 0; k < 4; ++k) {
@@ -139,12 +141,13 @@ FlipCounts flip_round(Context& c, std::vector<float>& q, const std::vector<size_
     if (!free) continue;
     for (uint32_t t : f.gone)
       for (int k = 0; k < 4; ++k) taken[c.m.tets[4 * size_t(t) + size_t(k)]] = 1;
-    ++(f.made.size() == 3 && f.gone.size() == 2 ? n.flips23 : n.removals);
+    ++(!f.faces.empty() ? n.boundary : f.made.size() == 3 && f.gone.size() == 2 ? n.flips23 : n.removals);
     apply(c.m, q, f);
   }
-  if (n.flips23 + n.removals == 0) return n;
+  if (n.flips23 + n.removals + n.boundary == 0) return n;
   drop_dead_tets(c.m, q);
   c.tets = build_stars(c.m.num_vertices(), c.m.tets, 4);
+  if (n.boundary) c.tris = build_stars(c.m.num_vertices(), c.m.tris, 3);
   return n;
 }
 

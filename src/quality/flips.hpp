@@ -23,6 +23,9 @@ struct Flip {
   std::vector<std::array<uint32_t, 4>> made;
   std::vector<float> made_q;
   double worst = -2;
+  // Boundary faces rewritten (remove_boundary_edge): face index, new outward corners.
+  std::vector<std::pair<uint32_t, std::array<uint32_t, 3>>> faces;
+  bool none() const { return gone.empty(); }
 };
 
 // Whether (a, b, x) is a boundary face, a face of a tet or boundary, and whether p and q share an
@@ -36,11 +39,14 @@ bool improves(const Context& c, Flip& f);
 // The best removal of edge (a, b): none when it is a boundary edge, its ring is longer than
 // kMaxRing, crosses regions or no triangulation improves it.
 Flip remove_edge(const Context& c, uint32_t a, uint32_t b);
+// The same for a boundary edge (boundary_flip.cpp): its open fan re-triangulated, the two boundary
+// faces at it turned to the new edge between their far corners; none where the surface would move.
+Flip remove_boundary_edge(const Context& c, uint32_t a, uint32_t b);
 // The 2-3 flip of tet t's face opposite its corner k: none on the boundary or without gain.
 Flip flip23(const Context& c, size_t t, int k);
 
 struct FlipCounts {
-  size_t flips23 = 0, removals = 0;
+  size_t flips23 = 0, removals = 0, boundary = 0;
   size_t evaluations = 0;
 };
 

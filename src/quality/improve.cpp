@@ -78,7 +78,26 @@ std::vector<size_t> bad_worst_first(const std::vector<float>& q) {
 
 // Contraction then flip rounds, each while it changes something and `budget` (of
 // st.topo_evaluations) lasts.
+// The tets whose edge ratio is above kRatioTarget, highest first (ties by index).
+std::vector<size_t> long_tets(const Context& c) {
+  std::vector<std::pair<double, size_t>> key;
+  for (size_t t = 0; t < c.m.num_tets(); ++t) {
+    const double r2 = tet_edge_ratio2(c.frame, c.m, t);
+    if (r2 > kRatioTarget * kRatioTarget) key.push_back({-r2, t});
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<size_t> out;
+  for (const auto& k : key) out.push_back(k.second);
+  return out;
+}
+
 void topology_rounds(Context& c, std::vector<float>& q, size_t budget, int rounds, ImproveStats& st) {
+  for (int round = 0; round < rounds && st.topo_evaluations < budget && c.frame.ratio_weight > 0; ++round) {
+    const ContractCounts n = ratio_contract_round(c, q, long_tets(c), budget - st.topo_evaluations);
+    st.topo_evaluations += n.evaluations;
+    st.contracted += n.contracted;
+    if (n.contracted == 0) break;
+  }
   for (int round = 0; round < rounds && st.topo_evaluations < budget; ++round) {
     const ContractCounts n = contract_round(c, q, bad_worst_first(q), budget - st.topo_evaluations);
     st.topo_evaluations += n.evaluations;
@@ -90,7 +109,8 @@ void topology_rounds(Context& c, std::vector<float>& q, size_t budget, int round
     st.topo_evaluations += n.evaluations;
     st.flips23 += n.flips23;
     st.edge_removals += n.removals;
-    if (n.flips23 + n.removals == 0) break;
+    st.boundary_flips += n.boundary;
+    if (n.flips23 + n.removals + n.boundary == 0) break;
   }
 }
 
@@ -190,6 +210,7 @@ ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
   if (m.num_tets() == 0) return st;
   Context c = m.has_label_pairs() ? Context(m, vol, 0, 0, label_vertex_roles(m, vol, o.curved_interfaces))
                                   : Context(m, vol, o.iso1, o.iso2);
+  if (m.has_label_pairs()) c.frame.ratio_weight = 0;
   st.fixed_features = c.roles.features;
   std::vector<float> q = all_qualities(c);
   st.worst_before = *std::min_element(q.begin(), q.end());

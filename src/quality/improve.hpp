@@ -54,6 +54,7 @@ struct ImproveStats {
   size_t smoothed = 0;       // vertex moves kept by smoothing (all passes)
   size_t passes = 0;
   size_t flips23 = 0, edge_removals = 0;  // topological changes kept (quality/flips.hpp)
+  size_t boundary_flips = 0;              // boundary edges removed (quality/boundary_flip.cpp)
   size_t contracted = 0;                  // edges contracted (quality/contract.hpp)
   size_t topo_evaluations = 0;            // tet evaluations of contractions and flips
   bool budget_spent = false; // the work budget ran out before the passes did

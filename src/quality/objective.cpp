@@ -35,7 +35,10 @@ double tet_objective(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
   if (v6 <= 0) return std::max(-1.0, min_sine);
   // Joe-Liu 12 (3V)^{2/3} / Σl² (3V = v6/2), its cube root taken only when it is the smaller.
   const double jl_cubed = 1728.0 * 0.25 * v6 * v6 / (sum * sum * sum);
-  return min_sine * min_sine * min_sine <= jl_cubed ? min_sine : std::cbrt(jl_cubed);
+  const double q = min_sine * min_sine * min_sine <= jl_cubed ? min_sine : std::cbrt(jl_cubed);
+  if (!(f.ratio_weight > 0)) return q;
+  const double lo = *std::min_element(l, l + 6), hi = *std::max_element(l, l + 6);
+  return std::min(q, f.ratio_weight * std::sqrt(lo / hi));
 }
 
 double tet_objective(const Frame& f, const Mesh& m, size_t t) {

@@ -1,7 +1,8 @@
 // The quality that improvement maximises, per tet, in physical space: the smaller of its minimum
 // dihedral sine (normalised to 1 for the regular tet: penalises angles near 0° and near 180° alike,
-// the slivers and caps that make stiffness matrices ill-conditioned) and its Joe-Liu quality (which
-// also penalises needles). Signed: ≤ 0 for a flat or inverted tet (index-space orientation).
+// the slivers and caps that make stiffness matrices ill-conditioned), its Joe-Liu quality (which
+// also penalises needles) and Frame::ratio_weight / its edge ratio (short edges). Signed: ≤ 0 for a flat or
+// inverted tet (index-space orientation).
 // For hexes, the scaled Jacobian.
 #pragma once
 #include <array>
@@ -14,10 +15,18 @@
 
 namespace ivmesh {
 
+// The edge ratio's term, weight / ratio: 0.3 (kTargetQuality) at the goal of 5, so a tet
+// whose shortest edge is under a fifth of its longest counts as bad however good its angles (on the
+// CT bone, tets above 6.9 fell from 681 to 124).
+inline constexpr double kRatioWeight = 1.5;
+
 // Index space → physical space without the origin (shapes only); mirrored maps keep the sign.
 struct Frame {
   double m[3][3];
   double sign;  // of det: a mirror flips orientation, undone here
+  // The weight of tet_objective's edge-ratio term (0: none). Labels meshes go without: their
+  // coned uniform cells' long tets are the grading, which no change may undo.
+  double ratio_weight = kRatioWeight;
   explicit Frame(const Volume& vol);
   Vec3 apply(Vec3 p) const {
     return {m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z, m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z,
