@@ -153,9 +153,17 @@ VertexRoles vertex_roles(const Mesh& m, const Volume& vol, bool curves) {
   const Stars tri_stars = build_stars(nv, b.tris, 3);
   mark_features(m, b.tris, tri_stars, vol, sharp, edges);
   const Stars at = build_stars(nv, edges.size(), 2, [&](size_t e, int k) { return k ? edges[e].second : edges[e].first; });
-  if (m.num_quads() == 0)  // tets: rough fans are no feature (hexes keep every sharp edge's, for their curves)
-    for (uint32_t v = 0; v < nv; ++v)
-      if (sharp[v] && !flat_sectors(m, b.tris, tri_stars, vol, edges, at, v)) sharp[v] = 0;
+  if (m.num_quads() == 0) {  // tets: rough fans are no feature (hexes keep every sharp edge's, for their curves)
+    std::vector<uint8_t> flat(nv, 0);
+    for (uint32_t v = 0; v < nv; ++v) flat[v] = sharp[v] && flat_sectors(m, b.tris, tri_stars, vol, edges, at, v);
+    // A crease's own vertices pass; those a sharp edge away stay with them (the chamfer beside a
+    // voxel-scale edge turns in two steps, so its fans are rough).
+    for (uint32_t v = 0; v < nv; ++v) {
+      bool near = flat[v];
+      for (const uint32_t* e = at.begin(v); e != at.end(v) && !near; ++e) near = flat[edges[*e].first ^ edges[*e].second ^ v];
+      sharp[v] = near;
+    }
+  }
   VertexRoles r;
   r.role.assign(nv, Role::fixed);
   r.plane_axis.assign(nv, 0);
