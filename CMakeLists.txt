@@ -54,6 +54,9 @@ set_source_files_properties(${IVMESH_REF_SOURCES} PROPERTIES COMPILE_OPTIONS "-f
 # vectorizes them only when FP operations may be assumed not to trap, which changes no value.
 file(GLOB_RECURSE IVMESH_FILTER_REF_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/preprocess/ref/*.cpp)
 set_source_files_properties(${IVMESH_FILTER_REF_SOURCES} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math")
+# The contour spectrum's avx2 and default clones give the same bits: no FMA contraction; and its
+# square roots of sums of squares vectorize only without errno (they are never negative).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/preprocess/spectrum.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 
 # ---- Vulkan compute backend (DESIGN §2): host/ layer + shaders/ --------------------------------
 # host/*.cpp is built into the library with the Vulkan headers and the repository root as PRIVATE
