@@ -54,9 +54,11 @@ set_source_files_properties(${IVMESH_REF_SOURCES} PROPERTIES COMPILE_OPTIONS "-f
 # vectorizes them only when FP operations may be assumed not to trap, which changes no value.
 file(GLOB_RECURSE IVMESH_FILTER_REF_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/preprocess/ref/*.cpp)
 set_source_files_properties(${IVMESH_FILTER_REF_SOURCES} PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math")
-# The contour spectrum's avx2 and default clones give the same bits: no FMA contraction; and its
-# square roots of sums of squares vectorize only without errno (they are never negative).
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/preprocess/spectrum.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+# The contour spectrum's AVX-512, AVX2 and SSE2 paths give the same bits: no FMA contraction. Its
+# square roots (of sums of squares, never negative) vectorize only without errno, its first-bin
+# loop only where FP operations may be assumed not to trap; neither changes a value.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/preprocess/spectrum.cpp PROPERTIES COMPILE_OPTIONS
+  "-ffp-contract=off;-fno-math-errno;-fno-trapping-math")
 
 # ---- Vulkan compute backend (DESIGN §2): host/ layer + shaders/ --------------------------------
 # host/*.cpp is built into the library with the Vulkan headers and the repository root as PRIVATE

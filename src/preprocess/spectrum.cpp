@@ -244,6 +244,26 @@ __attribute__((target("avx2"))) void add_row4(IVMESH_ROW_ARGS) { add_row<d4>(row
 void add_row2(IVMESH_ROW_ARGS) { add_row<d2>(row, bin_row, cells, inv_sp2, vt, bins, s); }
 #undef IVMESH_ROW_ARGS
 
+// The first bins above of count samples, vectorized for the instruction set at hand: the estimate
+// from (f − lo) / step is one bin off at most where the isovalues are farther apart than their
+// rounding, which the last line checks (first_above's loops otherwise). The same bins either way.
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+void first_bins(const float* f, size_t count, const Bins& bins, int32_t* out) {
+  const int n = bins.n;
+  const double lo = bins.lo, step = bins.step, inv_step = bins.inv_step, top = n;
+  int exact = 1;
+  for (size_t q = 0; q < count; ++q) {
+    const double x = f[q], t = (x - lo) * inv_step + 1;
+    const double e = t < 0 ? 0 : t > top ? top : std::trunc(t);  // the floor for t ≥ 0
+    const double b = e - double((e > 0) & (lo + (e - 1) * step > x));
+    const double c = b + double((b < top) & (lo + b * step <= x));
+    exact &= ((c == 0) | (lo + (c - 1) * step <= x)) & ((c == top) | (lo + c * step > x));
+    out[q] = int32_t(c);
+  }
+  if (!exact)
+    for (size_t q = 0; q < count; ++q) out[q] = bins.first_above(f[q]);
+}
+
 // Cell planes [k0, k1): the first bins above of their samples' planes k0..k1, then the cells, then
 // the lanes' sums added into s in lane order.
 void add_planes(const Volume& v, int64_t k0, int64_t k1, const double sp[3], const Bins& bins, Sums& s) {
@@ -251,8 +271,7 @@ void add_planes(const Volume& v, int64_t k0, int64_t k1, const double sp[3], con
   const double inv_sp2[3] = {1 / (sp[0] * sp[0]), 1 / (sp[1] * sp[1]), 1 / (sp[2] * sp[2])};
   const double vt = sp[0] * sp[1] * sp[2] / 6.0;
   std::vector<int32_t> first(plane * size_t(k1 - k0 + 1));
-  const float* at = &v.data[v.index(0, 0, k0)];
-  for (size_t q = 0; q < first.size(); ++q) first[q] = bins.first_above(at[q]);
+  first_bins(&v.data[v.index(0, 0, k0)], first.size(), bins, first.data());
   LaneSums lanes(size_t(bins.n));
   const auto add_row = __builtin_cpu_supports("x86-64-v4") ? add_row8 : __builtin_cpu_supports("avx2") ? add_row4 : add_row2;
   const size_t base = v.index(0, 0, k0);
