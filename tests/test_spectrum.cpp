@@ -1,5 +1,6 @@
 // The contour spectrum (preprocess/spectrum.hpp): closed forms on a sphere SDF and a linear ramp,
 // determinism, bad parameters, and the suggestions on the real CT head.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -55,6 +56,39 @@ TEST_CASE("spectrum: a linear ramp's gradient integral is exact, with physical s
     CHECK(s.volume[b] == Approx(plane * (length - x)).epsilon(1e-12));
   }
   CHECK(s.suggested.empty());  // a flat mean gradient has no peak
+}
+
+TEST_CASE("spectrum: swapping the x and y axes changes no curve (rows of 12 and 9 cells: partial lane groups)",
+          "[spectrum]") {
+  // The 6 Freudenthal tets of a cell map onto each other under an axis swap, so the curves agree up
+  // to the order of the sums. The rows are cut into groups of 2, 4 or 8 lanes, whichever the CPU
+  // runs, with padded lanes at the end of a row: one of them adding anything would show here.
+  Volume a, b;
+  a.dims = {13, 10, 6}, b.dims = {10, 13, 6};
+  a.data.resize(a.size()), b.data.resize(b.size());
+  uint32_t r = 12345;
+  for (int64_t k = 0; k < 6; ++k)
+    for (int64_t j = 0; j < 10; ++j)
+      for (int64_t i = 0; i < 13; ++i) {
+        r = r * 1664525u + 1013904223u;
+        const float x = float(i) - 0.5f * float(j) + float(r >> 8) / float(1 << 24);  // a ramp and noise
+        a.at(i, j, k) = x, b.at(j, i, k) = x;
+      }
+  SpectrumParams p;
+  p.bins = 48;
+  p.range_set = true, p.lo = -6, p.hi = 14;  // beyond the samples' range at both ends
+  const Spectrum sa = contour_spectrum(a, p), sb = contour_spectrum(b, p);
+  const double amax = *std::max_element(sa.area.begin(), sa.area.end()), box = 12.0 * 9 * 5;
+  REQUIRE(amax > 10);
+  for (size_t k = 0; k < sa.isovalues.size(); ++k) {
+    CHECK(std::abs(sa.area[k] - sb.area[k]) <= 1e-12 * amax);
+    CHECK(std::abs(sa.gradient_integral[k] - sb.gradient_integral[k]) <= 1e-12 * amax);
+    CHECK(std::abs(sa.volume[k] - sb.volume[k]) <= 1e-12 * box);
+  }
+  CHECK(sa.volume.front() == Approx(box).epsilon(1e-15));  // every tet whole above the lowest isovalue
+  CHECK(sa.area.front() == 0);
+  CHECK(sa.volume.back() == 0);
+  CHECK(sa.area.back() == 0);
 }
 
 TEST_CASE("spectrum: the same numbers for any thread count; bad parameters are usage errors", "[spectrum]") {

@@ -250,10 +250,16 @@ int cmd_bench(const std::vector<std::string>& argv) {
   const std::vector<std::string> tol_text = tol_list_from(args);
   if (tol_text.size() > 1) j["tolerances"] = bench_tolerances(volume, p, tol_text, repeat);
   j["total_ms"] = best["total"];
-  {  // the contour spectrum at its default 256 isovalues (preprocess/spectrum.hpp), once
-    const auto ts = std::chrono::steady_clock::now();
-    contour_spectrum(volume, SpectrumParams{});
-    j["spectrum_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - ts).count();
+  {  // the contour spectrum at its default 256 isovalues (preprocess/spectrum.hpp), best of `repeat`
+    double ms = 1e300, cpu_ms = 0;
+    for (int r = 0; r < repeat; ++r) {
+      const auto ts = std::chrono::steady_clock::now();
+      const double c0 = process_cpu_ms();
+      contour_spectrum(volume, SpectrumParams{});
+      const double t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - ts).count();
+      if (t < ms) ms = t, cpu_ms = process_cpu_ms() - c0;
+    }
+    j["spectrum_ms"] = ms, j["spectrum_process_cpu_ms"] = cpu_ms;
   }
   j["filters"] = bench_filters(volume, p.backend, p.device, repeat);
   j["peak_rss_bytes"] = peak_rss_bytes();
@@ -287,7 +293,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
   std::printf("  mesher (%s, tol %g): %.1f ms without read, check, write%s\n",
               j["adaptive"].get<bool>() ? "adaptive" : "uniform", p.selection.tol, mesher,
               best.count("improve") ? (", improve " + std::to_string(int(best["improve"])) + " ms apart").c_str() : "");
-  std::printf("  contour spectrum, 256 isovalues: %.1f ms\n", j["spectrum_ms"].get<double>());
+  std::printf("  contour spectrum, 256 isovalues: %.1f ms (process CPU %.1f ms)\n", j["spectrum_ms"].get<double>(),
+              j["spectrum_process_cpu_ms"].get<double>());
   for (const char* f : {"bilateral", "diffusion"}) {
     const auto& b = j["filters"][f];
     const bool bil = f[0] == 'b';
