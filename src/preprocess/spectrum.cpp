@@ -1,7 +1,6 @@
 #include "preprocess/spectrum.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstring>
 
