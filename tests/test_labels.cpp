@@ -150,6 +150,24 @@ std::vector<int> genera(const nlohmann::json& check) {
 
 Mesh mesh_of(const Volume& v, const LabelOptions& o = {}) { return mesh_labels(make_label_volume(v, o)); }
 
+// Every region's volume within 3% of its voxel count (component_bias.hpp: each sample is one
+// voxel; the test volumes keep their labels off the box).
+void check_voxel_volumes(const std::map<int, RegionFacts>& facts, const LabelVolume& lv) {
+  for (const auto& [l, f] : facts) {
+    const double want = double(lv.voxels[size_t(l)]);
+    INFO("label " << l << " volume " << f.volume << " voxels " << want);
+    CHECK(std::abs(f.volume - want) <= 0.03 * want);
+  }
+}
+
+// The mesh and its facts for a labelled image, every region's volume checked.
+std::map<int, RegionFacts> checked_mesh(const Volume& v) {
+  const LabelVolume lv = make_label_volume(v, {});
+  const auto facts = check_labels_mesh(mesh_labels(lv));
+  check_voxel_volumes(facts, lv);
+  return facts;
+}
+
 // Labels 1 and 2: balls of radius r touching at the centre of an n³ grid, inside label 3, a slab
 // `margin` samples in from the sides and margin + 3 from the bottom and top; label 9 at (5,5,5)
 // when lone_voxel.
@@ -166,21 +184,19 @@ Volume balls_in_slab(int n, double r, int margin, bool lone_voxel) {
 
 }  // namespace
 
-TEST_CASE("labels: two balls touching inside a slab", "[labels]") {
-  const Volume v = balls_in_slab(32, 6, 3, false);
+TEST_CASE("labels: two balls touching inside a slab, a lone voxel outside", "[labels]") {
+  const Volume v = balls_in_slab(32, 6, 3, true);
   const LabelVolume lv = make_label_volume(v, {});
   LabelMeshStats stats;
   const Mesh m = mesh_labels(lv, &stats);
   const auto facts = check_labels_mesh(m);
-  REQUIRE(facts.size() == 3);
+  REQUIRE(facts.size() == 4);
   // Uniform parts are coarse cells (leaves above the voxel).
   CHECK(stats.counters["leaves_level_1"] > 0);
-  for (int l : {1, 2, 3}) {
-    INFO("label " << l);
-    CHECK(std::abs(facts.at(l).volume - double(lv.voxels[size_t(l)])) <= 0.03 * double(lv.voxels[size_t(l)]));
-  }
+  check_voxel_volumes(facts, lv);
   CHECK(genera(facts.at(1).check) == std::vector<int>{0});
   CHECK(genera(facts.at(2).check) == std::vector<int>{0});
+  CHECK(genera(facts.at(9).check) == std::vector<int>{0});
   // The slab: its outer box and the cavity of the two touching balls.
   CHECK(genera(facts.at(3).check) == std::vector<int>{0, 0});
   // The balls touch: an interface 1|2 exists.
@@ -203,7 +219,7 @@ TEST_CASE("labels: three materials meeting along a line, four at a point", "[lab
       const double a = std::atan2(y, x);
       return a < -1.0 ? 1 : a < 1.1 ? 2 : 3;
     });
-    const auto facts = check_labels_mesh(mesh_of(v));
+    const auto facts = checked_mesh(v);
     REQUIRE(facts.size() == 3);
     for (const auto& [l, f] : facts) CHECK(genera(f.check) == std::vector<int>{0});
   }
@@ -212,24 +228,42 @@ TEST_CASE("labels: three materials meeting along a line, four at a point", "[lab
       if (i < 3 || j < 3 || k < 3 || i > n - 4 || j > n - 4 || k > n - 4) return 0;
       return 1 + (i > 11 ? 1 : 0) + (j > 12 ? 2 : 0) * (k > 10 ? 1 : 0);
     });
-    const auto facts = check_labels_mesh(mesh_of(v));
+    const auto facts = checked_mesh(v);
     REQUIRE(facts.size() == 4);
     for (const auto& [l, f] : facts) CHECK(genera(f.check) == std::vector<int>{0});
   }
 }
 
-TEST_CASE("labels: a one-voxel label keeps a closed region", "[labels]") {
+TEST_CASE("labels: a one-voxel label keeps a closed region and its voxel's volume", "[labels]") {
   const Volume v = label_image(12, [](int i, int j, int k) {
     if (i == 5 && j == 6 && k == 5) return 7;
     return (i > 1 && j > 1 && k > 1 && i < 10 && j < 10 && k < 10) ? 1 : 0;
   });
-  const auto facts = check_labels_mesh(mesh_of(v));
+  const LabelVolume lv = make_label_volume(v, {});
+  // Unbiased the lone sample would keep half its voxel (the midpoint rule); its component's bias
+  // gives it back the whole voxel, and the cube, off by 1.8% (chamfered edges), keeps no bias.
+  CHECK(lv.components == 2);
+  CHECK(lv.biased_components == 1);
+  const Mesh m = mesh_labels(lv);
+  const auto facts = check_labels_mesh(m);
   REQUIRE(facts.size() == 2);
   CHECK(genera(facts.at(7).check) == std::vector<int>{0});
   CHECK(genera(facts.at(1).check) == std::vector<int>{0, 0});
-  // kuhn_split.hpp: a lone sample keeps the half of its voxel nearer to it than to its neighbours.
-  CHECK(facts.at(7).volume == Approx(0.5).epsilon(1e-12));
-  CHECK(facts.at(7).volume + facts.at(1).volume == Approx(8.0 * 8 * 8).epsilon(0.03));
+  CHECK(facts.at(7).volume == Approx(1.0).epsilon(0.005));
+  check_voxel_volumes(facts, lv);
+  // The cube's outside stays at the voxel mid-faces (half-integer coordinates); the lone
+  // label's interface moved off them.
+  size_t outer = 0, outer_off = 0, inner_off = 0;
+  const auto off = [&](uint32_t p) { return std::fmod(2 * m.x[p], 1.0) != 0 || std::fmod(2 * m.y[p], 1.0) != 0 || std::fmod(2 * m.z[p], 1.0) != 0; };
+  for (size_t f = 0; f < m.num_tris(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t p = m.tris[3 * f + size_t(c)];
+      if (m.tri_labels[2 * f] == 0) ++outer, outer_off += off(p);
+      else inner_off += off(p);
+    }
+  CHECK(outer > 0);
+  CHECK(outer_off == 0);
+  CHECK(inner_off > 0);
 }
 
 TEST_CASE("labels: nested shells", "[labels]") {
@@ -238,16 +272,11 @@ TEST_CASE("labels: nested shells", "[labels]") {
     const double r = std::hypot(i - 16.2, j - 15.9, k - 16.1);
     return r < 5 ? 1 : r < 9 ? 2 : r < 14 ? 3 : 0;
   });
-  const LabelVolume lv = make_label_volume(v, {});
-  const auto facts = check_labels_mesh(mesh_labels(lv));
+  const auto facts = checked_mesh(v);
   REQUIRE(facts.size() == 3);
   CHECK(genera(facts.at(1).check) == std::vector<int>{0});
   CHECK(genera(facts.at(2).check) == std::vector<int>{0, 0});
   CHECK(genera(facts.at(3).check) == std::vector<int>{0, 0});
-  for (int l : {1, 2, 3}) {
-    INFO("label " << l);
-    CHECK(std::abs(facts.at(l).volume - double(lv.voxels[size_t(l)])) <= 0.03 * double(lv.voxels[size_t(l)]));
-  }
 }
 
 TEST_CASE("labels: selection, minimum size, determinism and refusals", "[labels]") {

@@ -5,7 +5,7 @@
 
 #include "core/hash_map.hpp"
 #include "core/vec3.hpp"
-#include "extract/labels/kuhn_split.hpp"
+#include "extract/labels/kuhn_cut.hpp"
 #include "extract/labels/label_octree.hpp"
 #include "core/stopwatch.hpp"
 
@@ -46,11 +46,7 @@ class Emitter {
   void face(int l, const P3& c, int axis, int side, uint32_t centre, uint16_t label, bool at_box);
   void voxel_cell(const P3& c, uint16_t label);
   void split_tet(const std::array<P3, 4>& q, bool at_box);
-  using Pos = std::array<double, 3>;
-  Pos edge_point(const P3& a, const P3& b) const;
-  Pos split_position(const SplitPoint& p, const std::array<P3, 4>& q, const std::array<uint16_t, 4>& lab) const;
-  uint32_t split_vertex(const SplitPoint& p, const std::array<P3, 4>& q, const Pos& at);
-  double abs_volume(const std::array<Pos, 4>& t) const;
+  uint32_t split_vertex(const SplitPoint& p, const std::array<P3, 4>& q, const Pos3& at);
   std::array<uint32_t, 3> outward_face(uint32_t a, uint32_t b, uint32_t c, uint32_t d) const;
   bool touches_box(const P3& lo, int64_t size) const {
     for (int a = 0; a < 3; ++a)
@@ -149,16 +145,11 @@ void Emitter::uniform_cell(int l, const P3& c, uint16_t label) {
     for (int side = 0; side < 2; ++side) face(l, c, axis, side, centre, label, at_box);
 }
 
-// The six Kuhn tets of voxel cell c: 0, e_a, e_a + e_b, (1,1,1) for each order (a, b, ·) of axes.
+// The six Kuhn tets of voxel cell c (kuhn_cut.hpp).
 void Emitter::voxel_cell(const P3& c, uint16_t label) {
-  static const int kPerm[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
   const bool at_box = touches_box(c, 1);
   if (label == kLabelMixed) ++mixed_cells_;
-  for (const auto& pm : kPerm) {
-    std::array<P3, 4> q{c, c, c, {c[0] + 1, c[1] + 1, c[2] + 1}};
-    q[1][size_t(pm[0])] += 1;
-    q[2] = q[1];
-    q[2][size_t(pm[1])] += 1;
+  for (const auto& q : kuhn_tets(c)) {
     if (label != kLabelMixed) {
       tet({sample(q[0]), sample(q[1]), sample(q[2]), sample(q[3])}, label, at_box);
     } else {
@@ -167,32 +158,20 @@ void Emitter::voxel_cell(const P3& c, uint16_t label) {
   }
 }
 
-// A mixed Kuhn tet: split_kuhn_tet's pieces as mesh tets, and the faces between pieces of
+// A mixed Kuhn tet: cut_kuhn_tet's pieces as mesh tets, and the faces between pieces of
 // different labels (label-0 pieces included, then dropped) as interfaces. Vertices are made only
-// for points that a kept piece uses. When moved cut points (--smooth-labels) twist a prism, the
-// pieces overlap (their volumes add up to more than the tet's) and the tet is coned instead.
+// for points that a kept piece uses.
 void Emitter::split_tet(const std::array<P3, 4>& q, bool at_box) {
-  std::array<uint16_t, 4> lab{};
-  std::array<uint64_t, 4> key{};
-  for (int i = 0; i < 4; ++i)
-    lab[size_t(i)] = v_.at(q[size_t(i)][0], q[size_t(i)][1], q[size_t(i)][2]), key[size_t(i)] = sample_index(q[size_t(i)]);
-  KuhnSplit s = split_kuhn_tet(lab, key);
+  const PlacedCut cut = cut_kuhn_tet(v_, q);
+  const KuhnSplit& s = cut.split;
+  const auto& lab = cut.label;
   if (s.pieces.size() == 1) {
     if (lab[0] != 0) tet({sample(q[0]), sample(q[1]), sample(q[2]), sample(q[3])}, lab[0], at_box);
     return;
   }
   ++split_tets_;
-  std::array<Pos, 16> pos;
-  const auto place = [&] {
-    for (size_t i = 0; i < s.points.size(); ++i) pos[i] = split_position(s.points[i], q, lab);
-  };
-  place();
-  if (!v_.smoothed.empty()) {
-    const double whole = abs_volume({pos[0], pos[1], pos[2], pos[3]});
-    double sum = 0;
-    for (const auto& pc : s.pieces) sum += abs_volume({pos[pc.p[0]], pos[pc.p[1]], pos[pc.p[2]], pos[pc.p[3]]});
-    if (sum > whole * (1 + 1e-9)) s = split_kuhn_tet(lab, key, true), place(), ++coned_tets_;
-  }
+  coned_tets_ += cut.coned;
+  const auto& pos = cut.pos;
   std::array<uint32_t, 16> id;
   id.fill(~0u);
   const auto vertex = [&](uint8_t i) {
@@ -230,50 +209,10 @@ void Emitter::split_tet(const std::array<P3, 4>& q, bool at_box) {
     if (pc.label != 0) tet({vertex(pc.p[0]), vertex(pc.p[1]), vertex(pc.p[2]), vertex(pc.p[3])}, pc.label, at_box);
 }
 
-double Emitter::abs_volume(const std::array<Pos, 4>& t) const {
-  const auto p = [&](int i) { return Vec3{t[size_t(i)][0], t[size_t(i)][1], t[size_t(i)][2]}; };
-  return std::abs(orient6(p(0), p(1), p(2), p(3)));
-}
-
-// The cut point of Kuhn edge (a, b), labels differing: the midpoint, or where the smoothed
-// indicators cross. Computed from the edge's lower end so every tet gets the same bits.
-Emitter::Pos Emitter::edge_point(const P3& a, const P3& b) const {
-  const bool up = sample_index(a) < sample_index(b);
-  const P3& lo = up ? a : b;
-  const P3& hi = up ? b : a;
-  const double t = v_.crossing(sample_index(lo), sample_index(hi));
-  Pos p;
-  for (int k = 0; k < 3; ++k) p[size_t(k)] = double(lo[size_t(k)]) + t * double(hi[size_t(k)] - lo[size_t(k)]);
-  return p;
-}
-
-// Corners are samples; a face point is the mean of its face's three cut points; the centre the
-// mean of the tet's cut points (strictly inside the tet, so every coned piece is positive).
-Emitter::Pos Emitter::split_position(const SplitPoint& p, const std::array<P3, 4>& q, const std::array<uint16_t, 4>& lab) const {
-  if (p.kind == SplitPoint::corner) return {double(q[p.v[0]][0]), double(q[p.v[0]][1]), double(q[p.v[0]][2])};
-  if (p.kind == SplitPoint::edge) return edge_point(q[p.v[0]], q[p.v[1]]);
-  Pos c{0, 0, 0};
-  int n = 0;
-  const auto add = [&](int a, int b) {
-    if (lab[size_t(a)] == lab[size_t(b)]) return;
-    const Pos e = edge_point(q[size_t(a)], q[size_t(b)]);
-    for (int k = 0; k < 3; ++k) c[size_t(k)] += e[size_t(k)];
-    ++n;
-  };
-  if (p.kind == SplitPoint::face) {
-    add(p.v[0], p.v[1]), add(p.v[1], p.v[2]), add(p.v[0], p.v[2]);
-  } else {
-    for (int a = 0; a < 4; ++a)
-      for (int b = a + 1; b < 4; ++b) add(a, b);
-  }
-  for (double& x : c) x /= n;
-  return c;
-}
-
 // The mesh vertex of a split point: corners are samples, edge points and face points are shared
 // through their keys (the Kuhn simplex's lowest sample and the offsets of the others), the centre
 // is the tet's own.
-uint32_t Emitter::split_vertex(const SplitPoint& p, const std::array<P3, 4>& q, const Pos& at) {
+uint32_t Emitter::split_vertex(const SplitPoint& p, const std::array<P3, 4>& q, const Pos3& at) {
   if (p.kind == SplitPoint::corner) return sample(q[p.v[0]]);
   if (p.kind == SplitPoint::centre) return m_.add_vertex(at[0], at[1], at[2]);
   const int n = p.kind == SplitPoint::edge ? 2 : 3;
@@ -327,7 +266,7 @@ Mesh Emitter::take(LabelMeshStats* stats) {
   if (stats) {
     stats->counters["mixed_voxel_cells"] = mixed_cells_;
     stats->counters["split_kuhn_tets"] = split_tets_;
-    if (!v_.smoothed.empty()) stats->counters["coned_kuhn_tets"] = coned_tets_;
+    if (v_.moved_crossings()) stats->counters["coned_kuhn_tets"] = coned_tets_;
     stats->counters["interfaces"] = double(pairs.size());
     const auto leaves = t_.leaf_counts();
     for (size_t l = 1; l < leaves.size(); ++l)

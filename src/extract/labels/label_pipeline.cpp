@@ -34,6 +34,7 @@ nlohmann::json label_summary(const LabelVolume& lv) {
     j["voxels"][std::to_string(l)] = lv.voxels[l];
   }
   j["dropped"] = lv.dropped;
+  if (lv.smoothed.empty()) j["components"] = lv.components, j["biased_components"] = lv.biased_components;
   return j;
 }
 

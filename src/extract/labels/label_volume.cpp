@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "extract/labels/component_bias.hpp"
 #include "extract/labels/label_smoothing.hpp"
 
 namespace ivmesh {
@@ -55,7 +56,11 @@ void select(const LabelOptions& o, LabelVolume& out) {
 }  // namespace
 
 double LabelVolume::crossing(size_t u, size_t v) const {
-  if (smoothed.empty()) return 0.5;
+  if (smoothed.empty()) {
+    if (component.empty()) return 0.5;
+    const double bu = 1 + bias(u), bv = 1 + bias(v);
+    return std::clamp(bu / (bu + bv), kCrossingClamp, 1 - kCrossingClamp);
+  }
   const Smoothed& s = smoothed[0];
   const uint16_t a = label[u], b = label[v];
   const double du = s.value(u, a) - s.value(u, b), dv = s.value(v, a) - s.value(v, b);
@@ -90,6 +95,10 @@ LabelVolume make_label_volume(const Volume& volume, const LabelOptions& options)
   select(options, out);
   if (options.smooth < 0 || !std::isfinite(options.smooth)) throw usage_error("mesh: --smooth-labels must be a sigma >= 0 (voxels)");
   if (options.smooth > 0) smooth_labels(out, options.smooth);
+  else {
+    const ComponentBiasStats st = balance_components(out);
+    out.components = st.components, out.biased_components = st.biased;
+  }
   return out;
 }
 

@@ -36,9 +36,23 @@ struct LabelVolume {
     }
   };
   std::vector<Smoothed> smoothed;  // empty, or one
+  // Unsmoothed: per sample its connected component (kNoComponent for label 0), and per component
+  // a bias b that moves its interfaces so that it keeps its voxel count (component_bias.hpp).
+  // Both empty when every bias is 0.
+  std::vector<uint32_t> component;
+  std::vector<double> component_bias;
+  size_t components = 0, biased_components = 0;  // for the report
+  double bias(size_t at) const {
+    if (component.empty() || component[at] == kNoComponent) return 0;
+    return component_bias[component[at]];
+  }
   // Where the interface between samples u and v (of different labels) crosses the edge from u,
-  // in (0, 1): 0.5 unless smoothed.
+  // in (0, 1): where the smoothed indicators cross, or where the biased indicators (1 + b_u)(1 − t)
+  // and (1 + b_v) t meet (0.5 without biases).
   double crossing(size_t u, size_t v) const;
+  // Whether some crossing may lie off the edge midpoints.
+  bool moved_crossings() const { return !smoothed.empty() || !component.empty(); }
+  static constexpr uint32_t kNoComponent = ~0u;
 
   size_t index(int64_t i, int64_t j, int64_t k) const {
     return size_t(i) + size_t(dims[0]) * (size_t(j) + size_t(dims[1]) * size_t(k));
