@@ -10,7 +10,7 @@ namespace ivmesh {
 namespace {
 
 constexpr double kLeftAlone = 0.02;  // relative volume error a component may keep unbiased
-constexpr double kSolved = 1e-3;     // relative error the rounds stop at
+constexpr double kSolved = 5e-3;     // relative error the rounds stop at
 constexpr int kRounds = 12;
 // Beyond these the crossing sits at kCrossingClamp whatever the neighbour's bias.
 constexpr double kMinBias = -0.8, kMaxBias = 4.5;
@@ -152,10 +152,26 @@ class UnbiasedShares {
   std::array<bool, 64> known_{};
 };
 
+std::array<uint16_t, 4> labels_of(const LabelVolume& v, const std::array<Sample3, 4>& q) {
+  std::array<uint16_t, 4> lab;
+  for (size_t c = 0; c < 4; ++c) lab[c] = v.at(q[c][0], q[c][1], q[c][2]);
+  return lab;
+}
+
+// Tet q's unbiased volume per label, as add(component, volume) at the first corner of each label.
+template <class Add>
+void add_unbiased(const LabelVolume& v, const std::vector<uint32_t>& id, UnbiasedShares& shares, const std::array<Sample3, 4>& q,
+                  const std::array<uint16_t, 4>& lab, Add add) {
+  const auto& share = shares(v, q, lab);
+  for (size_t c = 0; c < 4; ++c)
+    if (share[c] > 0 && lab[c] != 0) add(id[v.index(q[c][0], q[c][1], q[c][2])], share[c]);
+}
+
 // The unbiased meshed volume of every component, and the Kuhn tets with several labels.
 std::vector<double> unbiased_volumes(const LabelVolume& v, const std::vector<uint32_t>& id, size_t count, std::vector<uint64_t>& mixed) {
   std::vector<double> vol(count, 0);
   UnbiasedShares shares;
+  const auto add = [&](uint32_t comp, double x) { vol[comp] += x; };
   for (int64_t k = 0; k + 1 < v.dims[2]; ++k)
     for (int64_t j = 0; j + 1 < v.dims[1]; ++j)
       for (int64_t i = 0; i + 1 < v.dims[0]; ++i) {
@@ -166,12 +182,9 @@ std::vector<double> unbiased_volumes(const LabelVolume& v, const std::vector<uin
         }
         for (int t = 0; t < 6; ++t) {
           const auto q = kuhn_tet({i, j, k}, t);
-          std::array<uint16_t, 4> lab;
-          for (size_t c = 0; c < 4; ++c) lab[c] = v.at(q[c][0], q[c][1], q[c][2]);
+          const auto lab = labels_of(v, q);
           if (lab[0] != lab[1] || lab[0] != lab[2] || lab[0] != lab[3]) mixed.push_back(uint64_t(x) * 8 + uint64_t(t));
-          const auto& share = shares(v, q, lab);
-          for (size_t c = 0; c < 4; ++c)
-            if (share[c] > 0 && lab[c] != 0) vol[id[v.index(q[c][0], q[c][1], q[c][2])]] += share[c];
+          add_unbiased(v, id, shares, q, lab, add);
         }
       }
   return vol;
@@ -215,9 +228,17 @@ void Solver::run(const std::vector<uint64_t>& mixed, const std::vector<double>& 
     }
     if (touches) tets_.push_back(t);
   }
-  fixed_.assign(n, 0);
-  std::vector<double> vol = volumes();  // all biases 0
-  for (size_t s = 0; s < n; ++s) fixed_[s] = unbiased[solve_[s]] - vol[s], vol[s] = unbiased[solve_[s]];
+  // Outside those tets a solved component's volume stays what it was unbiased.
+  std::vector<double> vol(n);
+  for (size_t s = 0; s < n; ++s) vol[s] = unbiased[solve_[s]];
+  fixed_ = vol;
+  UnbiasedShares shares;
+  for (uint64_t t : tets_) {
+    const auto q = tet_of(v_, t);
+    add_unbiased(v_, v_.component, shares, q, labels_of(v_, q), [&](uint32_t comp, double x) {
+      if (slot_[comp] != kNone) fixed_[slot_[comp]] -= x;
+    });
+  }
   std::vector<double> bias(n, 0), lo(n, kMinBias), hi(n, kMaxBias), last_b(n, 0), last_v = vol;
   // First step: the interface moves by about db / 4 voxel (dt/db at b = 0) over its area.
   for (size_t s = 0; s < n; ++s) bias[s] = std::clamp((target_[s] - vol[s]) * 4 / std::max(area_[s], 1.0), kMinBias, kMaxBias);
