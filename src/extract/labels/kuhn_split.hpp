@@ -17,8 +17,8 @@
 // flat interfaces; a convex corner loses a little (a one-voxel label keeps half a voxel).
 #pragma once
 #include <array>
+#include <cstddef>
 #include <cstdint>
-#include <vector>
 
 namespace ivmesh {
 
@@ -34,9 +34,25 @@ struct SplitPiece {
   uint16_t label;
 };
 
+// At most N elements in place: a split is made per mixed Kuhn tet (more than a million on the
+// frog, several times over for the component biases), so it does not touch the heap.
+template <class T, size_t N>
+class InlineVec {
+ public:
+  void push_back(const T& x) { d_[n_++] = x; }
+  size_t size() const { return n_; }
+  const T& operator[](size_t i) const { return d_[i]; }
+  const T* begin() const { return d_.data(); }
+  const T* end() const { return d_.data() + n_; }
+
+ private:
+  std::array<T, N> d_{};
+  size_t n_ = 0;
+};
+
 struct KuhnSplit {
-  std::vector<SplitPoint> points;
-  std::vector<SplitPiece> pieces;  // not yet oriented: the caller orients by signed volume
+  InlineVec<SplitPoint, 16> points;  // 4 corners, 6 edges, 4 faces and a centre at most
+  InlineVec<SplitPiece, 24> pieces;  // 6 per face when coned; not yet oriented: the caller orients by signed volume
 };
 
 // Splits a tet with corner labels `label` whose corners have the ordering keys `key` (a global
