@@ -14,7 +14,8 @@
 // Every quad is split by the diagonal through its smallest-keyed vertex, which also makes every
 // prism tetrahedralizable without a Steiner point. Junction curves (three labels) run through face
 // centroids and tet centroids, junction points (four labels) are tet centroids. Volumes: exact for
-// flat interfaces; a convex corner loses a little (a one-voxel label keeps half a voxel).
+// flat interfaces; a convex corner loses a little (a one-voxel label keeps half a voxel), which
+// the component biases give back (component_bias.hpp: they move the cut points, not this table).
 #pragma once
 #include <array>
 #include <cstddef>
@@ -59,7 +60,7 @@ struct KuhnSplit {
 // order for quad diagonals: the same in every tet that shares a face). One piece when the labels
 // are all equal.
 // coned: the 3-4 label split (face rule coned to the centre) for two labels too, for tets whose
-// prisms would twist inside out when --smooth-labels moves the cut points.
+// prisms would twist inside out when --smooth-labels or a component bias moves the cut points.
 KuhnSplit split_kuhn_tet(const std::array<uint16_t, 4>& label, const std::array<uint64_t, 4>& key, bool coned = false);
 
 }  // namespace ivmesh
