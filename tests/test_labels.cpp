@@ -375,7 +375,7 @@ TEST_CASE("labels: --max-size, --refine and --size-field bound the uniform regio
   CHECK_THROWS_WITH(mesh_labels(lv, nullptr, &graded), Catch::Contains("--size-field"));
 }
 
-TEST_CASE("labels: the frog, every tissue a closed region", "[labels][data]") {
+TEST_CASE("labels: the frog, every tissue a closed region within 3% of its voxel count", "[labels][data]") {
 #ifdef IVMESH_SHARED_DIR
   const std::string path = std::string(IVMESH_SHARED_DIR) + "/data/frog_tissue_labels.nrrd";
 #else
@@ -396,6 +396,14 @@ TEST_CASE("labels: the frog, every tissue a closed region", "[labels][data]") {
   // of it in exactly two of its faces. (The per-region checker runs are for the small volumes.)
   std::set<int> regions(m.tet_region.begin(), m.tet_region.end());
   CHECK(regions.size() == 25);
+  // Every tissue keeps its voxel count within 3%, the labels of 1-64 voxels too (unbiased they
+  // lost 9-33%; component_bias.hpp).
+  std::map<int, double> volume;
+  for (size_t t = 0; t < m.num_tets(); ++t) volume[m.tet_region[t]] += tet_volume(m, t);
+  for (const auto& [l, vol] : volume) {
+    INFO("label " << l << " volume " << vol << " voxels " << lv.voxels[size_t(l)]);
+    CHECK(std::abs(vol - double(lv.voxels[size_t(l)])) <= 0.03 * double(lv.voxels[size_t(l)]));
+  }
   const auto faces = tet_faces(m);
   std::map<int, std::vector<std::array<uint32_t, 2>>> edges;
   for (size_t i = 0; i < faces.size(); ++i) {
