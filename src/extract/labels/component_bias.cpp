@@ -71,16 +71,11 @@ std::vector<double> targets(const LabelVolume& v, const std::vector<uint32_t>& i
 // Axis edges from each component to another label: its voxel-face area, for the first step.
 std::vector<double> face_areas(const LabelVolume& v, const std::vector<uint32_t>& id, size_t count) {
   std::vector<double> a(count, 0);
-  const int64_t stride[3] = {1, v.dims[0], v.dims[0] * v.dims[1]};
-  for (int axis = 0; axis < 3; ++axis)
-    for (int64_t k = 0; k < v.dims[2] - (axis == 2); ++k)
-      for (int64_t j = 0; j < v.dims[1] - (axis == 1); ++j)
-        for (int64_t i = 0; i < v.dims[0] - (axis == 0); ++i) {
-          const size_t x = v.index(i, j, k), y = x + size_t(stride[axis]);
-          if (v.label[x] == v.label[y]) continue;
-          if (id[x] != kNone) a[id[x]] += 1;
-          if (id[y] != kNone) a[id[y]] += 1;
-        }
+  v.for_each_axis_edge([&](size_t x, size_t y) {
+    if (v.label[x] == v.label[y]) return;
+    if (id[x] != kNone) a[id[x]] += 1;
+    if (id[y] != kNone) a[id[y]] += 1;
+  });
   return a;
 }
 

@@ -76,19 +76,14 @@ void balance_volumes(LabelVolume::Smoothed& s, const std::vector<int64_t>& targe
       label[x] = second ? s.second[x] : s.first[x];
       count[label[x]] += 1;
     }
-    const int64_t stride[3] = {1, v.dims[0], v.dims[0] * v.dims[1]};
-    for (int a = 0; a < 3; ++a)
-      for (int64_t k = 0; k < v.dims[2] - (a == 2); ++k)
-        for (int64_t j = 0; j < v.dims[1] - (a == 1); ++j)
-          for (int64_t i = 0; i < v.dims[0] - (a == 0); ++i) {
-            const size_t x = v.index(i, j, k), y = x + size_t(stride[a]);
-            const uint16_t la = label[x], lb = label[y];
-            if (la == lb) continue;
-            const double du = s.value(x, la) - s.value(x, lb), dv = s.value(y, la) - s.value(y, lb);
-            if (!(du > 0 && dv < 0)) continue;
-            const double t = std::clamp(du / (du - dv), kCrossingClamp, 1 - kCrossingClamp) - 0.5;
-            count[la] += t, count[lb] -= t;
-          }
+    v.for_each_axis_edge([&](size_t x, size_t y) {
+      const uint16_t la = label[x], lb = label[y];
+      if (la == lb) return;
+      const double du = s.value(x, la) - s.value(x, lb), dv = s.value(y, la) - s.value(y, lb);
+      if (!(du > 0 && dv < 0)) return;
+      const double t = std::clamp(du / (du - dv), kCrossingClamp, 1 - kCrossingClamp) - 0.5;
+      count[la] += t, count[lb] -= t;
+    });
   };
   std::vector<double> count;
   for (int round = 0; round < 12; ++round) {

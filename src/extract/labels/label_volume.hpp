@@ -58,6 +58,18 @@ struct LabelVolume {
     return size_t(i) + size_t(dims[0]) * (size_t(j) + size_t(dims[1]) * size_t(k));
   }
   uint16_t at(int64_t i, int64_t j, int64_t k) const { return label[index(i, j, k)]; }
+  // f(x, y) for every pair of samples next to each other along an axis (y = x + that axis' stride).
+  template <class F>
+  void for_each_axis_edge(F f) const {
+    const int64_t stride[3] = {1, dims[0], dims[0] * dims[1]};
+    for (int a = 0; a < 3; ++a)
+      for (int64_t k = 0; k < dims[2] - (a == 2); ++k)
+        for (int64_t j = 0; j < dims[1] - (a == 1); ++j)
+          for (int64_t i = 0; i < dims[0] - (a == 0); ++i) {
+            const size_t x = index(i, j, k);
+            f(x, x + size_t(stride[a]));
+          }
+  }
 };
 
 // The largest label value the mesher accepts (labels are stored as uint16; 0xFFFE/0xFFFF mark
