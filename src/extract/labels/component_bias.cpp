@@ -109,7 +109,7 @@ void add_tet_volumes(const LabelVolume& v, const std::vector<uint32_t>& slot, co
   for (const auto& pc : cut.split.pieces) {
     if (pc.label == 0) continue;
     const uint32_t comp = piece_component(v, v.component, cut, pc, q);
-    if (slot[comp] == kNone) continue;
+    if (comp == kNone || slot[comp] == kNone) continue;
     const auto& x = cut.pos;
     volume[slot[comp]] += abs_volume6(x[pc.p[0]], x[pc.p[1]], x[pc.p[2]], x[pc.p[3]]) / 6;
   }
