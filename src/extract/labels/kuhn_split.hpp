@@ -14,11 +14,12 @@
 // Every quad is split by the diagonal through its smallest-keyed vertex, which also makes every
 // prism tetrahedralizable without a Steiner point. Junction curves (three labels) run through face
 // centroids and tet centroids, junction points (four labels) are tet centroids. Volumes: exact for
-// flat interfaces; a convex corner loses a little (a one-voxel label keeps half a voxel).
+// flat interfaces; a convex corner loses a little (a one-voxel label keeps half a voxel), which
+// the component biases give back (component_bias.hpp: they move the cut points, not this table).
 #pragma once
 #include <array>
+#include <cstddef>
 #include <cstdint>
-#include <vector>
 
 namespace ivmesh {
 
@@ -34,16 +35,32 @@ struct SplitPiece {
   uint16_t label;
 };
 
+// At most N elements in place: a split is made per mixed Kuhn tet (more than a million on the
+// frog, several times over for the component biases), so it does not touch the heap.
+template <class T, size_t N>
+class InlineVec {
+ public:
+  void push_back(const T& x) { d_[n_++] = x; }
+  size_t size() const { return n_; }
+  const T& operator[](size_t i) const { return d_[i]; }
+  const T* begin() const { return d_.data(); }
+  const T* end() const { return d_.data() + n_; }
+
+ private:
+  std::array<T, N> d_{};
+  size_t n_ = 0;
+};
+
 struct KuhnSplit {
-  std::vector<SplitPoint> points;
-  std::vector<SplitPiece> pieces;  // not yet oriented: the caller orients by signed volume
+  InlineVec<SplitPoint, 16> points;  // 4 corners, 6 edges, 4 faces and a centre at most
+  InlineVec<SplitPiece, 24> pieces;  // 6 per face when coned; not yet oriented: the caller orients by signed volume
 };
 
 // Splits a tet with corner labels `label` whose corners have the ordering keys `key` (a global
 // order for quad diagonals: the same in every tet that shares a face). One piece when the labels
 // are all equal.
 // coned: the 3-4 label split (face rule coned to the centre) for two labels too, for tets whose
-// prisms would twist inside out when --smooth-labels moves the cut points.
+// prisms would twist inside out when --smooth-labels or a component bias moves the cut points.
 KuhnSplit split_kuhn_tet(const std::array<uint16_t, 4>& label, const std::array<uint64_t, 4>& key, bool coned = false);
 
 }  // namespace ivmesh

@@ -36,14 +36,40 @@ struct LabelVolume {
     }
   };
   std::vector<Smoothed> smoothed;  // empty, or one
+  // Unsmoothed: per sample its connected component (kNoComponent for label 0), and per component
+  // a bias b that moves its interfaces so that it keeps its voxel count (component_bias.hpp).
+  // Both empty when every bias is 0.
+  std::vector<uint32_t> component;
+  std::vector<double> component_bias;
+  size_t components = 0, biased_components = 0;  // for the report
+  double bias(size_t at) const {
+    if (component.empty() || component[at] == kNoComponent) return 0;
+    return component_bias[component[at]];
+  }
   // Where the interface between samples u and v (of different labels) crosses the edge from u,
-  // in (0, 1): 0.5 unless smoothed.
+  // in (0, 1): where the smoothed indicators cross, or where the biased indicators (1 + b_u)(1 − t)
+  // and (1 + b_v) t meet (0.5 without biases).
   double crossing(size_t u, size_t v) const;
+  // Whether some crossing may lie off the edge midpoints.
+  bool moved_crossings() const { return !smoothed.empty() || !component.empty(); }
+  static constexpr uint32_t kNoComponent = ~0u;
 
   size_t index(int64_t i, int64_t j, int64_t k) const {
     return size_t(i) + size_t(dims[0]) * (size_t(j) + size_t(dims[1]) * size_t(k));
   }
   uint16_t at(int64_t i, int64_t j, int64_t k) const { return label[index(i, j, k)]; }
+  // f(x, y) for every pair of samples next to each other along an axis (y = x + that axis' stride).
+  template <class F>
+  void for_each_axis_edge(F f) const {
+    const int64_t stride[3] = {1, dims[0], dims[0] * dims[1]};
+    for (int a = 0; a < 3; ++a)
+      for (int64_t k = 0; k < dims[2] - (a == 2); ++k)
+        for (int64_t j = 0; j < dims[1] - (a == 1); ++j)
+          for (int64_t i = 0; i < dims[0] - (a == 0); ++i) {
+            const size_t x = index(i, j, k);
+            f(x, x + size_t(stride[a]));
+          }
+  }
 };
 
 // The largest label value the mesher accepts (labels are stored as uint16; 0xFFFE/0xFFFF mark
