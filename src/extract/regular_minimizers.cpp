@@ -35,6 +35,7 @@ RegionOctree region_octree(const Volume& volume, const RegionSpec& region, bool 
   }
   OctreeRequest req;
   req.all_levels = all_levels;
+  req.keep_scratch = false;  // the mesher reads level 0's key, codes and minimisers and the levels above
   if (region.below && region.mode != MeshMode::interval) {
     req.field.alpha1 = std::numeric_limits<float>::lowest();
     req.field.alpha2 = float(region.iso1);

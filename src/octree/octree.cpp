@@ -21,6 +21,11 @@ namespace ivmesh {
 
 namespace {
 
+// What only the reduction to the next level reads.
+void drop_sums(OctreeLevel& L) {
+  L.qef = {}, L.fmin = {}, L.fmax = {}, L.err = {};
+}
+
 void octree_cpu(const Volume& v, const OctreeRequest& req, OctreeResult& r) {
   const int slabs = thread_count();
   const auto& fp = req.field;
@@ -49,6 +54,7 @@ void octree_cpu(const Volume& v, const OctreeRequest& req, OctreeResult& r) {
   ref::hermite(v.data, nx, ny, nz, fp, L0.key, L0.code1, L0.code2, H.eoff, H.px, H.py, H.pz, H.qx, H.qy, H.qz, slabs);
   resize_huge(L0.qef, n * ref::kQefStride);
   ref::qef_leaf(H.eoff, H.ecount, H.px, H.py, H.pz, H.qx, H.qy, H.qz, fp, L0.qef, slabs);
+  if (!req.keep_scratch) H = OctreeHermite{};
   resize_huge(L0.err, n);
   for (auto* a : {&L0.x, &L0.y, &L0.z}) resize_huge(*a, n);
   ref::qef_solve(L0.qef, 1.0, fp, L0.x, L0.y, L0.z, slabs);
@@ -80,6 +86,7 @@ void octree_cpu(const Volume& v, const OctreeRequest& req, OctreeResult& r) {
     for (auto* a : {&P.x, &P.y, &P.z}) resize_huge(*a, np);
     ref::qef_solve(P.qef, double(int64_t(1) << (l + 1)), fp, P.x, P.y, P.z, slabs);
     r.levels.push_back(std::move(P));
+    if (l == 0 && !req.keep_scratch) drop_sums(r.levels[0]);
   }
   r.host_ms["levels"] = ms_since(t0);
 }
@@ -108,6 +115,10 @@ OctreeResult run_octree(const Volume& volume, const OctreeRequest& request, Back
         r.cells = {volume.dims[0] - 1, volume.dims[1] - 1, volume.dims[2] - 1};
         octree_cpu(volume, request, r);
       });
+  if (!request.keep_scratch) {  // the device path downloads everything
+    r.hermite = OctreeHermite{};
+    if (r.levels.size() > 1) drop_sums(r.levels[0]);
+  }
   return r;
 }
 

@@ -47,6 +47,10 @@ struct OctreeRequest {
   ref::FieldParams field;
   bool all_levels = true;      // false: level 0 only (what the mesher needs)
   bool keep_classify = false;  // fill OctreeResult::classify on the CPU path too (the device path always does)
+  // false: the Hermite slots go once level 0's sums are made, and level 0's sums, bounds and error
+  // once level 1 is reduced (key, codes and minimisers stay): what the mesher keeps, and the CPU
+  // path's peak then holds neither the slots nor level 0's sums beside the levels above.
+  bool keep_scratch = true;
 };
 
 struct OctreeResult {
