@@ -234,9 +234,12 @@ void tet_stage(MeshResult& r, DualContext& ctx, StageClock& clk) {
   clk.lap("untangle");
 }
 
-// One mesh from the shared states and octree: leaf selection at `tol`, subdivision, extraction,
-// untangling and improvement.
-void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const OctreeStage& o, StageClock& clk) {
+// One raw mesh from the shared states and octree: leaf selection at `tol`, subdivision,
+// extraction and untangling. The selection, leaf set and dual context end with it, before the
+// quality stage (they stayed resident through the improvement, beside its own arrays).
+// `last`: no later tolerance reads the octree, so its levels go once the selection has read them.
+void extract_one(MeshResult& r, const Volume& volume, const MeshParams& params, OctreeStage& o, bool last,
+                 StageClock& clk) {
   const FieldSampler& sampler = o.sampler;
   r.adaptive = is_adaptive(params) && o.octree.ran;
   LeafSelection selection;
@@ -253,6 +256,7 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
       if (selection.chosen[m]) r.counters["selected_level" + std::to_string(m)] = double(selection.chosen[m]);
     clk.lap("select");
   }
+  if (last) o.octree = RegionOctree{};
   const bool hex = params.element == ElementType::hex;
   std::optional<PointStates> repaired;
   if (hex && params.topology_subdivision) {
@@ -285,6 +289,11 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
     extract_surface(ctx, req);
     clk.lap("extract");
   }
+}
+
+// The quality stage of a raw mesh: measured, improved (tets, hexes), measured again.
+void improve_one(MeshResult& r, const Volume& volume, const MeshParams& params, StageClock& clk) {
+  const bool hex = params.element == ElementType::hex;
   if (r.mesh.has_volume_elements()) {
     clk.begin("quality_before");
     r.quality_before = quality_summary(r.mesh, volume);
@@ -355,7 +364,10 @@ std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams 
     r.device_ms = o.backend.device_ms;
     clk.retarget(r);
     params.selection.tol = tols[i];
-    mesh_one(r, volume, params, o, clk);
+    const bool last = i + 1 == tols.size();
+    extract_one(r, volume, params, o, last, clk);
+    if (last) o.minimizers = CellMinimizers{};
+    improve_one(r, volume, params, clk);
   }
   return out;
 }
