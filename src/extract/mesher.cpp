@@ -350,11 +350,17 @@ std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams 
   o.backend.device = params.device;
   o.octree = region_octree(volume, params.region, adaptive, o.backend);
   o.minimizers = level0_minimizers(volume, o.octree);
-  // Leaf selection reads the levels above the voxel only: the Hermite slots, the dense classify
-  // arrays and level 0's sums go now (a third of the peak memory on the 257³ phantom).
+  // Leaf selection reads the levels above the voxel and level 0's minimisers only: the Hermite
+  // slots, the dense classify arrays and the rest of level 0 go now (a third of the peak memory on
+  // the 257³ phantom).
   o.octree.octree.hermite = OctreeHermite{};
   o.octree.octree.classify = ClassifyResult{};
-  if (!o.octree.octree.levels.empty()) o.octree.octree.levels[0] = OctreeLevel{};
+  if (!o.octree.octree.levels.empty()) {
+    OctreeLevel& l0 = o.octree.octree.levels[0];
+    OctreeLevel kept;
+    if (adaptive) kept.key = std::move(l0.key), kept.x = std::move(l0.x), kept.y = std::move(l0.y), kept.z = std::move(l0.z);
+    l0 = std::move(kept);
+  }
   clk.lap("octree");
   for (size_t i = 0; i < tols.size(); ++i) {
     MeshResult& r = out[i];

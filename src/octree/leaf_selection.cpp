@@ -45,7 +45,7 @@ struct Grid {
 };
 
 // The host's part of selection: the per-cell flags select_merge reads. The error terms (QEF
-// residual, iso offset, chord estimate: double arithmetic over the octree's arrays and the
+// residual, iso offset, fine-vertex deviation: double arithmetic over the octree's arrays and the
 // trilinear field) and the size limits stay here; the merge rules are ref/select_merge's.
 class Selector {
  public:
@@ -110,6 +110,8 @@ double Selector::iso_offset(int m, uint32_t key, const double x[3]) const {
 void Selector::set_octree_flags(const OctreeResult& o) {
   in_.flags.assign(size_t(top_ + 1), {});
   const double* sp = s_.volume().spacing.data();
+  if (p_.error == ErrorMeasure::qef && !o.levels.empty() && o.levels[0].x.size() != o.levels[0].key.size())
+    throw internal_error("leaf selection: the octree's level-0 minimisers are gone");
   std::vector<double> child_err, err;  // QEF E* of the level below and this one, by octree index
   for (int m = 1; m <= top_; ++m) {
     in_.flags[size_t(m)].assign(grids_[size_t(m)].size(), 0);
@@ -123,8 +125,9 @@ void Selector::set_octree_flags(const OctreeResult& o) {
           const double x[3] = {L.x[i], L.y[i], L.z[i]};
           const double* q = &L.qef[i * ref::kQefStride];
           err[i] = std::max(qef_rms_voxels(q, x, sp), iso_offset(m, L.key[i], x));
-          // The eigen-solve only where the cheaper terms leave the cell within tolerance.
-          if (err[i] <= p_.tol) err[i] = std::max(err[i], chord_estimate(q, double(int64_t(1) << m)));
+          // The eigen-solve and the walk over the fine cells only where the cheaper terms leave
+          // the cell within tolerance.
+          if (err[i] <= p_.tol) err[i] = std::max(err[i], fine_vertex_deviation(o.levels[0], L, m, i, sp));
         }
       });
       if (m >= 2) {  // monotone: E* = max(E, the children's E*); children are contiguous by key
@@ -196,14 +199,28 @@ LeafSelection top_down(const SelectMasks& mask, const FieldSampler& s, int top) 
 
 }  // namespace
 
-double chord_estimate(const double* q, double size) {
-  const double count = q[13];
-  if (!(count > 0)) return 0;
+double fine_vertex_deviation(const OctreeLevel& fine, const OctreeLevel& L, int m, size_t i, const double spacing[3]) {
+  const double* q = &L.qef[i * ref::kQefStride];
+  if (!(q[13] > 0)) return 0;
   double w[3], v[3][3];
-  eigen_sym3(q, w, v);
-  const double top = std::max({w[0], w[1], w[2]});
-  const double spread2 = std::max(0.0, 1.0 - top / (w[0] + w[1] + w[2]));
-  return kChordFactor * size * std::sqrt(spread2);
+  eigen_sym3(q, w, v);  // AᵀA of the normals: its top eigenvector is their main direction
+  const int t = w[0] >= w[1] ? (w[0] >= w[2] ? 0 : 2) : (w[1] >= w[2] ? 1 : 2);
+  const double n[3] = {v[0][t] * spacing[0], v[1][t] * spacing[1], v[2][t] * spacing[2]};  // index → physical
+  uint32_t a, b, c;
+  ref::morton_decode(L.key[i], a, b, c);
+  const double s = double(int64_t(1) << m);
+  const double x0[3] = {double(a) * s + L.x[i], double(b) * s + L.y[i], double(c) * s + L.z[i]};
+  // The cell's level-0 descendants are the keys [key << 3m, (key + 1) << 3m), contiguous.
+  const uint64_t k0 = uint64_t(L.key[i]) << (3 * m), k1 = (uint64_t(L.key[i]) + 1) << (3 * m);
+  double worst = 0;
+  for (auto it = std::lower_bound(fine.key.begin(), fine.key.end(), uint32_t(k0)); it != fine.key.end() && *it < k1; ++it) {
+    const size_t j = size_t(it - fine.key.begin());
+    ref::morton_decode(*it, a, b, c);
+    const double d = n[0] * (double(a) + fine.x[j] - x0[0]) + n[1] * (double(b) + fine.y[j] - x0[1]) +
+                     n[2] * (double(c) + fine.z[j] - x0[2]);
+    worst = std::max(worst, std::abs(d));
+  }
+  return worst / std::cbrt(spacing[0] * spacing[1] * spacing[2]);  // physical → voxels
 }
 
 double qef_rms_voxels(const double* q, const double x[3], const double spacing[3]) {

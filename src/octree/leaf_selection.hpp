@@ -6,8 +6,9 @@
 //     and its error is within the tolerance: Eq. 5 (E*, `err`) or the geometric error, the larger
 //     of the QEF residual (the RMS distance of its Hermite planes from its minimiser, Ju et al.
 //     2002) and the minimiser's first-order distance |F − α| / |∇F| from the isosurface, in
-//     voxels, made monotone the same way (the residual alone misses saddles, where every tangent
-//     plane passes near a point off the surface).
+//     voxels, and the distance of the fine cells' minimisers from the merged cell's plane
+//     (fine_vertex_deviation), made monotone the same way (the residual alone misses saddles, where
+//     every tangent plane passes near a point off the surface).
 // A cell merges only inside the volume's cells, and (interior and boundary cells) no larger than
 // the size limits allow there: --max-size, --refine boxes, a size-field volume. Below --min-size a
 // boundary cell merges whatever its error (the topology tests still hold).
@@ -77,13 +78,17 @@ LeafSelection select_leaves(const FieldSampler& sampler, const OctreeResult& oct
 SelectMergeInput select_merge_input(const FieldSampler& sampler, const OctreeResult& octree,
                                     const SelectionParams& params, int out1_surface);
 
-// How far the surface in a cell of `size` voxels bows away from the chords between its vertices,
-// estimated from the spread of its Hermite normals (qef_leaf.hpp sums): on a patch of curvature κ
-// the mean sin² of the normals' angle to the main direction is s² ≈ κ²h²/6, and the sagitta over
-// the cell's face diagonal κh²/4 = √6/4 · s · h. A sharp edge (two normal clusters) scores about
-// h/2, so cells along sharp features stay small.
-inline constexpr double kChordFactor = 0.6124;  // √6 / 4
-double chord_estimate(const double* q, double size);
+// How far the fine dual vertices (the level-0 minimisers: the uniform mesh's boundary vertices,
+// which the checker measures) inside level-m cell i lie from the merged cell's surface, the plane
+// through its minimiser normal to its QEF's main direction: the largest distance, in voxels. The
+// merged cell's facets lie near that plane, so this is how far merging moves the boundary from
+// where the fine vertices put it. A curved patch scores its sagitta, a sharp edge a good part of
+// the cell (0.87 voxel for 4-voxel cells over a box's edges), so cells along features stay small.
+// Unlike the spread of the Hermite normals (the chord estimate it replaces), it does not grow with
+// the normals' noise on real images, only with where the vertices are. `fine` is the octree's
+// level 0 (key and minimiser), `level` its level m ≥ 1.
+double fine_vertex_deviation(const OctreeLevel& fine, const OctreeLevel& level, int m, size_t i,
+                             const double spacing[3]);
 
 // QEF residual of one cell as an RMS distance in voxels (qef_leaf.hpp layout; x relative to the
 // cell's corner in voxels).

@@ -17,7 +17,7 @@
 // voxel, and four times its bytes doubled the CPU path's select time on the 257³ phantom.
 //
 // The flags byte (host inputs, leaf_selection.cpp: the error measure, its QEF residual, iso offset
-// and chord estimate in double, and the size limits stay on the host):
+// and fine-vertex deviation in double, and the size limits stay on the host):
 //   kSelSafe1 / kSelSafe2  Ju's topology-safety bit of surface 1 / 2 (reduce_level's safe)
 //   kSelErrOk              the cell's error is within the tolerance
 //   kSelTooBig             the cell is larger than --max-size, a --refine box or the size field allow
