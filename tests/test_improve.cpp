@@ -147,6 +147,9 @@ TEST_CASE("improve: the same mesh for 1 and 2 threads", "[improve]") {
   const AnalyticCase c = make_torus(49, 0.25 * 48, 0.1 * 48);
   MeshParams p;
   p.region.iso1 = c.iso;
+  // At tol 0.1 the mesh needs smoothing, flips and edge removal (1616 / 1 / 289 here); the default
+  // mesh of this torus needs no topological change since the fine-vertex deviation selects it.
+  p.selection.tol = 0.1;
   const char* was = std::getenv("IVMESH_THREADS");
   const std::optional<std::string> keep = was ? std::optional<std::string>(was) : std::nullopt;
   ::setenv("IVMESH_THREADS", "1", 1);
