@@ -97,7 +97,7 @@ static double worst_deviation(const Volume& v, int m, const std::function<bool(V
   return worst;
 }
 
-TEST_CASE("fine_vertex_deviation: nothing on a plane, the sagitta on a sphere, half the cell at a box's edges",
+TEST_CASE("fine_vertex_deviation: nothing on a plane, the sagitta on a sphere, above twice the default tol at a box edge",
           "[selection]") {
   // A slanted plane through the middle of the cells measured: the merged minimiser lies on it, and
   // each fine one on it or, where the plane clips its cell's corner, within the cell's 5% margin
