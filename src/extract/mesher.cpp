@@ -234,9 +234,12 @@ void tet_stage(MeshResult& r, DualContext& ctx, StageClock& clk) {
   clk.lap("untangle");
 }
 
-// One mesh from the shared states and octree: leaf selection at `tol`, subdivision, extraction,
-// untangling and improvement.
-void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const OctreeStage& o, StageClock& clk) {
+// One raw mesh from the shared states and octree: leaf selection at `tol`, subdivision,
+// extraction and untangling. The selection, leaf set and dual context end with it, before the
+// quality stage (they stayed resident through the improvement, beside its own arrays).
+// `last`: no later tolerance reads the octree, so its levels go once the selection has read them.
+void extract_one(MeshResult& r, const Volume& volume, const MeshParams& params, OctreeStage& o, bool last,
+                 StageClock& clk) {
   const FieldSampler& sampler = o.sampler;
   r.adaptive = is_adaptive(params) && o.octree.ran;
   LeafSelection selection;
@@ -253,6 +256,7 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
       if (selection.chosen[m]) r.counters["selected_level" + std::to_string(m)] = double(selection.chosen[m]);
     clk.lap("select");
   }
+  if (last) o.octree = RegionOctree{};
   const bool hex = params.element == ElementType::hex;
   std::optional<PointStates> repaired;
   if (hex && params.topology_subdivision) {
@@ -285,6 +289,11 @@ void mesh_one(MeshResult& r, const Volume& volume, MeshParams params, const Octr
     extract_surface(ctx, req);
     clk.lap("extract");
   }
+}
+
+// The quality stage of a raw mesh: measured, improved (tets, hexes), measured again.
+void improve_one(MeshResult& r, const Volume& volume, const MeshParams& params, StageClock& clk) {
+  const bool hex = params.element == ElementType::hex;
   if (r.mesh.has_volume_elements()) {
     clk.begin("quality_before");
     r.quality_before = quality_summary(r.mesh, volume);
@@ -341,11 +350,17 @@ std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams 
   o.backend.device = params.device;
   o.octree = region_octree(volume, params.region, adaptive, o.backend);
   o.minimizers = level0_minimizers(volume, o.octree);
-  // Leaf selection reads the levels above the voxel only: the Hermite slots, the dense classify
-  // arrays and level 0's sums go now (a third of the peak memory on the 257³ phantom).
+  // Leaf selection reads the levels above the voxel and level 0's minimisers only: the Hermite
+  // slots, the dense classify arrays and the rest of level 0 go now (a third of the peak memory on
+  // the 257³ phantom).
   o.octree.octree.hermite = OctreeHermite{};
   o.octree.octree.classify = ClassifyResult{};
-  if (!o.octree.octree.levels.empty()) o.octree.octree.levels[0] = OctreeLevel{};
+  if (!o.octree.octree.levels.empty()) {
+    OctreeLevel& l0 = o.octree.octree.levels[0];
+    OctreeLevel kept;
+    if (adaptive) kept.key = std::move(l0.key), kept.x = std::move(l0.x), kept.y = std::move(l0.y), kept.z = std::move(l0.z);
+    l0 = std::move(kept);
+  }
   clk.lap("octree");
   for (size_t i = 0; i < tols.size(); ++i) {
     MeshResult& r = out[i];
@@ -355,7 +370,10 @@ std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams 
     r.device_ms = o.backend.device_ms;
     clk.retarget(r);
     params.selection.tol = tols[i];
-    mesh_one(r, volume, params, o, clk);
+    const bool last = i + 1 == tols.size();
+    extract_one(r, volume, params, o, last, clk);
+    if (last) o.minimizers = CellMinimizers{};
+    improve_one(r, volume, params, clk);
   }
   return out;
 }
