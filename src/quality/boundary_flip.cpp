@@ -17,17 +17,6 @@ constexpr double kFlatFlipDeg = 30;
 
 bool holds(const uint32_t* v, int n, uint32_t x) { return std::find(v, v + n, x) != v + n; }
 
-// (p, q) with (a, b, p, q) positive, as edge_removal.cpp's opposite_pair.
-std::pair<uint32_t, uint32_t> opposite(const Mesh& m, size_t t, uint32_t a, uint32_t b) {
-  const uint32_t* v = &m.tets[4 * t];
-  int pos[4], n = 2;
-  for (int k = 0; k < 4; ++k) pos[v[k] == a ? 0 : v[k] == b ? 1 : n++] = k;
-  int inversions = 0;
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) inversions += pos[i] > pos[j];
-  return inversions % 2 == 0 ? std::pair{v[pos[2]], v[pos[3]]} : std::pair{v[pos[3]], v[pos[2]]};
-}
-
 // The boundary face holding a, b and x (its index), or ~0.
 uint32_t boundary_face(const Context& c, uint32_t a, uint32_t b, uint32_t x) {
   for (const uint32_t* f = c.tris.begin(a); f != c.tris.end(a); ++f)
@@ -71,7 +60,7 @@ Flip remove_boundary_edge(const Context& c, uint32_t a, uint32_t b) {
     if (holds(&c.m.tets[4 * size_t(*t)], 4, b)) {
       if (arcs.size() + 1 >= kMaxRing) return {};
       f.gone.push_back(*t);
-      arcs.push_back(opposite(c.m, *t, a, b));
+      arcs.push_back(opposite_pair(c.m, *t, a, b));
     }
   if (arcs.empty()) return {};
   for (uint32_t t : f.gone)
@@ -97,40 +86,12 @@ Flip remove_boundary_edge(const Context& c, uint32_t a, uint32_t b) {
   const Vec3 n0 = tri_normal(c.m, f0), nn = tri_normal(c.m, fn);
   const double cos_flat = std::cos(kFlatFlipDeg * M_PI / 180);
   if (!sliver(n0, A, B, P) && !sliver(nn, A, B, Q) && cosine(n0, nn) < cos_flat) return {};
-  // Klincsek over the chain's polygon (chord (0, n − 1) closes it).
-  constexpr double kNone = -1e300;
-  double best[kMaxRing][kMaxRing];
-  size_t pick[kMaxRing][kMaxRing] = {};
-  for (size_t len = 1; len < n; ++len)
-    for (size_t i = 0; i + len < n; ++i) {
-      const size_t j = i + len;
-      best[i][j] = len == 1 ? 1e300 : kNone;
-      if (len > 1 && len < n - 1 && has_edge(c, chain[i], chain[j])) continue;
-      for (size_t k = i + 1; k < j; ++k) {
-        double w = std::min(best[i][k], best[k][j]);
-        if (w <= best[i][j]) continue;
-        for (const auto& t : {std::array<uint32_t, 4>{chain[i], chain[k], chain[j], b},
-                              std::array<uint32_t, 4>{chain[k], chain[i], chain[j], a}}) {
-          ++Context::evals;
-          w = std::min(w, tet_objective(c.frame, vpos(c.m, t[0]), vpos(c.m, t[1]), vpos(c.m, t[2]), vpos(c.m, t[3])));
-        }
-        if (w > best[i][j]) best[i][j] = w, pick[i][j] = k;
-      }
-    }
-  if (n > 2 && !(best[0][n - 1] > 0)) return {};
-  std::vector<std::pair<size_t, size_t>> todo{{0, n - 1}};
-  while (!todo.empty()) {
-    const auto [i, j] = todo.back();
-    todo.pop_back();
-    if (j - i < 2) continue;
-    const size_t k = pick[i][j];
-    f.made.push_back({chain[i], chain[k], chain[j], b});
-    f.made.push_back({chain[k], chain[i], chain[j], a});
-    todo.push_back({i, k}), todo.push_back({k, j});
-  }
+  // The chain's polygon, closed by the chord (0, n − 1): the new boundary edge.
+  const Triangulation tri = best_triangulation(c, chain, a, b, f.made);
+  if (n > 2 && !(tri.worst > 0)) return {};
   // Each new face's inside corner: the apex of the chord's triangle, or (one tet going) the
   // corner across that face in the neighbouring tet.
-  uint32_t in_a = n > 2 ? chain[pick[0][n - 1]] : ~0u, in_b = in_a;
+  uint32_t in_a = n > 2 ? chain[tri.top] : ~0u, in_b = in_a;
   if (n == 2)
     for (uint32_t x : {a, b})
       for (const uint32_t* t = c.tets.begin(x); t != c.tets.end(x); ++t) {

@@ -6,7 +6,6 @@
 #include "quality/flips.hpp"
 
 namespace ivmesh::improve_detail {
-namespace {
 
 // Tet t's corners other than a and b, ordered so that (a, b, p, q) is positively oriented: an
 // even permutation of t's own order.
@@ -20,6 +19,8 @@ std::pair<uint32_t, uint32_t> opposite_pair(const Mesh& m, size_t t, uint32_t a,
   const uint32_t p = v[pos[2]], q = v[pos[3]];
   return inversions % 2 == 0 ? std::pair{p, q} : std::pair{q, p};
 }
+
+namespace {
 
 // The ring around (a, b) in the order (a, b, ring[i], ring[i+1]) is positive; empty when the tets
 // do not close around the edge (a boundary edge) or the ring is too long.
@@ -54,6 +55,48 @@ std::array<std::array<uint32_t, 4>, 2> pair_of(const std::vector<uint32_t>& r, s
 
 }  // namespace
 
+Triangulation best_triangulation(const Context& c, const std::vector<uint32_t>& ring, uint32_t a, uint32_t b,
+                                 std::vector<std::array<uint32_t, 4>>& made) {
+  const size_t n = ring.size();
+  Triangulation out;
+  if (n < 3) return out;
+  // Klincsek: best[i][j], the best worst quality of a triangulation of the sub-polygon i..j.
+  constexpr double kNone = -1e300;
+  double best[kMaxRing][kMaxRing];
+  size_t pick[kMaxRing][kMaxRing] = {};
+  for (size_t len = 1; len < n; ++len)
+    for (size_t i = 0; i + len < n; ++i) {
+      const size_t j = i + len;
+      best[i][j] = len == 1 ? 1e300 : kNone;
+      // A chord that is already an edge elsewhere would duplicate it (the closing one is the
+      // ring's own edge, or a new boundary edge checked by the caller).
+      if (len > 1 && len < n - 1 && has_edge(c, ring[i], ring[j])) continue;
+      for (size_t k = i + 1; k < j; ++k) {
+        double w = std::min(best[i][k], best[k][j]);
+        if (w <= best[i][j]) continue;
+        for (const auto& t : pair_of(ring, i, k, j, a, b)) {
+          ++Context::evals;
+          w = std::min(w, tet_objective(c.frame, vpos(c.m, t[0]), vpos(c.m, t[1]), vpos(c.m, t[2]), vpos(c.m, t[3])));
+        }
+        if (w > best[i][j]) best[i][j] = w, pick[i][j] = k;
+      }
+    }
+  out.worst = best[0][n - 1];
+  out.top = pick[0][n - 1];
+  if (!(out.worst > 0)) return out;
+  std::vector<std::pair<size_t, size_t>> todo{{0, n - 1}};
+  while (!todo.empty()) {
+    const auto [i, j] = todo.back();
+    todo.pop_back();
+    if (j - i < 2) continue;
+    const size_t k = pick[i][j];
+    for (const auto& t : pair_of(ring, i, k, j, a, b)) made.push_back(t);
+    todo.push_back({i, k});
+    todo.push_back({k, j});
+  }
+  return out;
+}
+
 Flip remove_edge(const Context& c, uint32_t a, uint32_t b) {
   Flip f;
   const std::vector<uint32_t> ring = edge_ring(c, a, b, f.gone);
@@ -64,37 +107,7 @@ Flip remove_edge(const Context& c, uint32_t a, uint32_t b) {
   for (uint32_t p : ring)
     if (is_boundary_face(c, a, b, p)) return {};
   if (n == 3 && has_face(c, ring[0], ring[1], ring[2])) return {};  // a 3-2 flip's new face exists
-  // Klincsek: best[i][j], the best worst quality of a triangulation of the sub-polygon i..j.
-  constexpr double kNone = -1e300;
-  double best[kMaxRing][kMaxRing];
-  size_t pick[kMaxRing][kMaxRing] = {};
-  for (size_t len = 1; len < n; ++len)
-    for (size_t i = 0; i + len < n; ++i) {
-      const size_t j = i + len;
-      best[i][j] = len == 1 ? 1e300 : kNone;
-      // A chord that is already an edge elsewhere would duplicate it.
-      if (len == 1 || (len == n - 1) || !has_edge(c, ring[i], ring[j]))
-        for (size_t k = i + 1; k < j; ++k) {
-          double w = std::min(best[i][k], best[k][j]);
-          if (w <= best[i][j]) continue;
-          for (const auto& t : pair_of(ring, i, k, j, a, b)) {
-            ++Context::evals;
-            w = std::min(w, tet_objective(c.frame, vpos(c.m, t[0]), vpos(c.m, t[1]), vpos(c.m, t[2]), vpos(c.m, t[3])));
-          }
-          if (w > best[i][j]) best[i][j] = w, pick[i][j] = k;
-        }
-    }
-  if (!(best[0][n - 1] > 0)) return {};
-  std::vector<std::pair<size_t, size_t>> todo{{0, n - 1}};
-  while (!todo.empty()) {
-    const auto [i, j] = todo.back();
-    todo.pop_back();
-    if (j - i < 2) continue;
-    const size_t k = pick[i][j];
-    for (const auto& t : pair_of(ring, i, k, j, a, b)) f.made.push_back(t);
-    todo.push_back({i, k});
-    todo.push_back({k, j});
-  }
+  if (!(best_triangulation(c, ring, a, b, f.made).worst > 0)) return {};
   if (!improves(c, f)) return {};
   return f;
 }

@@ -36,6 +36,21 @@ bool has_edge(const Context& c, uint32_t p, uint32_t q);
 // Fills f.made_q and f.worst, and says whether f improves its cavity as above.
 bool improves(const Context& c, Flip& f);
 
+// Tet t's corners other than a and b, ordered so that (a, b, p, q) is positively oriented.
+std::pair<uint32_t, uint32_t> opposite_pair(const Mesh& m, size_t t, uint32_t a, uint32_t b);
+
+// Klincsek's dynamic programme over the polygon `ring` (at most kMaxRing corners, in the order
+// that makes (a, b, ring[i], ring[i+1]) positive), each triangle joined to b and to a: the
+// triangulation whose worst tet is best, its tets appended to `made` (none when worst ≤ 0), and
+// `top`, the corner of the triangle on the closing chord (0, n − 1). Chords that are edges
+// already are not used, the closing one apart (the caller's to check).
+struct Triangulation {
+  double worst = -1e300;
+  size_t top = 0;
+};
+Triangulation best_triangulation(const Context& c, const std::vector<uint32_t>& ring, uint32_t a, uint32_t b,
+                                 std::vector<std::array<uint32_t, 4>>& made);
+
 // The best removal of edge (a, b): none when it is a boundary edge, its ring is longer than
 // kMaxRing, crosses regions or no triangulation improves it.
 Flip remove_edge(const Context& c, uint32_t a, uint32_t b);
