@@ -238,15 +238,19 @@ template <class D>
 #define IVMESH_ROW_ARGS \
   const float* const row[4], const int32_t* const bin_row[4], int64_t cells, const double inv_sp2[3], double vt, \
       const Bins &bins, LaneSums &s
+#if defined(__x86_64__)  // elsewhere the 2-lane loop alone, in the target's own vector registers
 __attribute__((target("arch=x86-64-v4"))) void add_row8(IVMESH_ROW_ARGS) { add_row<d8>(row, bin_row, cells, inv_sp2, vt, bins, s); }
 __attribute__((target("avx2"))) void add_row4(IVMESH_ROW_ARGS) { add_row<d4>(row, bin_row, cells, inv_sp2, vt, bins, s); }
+#endif
 void add_row2(IVMESH_ROW_ARGS) { add_row<d2>(row, bin_row, cells, inv_sp2, vt, bins, s); }
 #undef IVMESH_ROW_ARGS
 
 // The first bins above of count samples, vectorized for the instruction set at hand: the estimate
 // from (f − lo) / step is one bin off at most where the isovalues are farther apart than their
 // rounding, which the last line checks (first_above's loops otherwise). The same bins either way.
+#if defined(__x86_64__)
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#endif
 void first_bins(const float* f, size_t count, const Bins& bins, int32_t* out) {
   const int n = bins.n;
   const double lo = bins.lo, step = bins.step, inv_step = bins.inv_step, top = n;
@@ -272,7 +276,11 @@ void add_planes(const Volume& v, int64_t k0, int64_t k1, const double sp[3], con
   std::vector<int32_t> first(plane * size_t(k1 - k0 + 1));
   first_bins(&v.data[v.index(0, 0, k0)], first.size(), bins, first.data());
   LaneSums lanes(size_t(bins.n));
+#if defined(__x86_64__)
   const auto add_row = __builtin_cpu_supports("x86-64-v4") ? add_row8 : __builtin_cpu_supports("avx2") ? add_row4 : add_row2;
+#else
+  const auto add_row = add_row2;
+#endif
   const size_t base = v.index(0, 0, k0);
   for (int64_t k = k0; k < k1; ++k)
     for (int64_t j = 0; j + 1 < v.dims[1]; ++j) {
