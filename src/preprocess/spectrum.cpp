@@ -277,7 +277,11 @@ void add_planes(const Volume& v, int64_t k0, int64_t k1, const double sp[3], con
   first_bins(&v.data[v.index(0, 0, k0)], first.size(), bins, first.data());
   LaneSums lanes(size_t(bins.n));
 #if defined(__x86_64__)
-  const auto add_row = __builtin_cpu_supports("x86-64-v4") ? add_row8 : __builtin_cpu_supports("avx2") ? add_row4 : add_row2;
+  // x86-64-v4 by its AVX-512 parts: clang (the fuzz build) knows no level names here.
+  const bool v4 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                  __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+                  __builtin_cpu_supports("avx512cd");
+  const auto add_row = v4 ? add_row8 : __builtin_cpu_supports("avx2") ? add_row4 : add_row2;
 #else
   const auto add_row = add_row2;
 #endif
