@@ -67,8 +67,8 @@ Flip remove_boundary_edge(const Context& c, uint32_t a, uint32_t b) {
     if (!c.m.tet_region.empty() && c.m.tet_region[t] != c.m.tet_region[f.gone[0]]) return {};
   // The chain p0 .. pn: p0 starts an arc and ends none.
   std::vector<uint32_t> chain;
-  for (const auto& [p, q] : arcs)
-    if (std::none_of(arcs.begin(), arcs.end(), [&](const auto& e) { return e.second == p; })) chain.push_back(p);
+  for (const auto& arc : arcs)
+    if (std::none_of(arcs.begin(), arcs.end(), [&](const auto& e) { return e.second == arc.first; })) chain.push_back(arc.first);
   if (chain.size() != 1) return {};
   while (chain.size() <= arcs.size()) {
     const auto it = std::find_if(arcs.begin(), arcs.end(), [&](const auto& e) { return e.first == chain.back(); });
