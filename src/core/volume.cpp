@@ -1,10 +1,27 @@
 #include "core/volume.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
 
 namespace ivmesh {
+
+std::array<double, 2> sample_percentiles(const Volume& v, double lo, double hi, size_t max_samples) {
+  const size_t n = v.data.size(), stride = std::max<size_t>(1, n / std::max<size_t>(1, max_samples));
+  std::vector<float> s;
+  s.reserve(n / stride + 1);
+  for (size_t i = 0; i < n; i += stride)
+    if (std::isfinite(v.data[i])) s.push_back(v.data[i]);
+  if (s.empty()) return {0, 0};
+  auto at = [&](double q) {
+    auto it = s.begin() + std::ptrdiff_t(std::llround(q * double(s.size() - 1)));
+    std::nth_element(s.begin(), it, s.end());
+    return double(*it);
+  };
+  const double a = at(lo);
+  return {a, at(hi)};
+}
 
 double Volume::transform_determinant() const {
   const Mat3& d = direction;

@@ -52,6 +52,11 @@ struct Volume {
   }
 };
 
+// The lo and hi quantiles (0..1) of the finite samples among at most ~max_samples evenly strided
+// ones (nearest rank); {0, 0} when none is finite. One estimate for the slice window and the
+// denoising scale.
+std::array<double, 2> sample_percentiles(const Volume& v, double lo, double hi, size_t max_samples);
+
 // Makes an empty volume of the given size (values 0), spacing 1, origin 0, identity directions.
 Volume make_volume(int64_t nx, int64_t ny, int64_t nz);
 

@@ -8,18 +8,8 @@
 namespace ivmesh {
 
 std::array<float, 2> robust_range(const Volume& volume) {
-  const size_t n = volume.data.size(), stride = std::max<size_t>(1, n / (1u << 20));
-  std::vector<float> s;
-  s.reserve(n / stride + 1);
-  for (size_t i = 0; i < n; i += stride)
-    if (std::isfinite(volume.data[i])) s.push_back(volume.data[i]);
-  if (s.empty()) return {0.f, 1.f};
-  auto at = [&](double q) {
-    auto it = s.begin() + std::ptrdiff_t(q * double(s.size() - 1));
-    std::nth_element(s.begin(), it, s.end());
-    return *it;
-  };
-  const float lo = at(0.01), hi = at(0.99);
+  const auto p = sample_percentiles(volume, 0.01, 0.99, size_t(1) << 20);
+  const float lo = float(p[0]), hi = float(p[1]);
   return {lo, hi > lo ? hi : lo + 1};
 }
 

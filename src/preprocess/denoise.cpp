@@ -23,13 +23,6 @@ double median(std::vector<double>& v) {
   return *mid;
 }
 
-double percentile(std::vector<double>& v, double q) {
-  if (v.empty()) return 0;
-  auto at = v.begin() + std::ptrdiff_t(std::llround(q * double(v.size() - 1)));
-  std::nth_element(v.begin(), at, v.end());
-  return *at;
-}
-
 // The Laplacian residuals of every stride-th interior sample.
 std::vector<double> laplacian_residuals(const Volume& v) {
   const int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
@@ -86,11 +79,9 @@ NoiseEstimate estimate_noise(const Volume& v) {
   const double m = median(r);
   for (double& x : r) x = std::fabs(x - m);
   e.sigma = 1.4826 * median(r) / std::sqrt(7.0 / 6.0);
-  std::vector<double> s;
-  const size_t stride = std::max<size_t>(1, v.data.size() / kEstimateSamples);
-  for (size_t i = 0; i < v.data.size(); i += stride) s.push_back(v.data[i]);
-  e.p1 = percentile(s, 0.01);
-  e.p99 = percentile(s, 0.99);
+  const auto p = sample_percentiles(v, 0.01, 0.99, kEstimateSamples);
+  e.p1 = p[0];
+  e.p99 = p[1];
   e.scale = std::max(3 * e.sigma, (e.p99 - e.p1) / 12);
   if (!(e.scale > 0)) e.scale = 1;  // a constant volume: any positive scale leaves it as it is
   return e;
