@@ -3,7 +3,11 @@
 # tree (build/python/ivmesh/, so PYTHONPATH=build/python imports it) and installed into
 # IVMESH_PYTHON_INSTALL_DIR under the prefix.
 set(IVMESH_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "")
-pybind11_add_module(ivmesh_python MODULE module.cpp)
+# The CLI's option parsers (tools/) come along, so mesh() and denoise() share their rules and messages.
+pybind11_add_module(ivmesh_python MODULE module.cpp ${CMAKE_SOURCE_DIR}/tools/cli.cpp
+  ${CMAKE_SOURCE_DIR}/tools/mesh_options.cpp ${CMAKE_SOURCE_DIR}/tools/denoise_options.cpp
+  ${CMAKE_SOURCE_DIR}/tools/backend_options.cpp ${CMAKE_SOURCE_DIR}/tools/suggest.cpp)
+target_include_directories(ivmesh_python PRIVATE ${CMAKE_SOURCE_DIR}/tools)
 set_target_properties(ivmesh_python PROPERTIES OUTPUT_NAME _ivmesh
   LIBRARY_OUTPUT_DIRECTORY ${IVMESH_PYTHON_BUILD_DIR}/ivmesh)
 target_link_libraries(ivmesh_python PRIVATE ivmesh_lib)

@@ -9,8 +9,8 @@
 //   read-only numpy views of the Mesh's own vectors (no copy; each keeps the Mesh alive), except
 //   points, which the library stores as three arrays x, y, z (also views) and are interleaved into
 //   one (N, 3) copy.
-// - mesh(): the CLI's `ivmesh mesh` options as keywords (--no-X as X=False), mapped onto MeshParams
-//   with the CLI's own checks and messages, then mesh_volume_tolerances and finish_mesh
+// - mesh(): the CLI's `ivmesh mesh` options as keywords (--no-X as X=False), turned into the CLI's
+//   argv and parsed by its own option code (tools/mesh_options.cpp, compiled in), then mesh_volume_tolerances and finish_mesh
 //   (src/pipeline), the functions `ivmesh mesh` calls. The GIL is released while the library works.
 // - Errors: an ivmesh::Error of kind usage or input becomes ValueError, any other RuntimeError, with
 //   the message the CLI prints after "ivmesh: " (so options are named as the CLI spells them:
@@ -22,6 +22,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -29,11 +30,13 @@
 #include <string>
 #include <vector>
 
+#include "backend_options.hpp"
 #include "check/checker.hpp"
 #include "core/error.hpp"
 #include "core/mesh.hpp"
 #include "core/progress.hpp"
 #include "core/version.hpp"
+#include "denoise_options.hpp"
 #include "core/volume.hpp"
 #include "extract/mesher.hpp"
 #include "io/mesh_reader.hpp"
@@ -42,6 +45,7 @@
 #include "io/volume_detail.hpp"
 #include "io/volume_reader.hpp"
 #include "io/volume_writer.hpp"
+#include "mesh_options.hpp"
 #include "pictures/slice_scene.hpp"
 #include "pipeline/mesh_pipeline.hpp"
 #include "preprocess/denoise.hpp"
@@ -255,82 +259,90 @@ double ranged(const py::object& o, const std::string& option, double lo, double 
   return v;
 }
 
-std::vector<double> tolerances(const py::object& tol) {
-  if (tol.is_none()) return {MeshParams::kDefaultTol};
-  std::vector<double> out;
-  if (py::isinstance<py::str>(tol) || !py::isinstance<py::sequence>(tol)) {
-    out.push_back(number(tol, "tol"));
-  } else {
-    for (const py::handle h : tol) out.push_back(number(py::reinterpret_borrow<py::object>(h), "tol"));
-    if (out.empty()) throw usage_error("--tol: expected T or a list T1,T2,... of voxels");
+// ---- Keywords as the CLI's argv ----------------------------------------------------------------
+// mesh() and denoise() hand their keywords to the CLI's own option parsers (tools/mesh_options,
+// denoise_options, backend_options) as the tokens `ivmesh mesh` would get, so the two front ends
+// share every rule and message. Python types are checked here; numbers go in their shortest
+// round-trip form (std::to_chars), so the parsers read back the very doubles given.
+class Argv {
+ public:
+  void flag(const std::string& name, bool on) {
+    if (on) tokens_.push_back("--" + name);
   }
-  for (double v : out) {
-    if (v < 0) {
-      char b[120];
-      std::snprintf(b, sizeof b, "--tol: %g is negative; give a tolerance >= 0 in voxels (0: uniform)", v);
-      throw usage_error(b);
-    }
+  void text(const std::string& name, const py::object& o) {  // a string option
+    if (o.is_none()) return;
+    if (!py::isinstance<py::str>(o)) throw usage_error("--" + name + ": expected a string");
+    put(name, o.cast<std::string>());
   }
-  return out;
-}
-
-MeshParams::PhysicalBox refine_box(const py::object& o) {
-  std::vector<double> v;
-  try {
-    v = o.cast<std::vector<double>>();
-  } catch (const py::cast_error&) {
-    throw usage_error("--refine: expected (x0, y0, z0, x1, y1, z1) or (x0, y0, z0, x1, y1, z1, size)");
+  void num(const std::string& name, const py::object& o) {
+    if (!o.is_none()) put(name, number_text(o, name));
   }
-  if (v.size() != 6 && v.size() != 7)
-    throw usage_error("--refine: expected (x0, y0, z0, x1, y1, z1) or (x0, y0, z0, x1, y1, z1, size)");
-  MeshParams::PhysicalBox b;
-  for (int a = 0; a < 3; ++a) b.lo[a] = std::min(v[a], v[a + 3]), b.hi[a] = std::max(v[a], v[a + 3]);
-  if (v.size() == 7) b.size = v[6];
-  if (!(b.size >= 1)) throw usage_error("--refine: the size after ':' must be at least 1 voxel");
-  return b;
-}
-
-// bilateral=(sigma_s, sigma_r), diffusion=(iters, K): as tools/denoise_options.cpp, same messages.
-DenoiseParams denoise_params(const py::object& bilateral, const py::object& diffusion) {
-  auto pair = [](const py::object& o, const char* what) {
-    std::array<double, 2> v{};
+  // A number or a sequence of them, as "a,b,c".
+  void list(const std::string& name, const py::object& o) {
+    if (o.is_none()) return;
+    if (py::isinstance<py::str>(o) || !py::isinstance<py::sequence>(o)) return num(name, o);
+    std::string v;
+    for (const py::handle h : o) v += (v.empty() ? "" : ",") + number_text(py::reinterpret_borrow<py::object>(h), name);
+    put(name, v);
+  }
+  // A pair (a, b) as "a,b".
+  void pair(const std::string& name, const py::object& o) {
+    if (o.is_none()) return;
     if (!py::isinstance<py::sequence>(o) || py::isinstance<py::str>(o) || py::len(o) != 2)
-      throw usage_error(std::string("--") + what + ": expected a pair of numbers");
-    for (size_t i = 0; i < 2; ++i) v[i] = number(o[py::int_(i)], what);
-    return v;
+      throw usage_error("--" + name + ": expected a pair of numbers");
+    put(name, number_text(o[py::int_(0)], name) + "," + number_text(o[py::int_(1)], name));
+  }
+  void put(const std::string& name, const std::string& value) {
+    tokens_.push_back("--" + name);
+    tokens_.push_back(value);
+  }
+  cli::Args args(const std::string& command, std::vector<cli::OptionSpec> spec) const {
+    return cli::Args(command, tokens_, std::move(spec), 0, 0, command);
+  }
+
+  static std::string number_text(const py::object& o, const std::string& name) {
+    const double v = number(o, name);
+    char b[40];
+    const auto r = std::to_chars(b, b + sizeof b, v);
+    return std::string(b, r.ptr);
+  }
+
+ private:
+  std::vector<std::string> tokens_;
+};
+
+// refine=: one box (x0, y0, z0, x1, y1, z1[, size]) or a list of them, as --refine X0,..,Z1[:S].
+void refine_boxes(Argv& a, const py::object& refine) {
+  if (refine.is_none()) return;
+  auto box = [&](const py::object& o) {
+    std::vector<double> v;
+    try {
+      v = o.cast<std::vector<double>>();
+    } catch (const py::cast_error&) {
+      v.clear();
+    }
+    if (v.size() != 6 && v.size() != 7)
+      throw usage_error("--refine: expected (x0, y0, z0, x1, y1, z1) or (x0, y0, z0, x1, y1, z1, size)");
+    std::string t;
+    for (size_t i = 0; i < 6; ++i) t += (i ? "," : "") + Argv::number_text(py::float_(v[i]), "refine");
+    if (v.size() == 7) t += ":" + Argv::number_text(py::float_(v[6]), "refine");
+    a.put("refine", t);
   };
-  DenoiseParams p;
-  if (!bilateral.is_none()) {
-    const auto v = pair(bilateral, "bilateral");
-    p.bilateral = BilateralParams{v[0], v[1]};
+  bool one = false;
+  try {
+    one = py::len(refine) > 0 && !py::isinstance<py::sequence>(refine[py::int_(0)]);
+  } catch (const py::error_already_set&) {
+    throw usage_error("--refine: expected (x0, y0, z0, x1, y1, z1[, size]) or a list of them");
   }
-  if (!diffusion.is_none()) {
-    const auto v = pair(diffusion, "diffusion");
-    p.diffusion = diffusion_params(v[0], v[1]);
-  }
-  validate_denoise(p);
-  return p;
+  if (one) return box(refine);
+  for (const py::handle h : refine) box(py::reinterpret_borrow<py::object>(h));
 }
 
-// mode="labels", as tools/mesh_options.cpp (label_params_from): no isovalue; tets or the
-// interfaces alone; the label selection, minimum size and smoothing.
-void label_params(MeshParams& p, const py::object& iso, const py::object& element_o, bool improve,
-                  const py::object& labels, const py::object& min_voxels, const py::object& smooth_labels) {
-  if (!iso.is_none()) throw usage_error("mesh: --iso is not for --mode labels");
-  p.element = choice(element_o, "element", "tet", {"tet", "tri"}) == "tri" ? ElementType::tri : ElementType::tet;
-  p.improve = improve;
-  if (!improve && p.element != ElementType::tet)
-    throw usage_error("mesh: --no-improve is only for --element tet (surfaces have no improvement stage)");
-  if (!labels.is_none()) {
-    for (const py::handle h : labels) {
-      const double l = number(py::reinterpret_borrow<py::object>(h), "labels");
-      if (l != std::floor(l) || l < 1) throw usage_error("--labels: labels are positive integers");
-      p.labels.keep.push_back(int64_t(l));
-    }
-    if (p.labels.keep.empty()) throw usage_error("--labels: expected L1,L2,...");
-  }
-  if (!min_voxels.is_none()) p.labels.min_voxels = int64_t(ranged(min_voxels, "min-voxels", 1, double(int64_t(1) << 50)));
-  if (!smooth_labels.is_none()) p.labels.smooth = ranged(smooth_labels, "smooth-labels", 1e-3, 100);
+std::vector<cli::OptionSpec> mesh_specs() {
+  std::vector<cli::OptionSpec> spec = cli::mesh_option_specs();
+  for (auto v : {cli::backend_option_specs("auto"), cli::denoise_option_specs()}) spec.insert(spec.end(), v.begin(), v.end());
+  spec.push_back({"denoise", false, ""});
+  return spec;
 }
 
 py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, const py::object& mode_o,
@@ -343,94 +355,44 @@ py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, con
                 const py::object& labels, const py::object& min_voxels, const py::object& smooth_labels) {
   Volume volume_denoised;
   const Volume* source = &vol->volume;
-  // As tools/mesh_options.cpp (mesh_params_from), with its messages.
-  MeshParams p;
-  const std::string mode = choice(mode_o, "mode", "interior", {"interior", "exterior", "interval", "surface", "labels"});
-  p.region.mode = mode == "interior"   ? MeshMode::interior
-                  : mode == "exterior" ? MeshMode::exterior
-                  : mode == "interval" ? MeshMode::interval
-                  : mode == "labels"   ? MeshMode::labels
-                                       : MeshMode::surface;
-  bool iso_auto = false;
-  if (mode == "labels") {  // as label_params_from: the isosurface options are refused
-    const std::pair<const py::object*, const char*> other[] = {
-        {&iso2, "iso2"},         {&outer_o, "outer"},     {&radius, "radius"},  {&max_splits, "max-splits"},
-        {&error, "error"},       {&min_size, "min-size"}, {&improve_effort, "improve-effort"}};
-    for (const auto& [o, name] : other)
-      if (!o->is_none()) throw usage_error(std::string("mesh: --") + name + " is not for --mode labels");
-    if (below || !topology || denoise_first)
-      throw usage_error(std::string("mesh: --") + (below ? "below" : !topology ? "no-topology" : "denoise") +
-                        " is not for --mode labels");
-    label_params(p, iso, element_o, improve, labels, min_voxels, smooth_labels);
-  } else {
-    for (const auto& [o, name] : {std::pair{&labels, "labels"}, {&min_voxels, "min-voxels"}, {&smooth_labels, "smooth-labels"}})
-      if (!o->is_none()) throw usage_error(std::string("mesh: --") + name + " is for --mode labels");
-    if (iso.is_none()) throw usage_error("mesh: --iso is required");
-    iso_auto = py::isinstance<py::str>(iso) && iso.cast<std::string>() == "auto";
-    if (iso_auto) {
-      if (mode == "interval") throw usage_error("mesh: --iso auto is not for interval mode; give --iso and --iso2");
-    } else {
-      p.region.iso1 = number(iso, "iso");
-    }
-    if (p.region.mode == MeshMode::interval) {
-      if (iso2.is_none()) throw usage_error("mesh: interval mode needs --iso2");
-      p.region.iso2 = number(iso2, "iso2");
-    } else if (!iso2.is_none()) {
-      throw usage_error("mesh: --iso2 is only for --mode interval");
-    }
-    p.region.below = below;
-    const std::string el = choice(element_o, "element", p.region.mode == MeshMode::surface ? "tri" : "tet",
-                                  {"tet", "hex", "tri", "quad"});
-    p.element = el == "tet" ? ElementType::tet : el == "hex" ? ElementType::hex : el == "tri" ? ElementType::tri : ElementType::quad;
-    p.region.outer = choice(outer_o, "outer", "sphere", {"sphere", "box"}) == "box" ? OuterKind::box : OuterKind::sphere;
-    if (!outer_o.is_none() && p.region.mode != MeshMode::exterior)
-      throw usage_error("mesh: --outer is only for --mode exterior");
-    if (!radius.is_none()) {
-      p.region.sphere_radius = ranged(radius, "radius", 1e-300, 1e300);
-      if (p.region.mode != MeshMode::exterior || p.region.outer != OuterKind::sphere)
-        throw usage_error("mesh: --radius is only for --mode exterior --outer sphere");
-    }
-    p.topology_subdivision = topology;
-    p.improve = improve;
-    if (!improve && p.element != ElementType::tet)
-      throw usage_error("mesh: --no-improve is only for --element tet (hexes and surfaces have no improvement stage)");
-    p.improve_effort = choice(improve_effort, "improve-effort", "normal", {"normal", "high"}) == "high"
-                           ? ImproveEffort::high
-                           : ImproveEffort::normal;
-    if (!improve_effort.is_none() && (p.element != ElementType::tet || !p.improve))
-      throw usage_error("mesh: --improve-effort is only for --element tet with the improvement on");
-    if (!max_splits.is_none()) p.max_splits = size_t(ranged(max_splits, "max-splits", 1, 1e15));
-  }
-  const std::vector<double> tols = tolerances(tol);
-  p.tol_explicit = !tol.is_none();
-  p.selection.tol = tols[0];
-  p.selection.error = choice(error, "error", "qef", {"eq5", "qef"}) == "eq5" ? ErrorMeasure::eq5 : ErrorMeasure::qef;
-  if (!max_size.is_none()) p.selection.max_size = ranged(max_size, "max-size", 1, 1e6);
-  if (!min_size.is_none()) p.selection.min_size = ranged(min_size, "min-size", 1, 1e6);
-  if (!refine.is_none()) {
-    // One box, or a list of boxes.
-    bool one = false;
-    try {
-      one = py::len(refine) > 0 && !py::isinstance<py::sequence>(refine[py::int_(0)]);
-    } catch (const py::error_already_set&) {
-      throw usage_error("--refine: expected (x0, y0, z0, x1, y1, z1[, size]) or a list of them");
-    }
-    if (one)
-      p.refine.push_back(refine_box(refine));
-    else
-      for (const py::handle h : refine) p.refine.push_back(refine_box(py::reinterpret_borrow<py::object>(h)));
-  }
-  if (!size_field.is_none()) {
-    const Volume& f = size_field.cast<PyVolume&>().volume;
-    for (float x : f.data)
-      if (!(x > 0) || !std::isfinite(x)) throw input_error("--size-field: every value must be a positive size in voxels");
-    p.size_field = std::make_shared<Volume>(f);
-  }
-  p.backend = parse_backend(choice(backend, "backend", "auto", {"vulkan", "cpu", "auto"}));
-  if (!device.is_none()) p.device = int(ranged(device, "device", 0, 1000000));
-  if (!denoise_first && (!bilateral.is_none() || !diffusion.is_none()))
-    throw usage_error(std::string("mesh: --") + (bilateral.is_none() ? "diffusion" : "bilateral") + " needs --denoise");
-  const DenoiseParams dp = denoise_first ? denoise_params(bilateral, diffusion) : DenoiseParams{};
+  Argv a;
+  a.text("mode", mode_o);
+  if (py::isinstance<py::str>(iso) && iso.cast<std::string>() == "auto")
+    a.put("iso", "auto");
+  else
+    a.num("iso", iso);
+  a.num("iso2", iso2);
+  a.flag("below", below);
+  a.text("element", element_o);
+  a.text("outer", outer_o);
+  a.num("radius", radius);
+  a.flag("no-topology", !topology);
+  a.num("max-splits", max_splits);
+  a.list("tol", tol);
+  a.text("error", error);
+  a.num("max-size", max_size);
+  a.num("min-size", min_size);
+  refine_boxes(a, refine);
+  a.flag("no-improve", !improve);
+  a.text("improve-effort", improve_effort);
+  a.text("backend", backend);
+  a.num("device", device);
+  a.flag("denoise", denoise_first);
+  a.pair("bilateral", bilateral);
+  a.pair("diffusion", diffusion);
+  a.list("labels", labels);
+  a.num("min-voxels", min_voxels);
+  a.num("smooth-labels", smooth_labels);
+  const cli::Args args = a.args("mesh", mesh_specs());
+  MeshParams p = cli::mesh_params_from(args, "mesh");
+  p.backend = cli::backend_from(args, Backend::automatic);
+  p.device = cli::device_from(args);
+  const std::optional<DenoiseParams> denoising = cli::denoise_from(args, p);
+  if (!size_field.is_none()) p.size_field = cli::checked_size_field(size_field.cast<PyVolume&>().volume);
+  const bool iso_auto = args.get("iso") == "auto";
+  std::vector<double> tols;
+  for (const std::string& t : cli::tol_list_from(args)) tols.push_back(cli::parse_double(t, "--tol"));
+  const DenoiseParams dp = denoising.value_or(DenoiseParams{});
   DenoiseReport denoised;
   for (double t : tols) {
     p.selection.tol = t;
@@ -624,10 +586,18 @@ PYBIND11_MODULE(_ivmesh, m) {
       "_denoise",
       [](const std::shared_ptr<PyVolume>& vol, const py::object& bilateral, const py::object& diffusion,
          const py::object& backend, const py::object& device) {
-        const DenoiseParams dp = denoise_params(bilateral, diffusion);
+        Argv a;
+        a.pair("bilateral", bilateral);
+        a.pair("diffusion", diffusion);
+        a.text("backend", backend);
+        a.num("device", device);
+        std::vector<cli::OptionSpec> spec = cli::denoise_option_specs();
+        for (auto& o : cli::backend_option_specs("auto")) spec.push_back(o);
+        const cli::Args args = a.args("denoise", spec);
+        const DenoiseParams dp = cli::denoise_params_from(args);
         BackendChoice bc;
-        bc.requested = parse_backend(choice(backend, "backend", "auto", {"vulkan", "cpu", "auto"}));
-        if (!device.is_none()) bc.device = int(ranged(device, "device", 0, 1000000));
+        bc.requested = cli::backend_from(args, Backend::automatic);
+        bc.device = cli::device_from(args);
         auto out = std::make_shared<PyVolume>();
         DenoiseReport rep;
         {

@@ -122,18 +122,6 @@ double auto_isovalue(const Volume& volume, const ProgressFn& progress) {
   return s.suggested[0];
 }
 
-// --denoise [--bilateral ..] [--diffusion ..]: the parameters (the default estimated when neither
-// is given), or none; --bilateral or --diffusion alone is a usage Error.
-std::optional<DenoiseParams> denoise_from(const Args& args, const MeshParams& p) {
-  if (!args.has("denoise")) {
-    for (const char* o : {"bilateral", "diffusion"})
-      if (args.has(o)) throw usage_error(std::string("mesh: --") + o + " needs --denoise");
-    return std::nullopt;
-  }
-  if (p.region.mode == MeshMode::labels) throw usage_error("mesh: --denoise is not for --mode labels (it would blur the labels)");
-  return denoise_params_from(args);
-}
-
 // The denoised volume, meshed and checked in place of the one read; the parameters on stderr.
 Volume denoise_stage(const Args& args, const Volume& volume, const DenoiseParams& dp, const MeshParams& p,
                      const ProgressFn& progress, DenoiseReport& rep) {

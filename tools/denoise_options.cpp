@@ -1,5 +1,7 @@
 #include "denoise_options.hpp"
 
+#include <optional>
+
 namespace ivmesh::cli {
 
 std::vector<OptionSpec> denoise_option_specs() {
@@ -19,6 +21,18 @@ DenoiseParams denoise_params_from(const Args& args) {
   }
   validate_denoise(p);
   return p;
+}
+
+// --denoise [--bilateral ..] [--diffusion ..]: the parameters (the default estimated when neither
+// is given), or none; --bilateral or --diffusion alone is a usage Error.
+std::optional<DenoiseParams> denoise_from(const Args& args, const MeshParams& p) {
+  if (!args.has("denoise")) {
+    for (const char* o : {"bilateral", "diffusion"})
+      if (args.has(o)) throw usage_error(std::string("mesh: --") + o + " needs --denoise");
+    return std::nullopt;
+  }
+  if (p.region.mode == MeshMode::labels) throw usage_error("mesh: --denoise is not for --mode labels (it would blur the labels)");
+  return denoise_params_from(args);
 }
 
 }  // namespace ivmesh::cli

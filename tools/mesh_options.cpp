@@ -51,6 +51,12 @@ std::vector<std::string> tol_list_from(const Args& args) {
   return out;
 }
 
+std::shared_ptr<const Volume> checked_size_field(Volume field) {
+  for (float x : field.data)
+    if (!(x > 0) || !std::isfinite(x)) throw input_error("--size-field: every value must be a positive size in voxels");
+  return std::make_shared<const Volume>(std::move(field));
+}
+
 namespace {
 
 // --max-size, --min-size, --refine, --size-field.
@@ -67,12 +73,7 @@ void parse_sizes(const Args& args, MeshParams& p) {
     if (!(b.size >= 1)) throw usage_error("--refine: the size after ':' must be at least 1 voxel");
     p.refine.push_back(b);
   }
-  if (args.has("size-field")) {
-    auto f = std::make_shared<Volume>(read_volume(args.get("size-field")));
-    for (float x : f->data)
-      if (!(x > 0) || !std::isfinite(x)) throw input_error("--size-field: every value must be a positive size in voxels");
-    p.size_field = std::move(f);
-  }
+  if (args.has("size-field")) p.size_field = checked_size_field(read_volume(args.get("size-field")));
 }
 
 void parse_selection(const Args& args, MeshParams& p) {

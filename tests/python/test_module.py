@@ -317,8 +317,14 @@ class Errors(Base):
         v = ivmesh.Volume(torus())
         with self.assertRaisesRegex(ValueError, "no surface: --iso 1e\\+06 is outside the data range"):
             ivmesh.mesh(v, iso=1e6)
-        with self.assertRaisesRegex(ValueError, "isovalue must be finite"):
+        with self.assertRaisesRegex(ValueError, "--iso: expected a finite number, got 'nan'"):  # the CLI's words
             ivmesh.mesh(v, iso=float("nan"))
+        with self.assertRaisesRegex(ValueError, "--tol: -0.5 is negative"):
+            ivmesh.mesh(v, iso=0, tol=[1, -0.5])
+        with self.assertRaisesRegex(ValueError, r"--max-size: 0.5 is out of range \[1, 1e\+06\]"):
+            ivmesh.mesh(v, iso=0, max_size=0.5)
+        with self.assertRaisesRegex(ValueError, "--refine: expected"):
+            ivmesh.mesh(v, iso=0, refine=(1, 2, 3))
         with self.assertRaisesRegex(ValueError, "--iso: expected a number"):
             ivmesh.mesh(v, iso="zero")
         with self.assertRaisesRegex(ValueError, "mesh: --iso is required"):
