@@ -407,9 +407,7 @@ py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, con
     if (denoise_first) {  // as `mesh --denoise`: the denoised volume is meshed and checked
       Progress pr(&sink);
       pr.begin("denoise");
-      BackendChoice bc;
-      bc.requested = p.backend, bc.device = p.device;
-      volume_denoised = denoise(vol->volume, dp, bc, &denoised);
+      volume_denoised = denoise_for_mesh(vol->volume, dp, p, &denoised);
       source = &volume_denoised;
       pr.end(denoised.total_ms);
     }
@@ -418,10 +416,8 @@ py::object mesh(const std::shared_ptr<PyVolume>& vol, const py::object& iso, con
       Progress pr(&sink);
       pr.begin("spectrum");
       const auto t0 = std::chrono::steady_clock::now();
-      const Spectrum s = contour_spectrum(volume, SpectrumParams{});
+      const Spectrum s = auto_isovalue_spectrum(volume);
       pr.end(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-      if (s.suggested.empty())
-        throw input_error("mesh: --iso auto: the contour spectrum suggests no isovalue for this volume; give --iso A");
       p.region.iso1 = s.suggested[0];
     }
     results = mesh_volume_tolerances(volume, p, tols, sink);

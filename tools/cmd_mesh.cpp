@@ -111,10 +111,8 @@ void print_summary(const std::string& input, const std::string& out, const Volum
 // --iso auto: the contour spectrum's strongest suggestion (preprocess/spectrum.hpp), said on stdout.
 double auto_isovalue(const Volume& volume, const ProgressFn& progress) {
   CliStage stage(progress, "spectrum");
-  const Spectrum s = contour_spectrum(volume, SpectrumParams{});
+  const Spectrum s = auto_isovalue_spectrum(volume);
   stage.done();
-  if (s.suggested.empty())
-    throw input_error("mesh: --iso auto: the contour spectrum suggests no isovalue for this volume; give --iso A");
   std::string others;
   for (size_t i = 1; i < s.suggested.size(); ++i) others += (i > 1 ? ", " : "") + fmt(s.suggested[i], "%.6g");
   std::printf("iso auto: %s, the sharpest boundary of the contour spectrum%s\n", fmt(s.suggested[0], "%.6g").c_str(),
@@ -126,10 +124,7 @@ double auto_isovalue(const Volume& volume, const ProgressFn& progress) {
 Volume denoise_stage(const Args& args, const Volume& volume, const DenoiseParams& dp, const MeshParams& p,
                      const ProgressFn& progress, DenoiseReport& rep) {
   CliStage stage(progress, "denoise");
-  BackendChoice choice;
-  choice.requested = p.backend;
-  choice.device = p.device;
-  Volume out = denoise(volume, dp, choice, &rep);
+  Volume out = denoise_for_mesh(volume, dp, p, &rep);
   stage.done();
   if (!args.has("quiet")) std::fprintf(stderr, "ivmesh: %s\n", denoise_summary(rep).c_str());
   return out;

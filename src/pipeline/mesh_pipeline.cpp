@@ -4,11 +4,27 @@
 #include <cmath>
 
 #include "check/checker.hpp"
+#include "core/error.hpp"
 #include "core/memory.hpp"
 #include "core/version.hpp"
 #include "core/stopwatch.hpp"
 
 namespace ivmesh {
+
+Volume denoise_for_mesh(const Volume& volume, const DenoiseParams& denoising, const MeshParams& params,
+                        DenoiseReport* report) {
+  BackendChoice choice;
+  choice.requested = params.backend;
+  choice.device = params.device;
+  return denoise(volume, denoising, choice, report);
+}
+
+Spectrum auto_isovalue_spectrum(const Volume& volume) {
+  Spectrum s = contour_spectrum(volume, SpectrumParams{});
+  if (s.suggested.empty())
+    throw input_error("mesh: --iso auto: the contour spectrum suggests no isovalue for this volume; give --iso A");
+  return s;
+}
 
 namespace {
 

@@ -9,6 +9,8 @@
 #include "core/volume.hpp"
 #include "extract/mesher.hpp"
 #include "io/mesh_writer.hpp"
+#include "preprocess/denoise.hpp"
+#include "preprocess/spectrum.hpp"
 
 namespace ivmesh {
 
@@ -21,6 +23,13 @@ struct FinishOptions {
   nlohmann::json denoise;   // the report's parameters.denoise (preprocess/denoise.hpp), null: none
   ProgressFn progress;      // hears the transform, check and write stages (core/progress.hpp)
 };
+
+// The stages before mesh_volume that `mesh --denoise` and `--iso auto` add, shared with Python.
+// The denoised volume, on the backend the mesh asks for (params.backend, params.device).
+Volume denoise_for_mesh(const Volume& volume, const DenoiseParams& denoising, const MeshParams& params,
+                        DenoiseReport* report);
+// The contour spectrum whose suggested[0] is the isovalue; an input Error when it suggests none.
+Spectrum auto_isovalue_spectrum(const Volume& volume);
 
 // Maps r.mesh to physical space, checks it, writes it and returns the report: ivmesh_version,
 // timings_ms (read, the mesher's stages, transform, check, write), input, memory, parameters,
