@@ -39,10 +39,11 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits,
       throw input_error("volume too large for the lattice: at most 32765 samples per axis");
   }
   const size_t nvox = size_t(nc_[0] * nc_[1] * nc_[2]);
+  std::vector<Leaf> coarse_list;  // the coarse leaves after balance, in the canonical order
   if (coarse) {
     if (coarse->size() != nvox) throw internal_error("leaf set: the coarse levels do not match the grid");
     voxel_level_ = std::move(*coarse);
-    balance_coarse();
+    coarse_list = balance_coarse();
   } else {
     voxel_level_.assign(nvox, uint8_t(kDepth));
   }
@@ -51,10 +52,10 @@ LeafSet::LeafSet(const FieldSampler& sampler, bool subdivide, size_t max_splits,
 
   // Candidates: voxel cells with an in and an out corner, or corners on both sides of the interval.
   std::vector<Leaf> candidates = voxel_candidates();
-  if (coarse_leaves_ > 0)
-    for_each_leaf([&](const Leaf& l) {
-      if (l.level > kDepth && in_corners(l) % 8 != 0) candidates.push_back(l);
-    });
+  {  // and coarse leaves with corners in and out (their corners tested in parallel)
+    const std::vector<Leaf> mixed = filter_leaves(coarse_list, [&](const Leaf& l) { return in_corners(l) % 8 != 0; });
+    candidates.insert(candidates.end(), mixed.begin(), mixed.end());
+  }
   // Rounds: test every candidate against the current leaf set, then split all that fail (with 2:1
   // balance), then retest what the splits touched. The fixed point does not depend on order.
   const size_t max_tests = candidates.size() + kTestsPerSplit * max_splits_;
@@ -197,24 +198,38 @@ void LeafSet::set_level(const Leaf& l, uint8_t level) {
 }
 
 // Whether a voxel cell across a face or an edge of coarse leaf l (its shell, corners left out)
-// holds a leaf more than one level finer.
+// holds a leaf more than one level finer. The shell is read in blocks of half the leaf's size,
+// aligned as its children are: a block's first cell is at least that coarse exactly when one leaf
+// (aligned to its size) holds the whole block, so one read per block (48) replaces one per shell
+// cell (6n²), except for blocks the grid's edge cuts, which are read cell by cell.
 bool LeafSet::coarse_unbalanced(const Leaf& l) const {
-  const int64_t i0 = l.x / kVoxel, j0 = l.y / kVoxel, k0 = l.z / kVoxel, n = l.size() / kVoxel;
-  const int lo[3] = {int(i0), int(j0), int(k0)};
-  for (int64_t k = std::max<int64_t>(k0 - 1, 0); k <= std::min(k0 + n, nc_[2] - 1); ++k)
-    for (int64_t j = std::max<int64_t>(j0 - 1, 0); j <= std::min(j0 + n, nc_[1] - 1); ++j) {
-      const int64_t c[3] = {0, j, k};
-      int outside = 0;
-      for (int a = 1; a < 3; ++a) outside += c[a] < lo[a] || c[a] >= lo[a] + n;
-      // Rows through the leaf touch it only at their two ends.
-      const int64_t step = outside == 0 ? n + 1 : 1;
-      for (int64_t i = i0 - 1; i <= i0 + n; i += step) {
-        if (i < 0 || i >= nc_[0]) continue;
-        const int out = outside + (i < i0 || i >= i0 + n);
-        if (out == 0 || out == 3) continue;
-        if (voxel_level_[vindex(i, j, k)] + 1 < l.level) return true;
+  const int64_t lo[3] = {l.x / kVoxel, l.y / kVoxel, l.z / kVoxel}, h = l.size() / kVoxel / 2;
+  const int finest_ok = l.level - 1;
+  for (int oz = -1; oz <= 2; ++oz)
+    for (int oy = -1; oy <= 2; ++oy)
+      for (int ox = -1; ox <= 2; ++ox) {
+        const int off[3] = {ox, oy, oz};
+        int outside = 0;
+        for (int a = 0; a < 3; ++a) outside += off[a] == -1 || off[a] == 2;
+        if (outside == 0 || outside == 3) continue;  // the leaf itself, or a corner block
+        int64_t c0[3], c1[3];
+        bool clipped = false, empty = false;
+        for (int a = 0; a < 3; ++a) {
+          c0[a] = lo[a] + off[a] * h, c1[a] = c0[a] + h;
+          clipped |= c0[a] < 0 || c1[a] > nc_[a];
+          c0[a] = std::max<int64_t>(c0[a], 0), c1[a] = std::min(c1[a], nc_[a]);
+          empty |= c0[a] >= c1[a];
+        }
+        if (empty) continue;
+        if (!clipped) {
+          if (voxel_level_[vindex(c0[0], c0[1], c0[2])] < finest_ok) return true;
+          continue;
+        }
+        for (int64_t k = c0[2]; k < c1[2]; ++k)
+          for (int64_t j = c0[1]; j < c1[1]; ++j)
+            for (int64_t i = c0[0]; i < c1[0]; ++i)
+              if (voxel_level_[vindex(i, j, k)] < finest_ok) return true;
       }
-    }
   return false;
 }
 
@@ -222,7 +237,7 @@ bool LeafSet::coarse_unbalanced(const Leaf& l) const {
 // touches it, worked through a list that starts with every coarse leaf and takes in each leaf a
 // split makes (split() keeps the balance of the neighbours it touches). Only required splits are
 // made, so the result is the unique coarsest balanced refinement, whatever the order.
-void LeafSet::balance_coarse() {
+std::vector<Leaf> LeafSet::balance_coarse() {
   std::vector<Leaf> all, touched, made;
   for_each_leaf([&](const Leaf& l) {
     if (l.level > kDepth + 1) all.push_back(l);
@@ -242,8 +257,12 @@ void LeafSet::balance_coarse() {
       if (t.level > kDepth + 1) work.push_back(t);
     touched.clear(), made.clear();
   }
-  coarse_leaves_ = 0;
-  for_each_leaf([&](const Leaf& l) { coarse_leaves_ += l.level > kDepth; });
+  std::vector<Leaf> coarse;
+  for_each_leaf([&](const Leaf& l) {
+    if (l.level > kDepth) coarse.push_back(l);
+  });
+  coarse_leaves_ = coarse.size();
+  return coarse;
 }
 
 Leaf LeafSet::locate(int64_t qx, int64_t qy, int64_t qz) const {

@@ -106,7 +106,7 @@ class LeafSet {
   // `made` (optional): where to list the leaves the split makes, its own children and its cascade's.
   void split(const Leaf& l, std::vector<Leaf>& touched, std::vector<Leaf>* made = nullptr);
   void set_level(const Leaf& l, uint8_t level);  // every voxel cell of coarse or voxel leaf l
-  void balance_coarse();
+  std::vector<Leaf> balance_coarse();  // the coarse leaves it leaves, in the canonical order
   bool coarse_unbalanced(const Leaf& l) const;
   std::vector<Leaf> voxel_candidates() const;
   [[noreturn]] void refuse_subdivision() const;  // the budget's input Error  // voxel leaves with corners in and out (or on both surfaces)
@@ -151,11 +151,27 @@ void LeafSet::for_each_leaf_at_voxel(int64_t i, int64_t j, int64_t k, F&& f) con
   if (((i - 1) & mask) == 0 && ((j - 1) & mask) == 0 && ((k - 1) & mask) == 0) f(coarse_leaf(i, j, k, lv));
 }
 
+// As for_each_leaf_at_voxel over every voxel cell, but a row steps over a coarse leaf's cells at
+// once (an adaptive grid is mostly coarse leaves; one call per voxel cell was most of the leaf
+// set's build time).
 template <class F>
 void LeafSet::for_each_leaf(F&& f) const {
   for (int64_t k = 0; k < nc_[2]; ++k)
-    for (int64_t j = 0; j < nc_[1]; ++j)
-      for (int64_t i = 0; i < nc_[0]; ++i) for_each_leaf_at_voxel(i, j, k, f);
+    for (int64_t j = 0; j < nc_[1]; ++j) {
+      const uint8_t* row = &voxel_level_[vindex(0, j, k)];
+      for (int64_t i = 0; i < nc_[0];) {
+        const int lv = row[i];
+        if (lv <= kDepth) {
+          for_each_leaf_in_voxel(i, j, k, f);
+          ++i;
+          continue;
+        }
+        const int64_t mask = (int64_t(1) << (lv - kDepth)) - 1;
+        const int64_t i0 = ((i - 1) & ~mask) + 1;  // the leaf's first voxel cell along x
+        if (i == i0 && ((j - 1) & mask) == 0 && ((k - 1) & mask) == 0) f(coarse_leaf(i, j, k, lv));
+        i = i0 + mask + 1;
+      }
+    }
 }
 
 }  // namespace ivmesh
