@@ -1,6 +1,7 @@
 #include "octree/ref/select_merge.hpp"
 
 #include <algorithm>
+#include <vector>
 
 #include "core/parallel.hpp"
 #include "core/region.hpp"
@@ -52,22 +53,9 @@ uint32_t corner_bit(uint32_t in, uint32_t a, uint32_t b, uint32_t c) {
   return ((in >> ((a & 1u) | ((b & 1u) << 1u) | ((c & 1u) << 2u))) & 1u) != 0u ? kSelCornerIn : 0u;
 }
 
-// Level-0 cell (i, j, k): its 8 corner states, at extended sample (i+1+dx, j+1+dy, k+1+dz);
-// `corner0` points at corner 0 and off[q] is corner q's offset from it (the shader computes the
-// same index per corner; the offsets spare the CPU 16 multiplications a cell).
-uint8_t level0_cell(const uint8_t* corner0, const uint64_t off[8], uint32_t i, uint32_t j, uint32_t k,
-                    const SelectParams& p) {
-  uint32_t st = 0u, in = 0u;
-  for (uint32_t q = 0u; q < 8u; ++q) {
-    const uint32_t s = corner0[off[q]];
-    st |= 1u << s;
-    in |= uint32_t(s == kSelIn) << q;
-  }
-  return uint8_t(level0_rule(st, in, p) | corner_bit(in, i, j, k));
-}
-
 // Level-m cell (a, b, c): its 8 children (2a+dx, 2b+dy, 2c+dz) in the child grid of cx·cy·…
-// cells; off[q] is child q's offset from child 0 (as in level0_cell).
+// cells; off[q] is child q's offset from child 0 (the offsets spare the CPU 16 multiplications a
+// cell; the shader computes each index).
 uint8_t merge_cell(const uint8_t* child, uint64_t cx, uint64_t cxy, const uint64_t off[8], uint32_t a, uint32_t b,
                    uint32_t c, uint32_t s, uint8_t flags, bool below_min, const SelectParams& p) {
   if ((a + 1u) * uint64_t(s) > p.nv[0] || (b + 1u) * uint64_t(s) > p.nv[1] || (c + 1u) * uint64_t(s) > p.nv[2])
@@ -86,19 +74,31 @@ uint8_t merge_cell(const uint8_t* child, uint64_t cx, uint64_t cxy, const uint64
 
 }  // namespace
 
+// Level-0 cell (i, j, k): the states of its 8 corners, at extended samples (i+1+dx, j+1+dy,
+// k+1+dz), corner q = dx + 2dy + 4dz. Each row's four sample rows are folded into per-column codes
+// first, and a cell is its two columns' codes: the shader reads each cell's eight corners; the same
+// states, bits and rule, at a quarter of the CPU's reads.
 void select_level0(std::span<const uint8_t> states, const SelectParams& p, std::span<uint8_t> out, int slabs) {
   const uint64_t ex = p.nv[0] + 3u, exy = ex * (p.nv[1] + 3u);
-  uint64_t off[8];
-  for (uint32_t q = 0u; q < 8u; ++q) off[q] = (q & 1u) + ex * ((q >> 1u) & 1u) + exy * (q >> 2u);
   parallel_slabs(p.nv[2], slabs, [&](int, size_t kb, size_t ke) {
-    uint64_t o[8];  // a local copy: the byte stores below cannot alias it, so it stays in registers
-    std::copy(off, off + 8, o);
     const uint32_t nx = p.nv[0], ny = p.nv[1];
+    std::vector<uint8_t> col_states(nx + 1u), col_in(nx + 1u);
     for (uint32_t k = uint32_t(kb); k < uint32_t(ke); ++k)
       for (uint32_t j = 0; j < ny; ++j) {
+        const uint8_t* r = &states[1 + ex * (j + 1) + exy * (k + 1)];  // corner 0 of cell (0, j, k)
+        const uint8_t *r10 = r + ex, *r01 = r + exy, *r11 = r + ex + exy;
+        // Column x: its corners (dy, dz) are corner bits 2dy + 4dz of the cells on its two sides.
+        for (uint32_t x = 0; x <= nx; ++x) {
+          col_states[x] = uint8_t((1u << r[x]) | (1u << r10[x]) | (1u << r01[x]) | (1u << r11[x]));
+          col_in[x] = uint8_t(uint32_t(r[x] == kSelIn) | uint32_t(r10[x] == kSelIn) << 2u |
+                              uint32_t(r01[x] == kSelIn) << 4u | uint32_t(r11[x] == kSelIn) << 6u);
+        }
         uint8_t* row = &out[nx * (j + uint64_t(ny) * k)];
-        const uint8_t* c0 = &states[1 + ex * (j + 1) + exy * (k + 1)];  // corner 0 of cell (0, j, k)
-        for (uint32_t i = 0; i < nx; ++i) row[i] = level0_cell(c0 + i, o, i, j, k, p);
+        for (uint32_t i = 0; i < nx; ++i) {
+          const uint32_t st = uint32_t(col_states[i] | col_states[i + 1u]);
+          const uint32_t in = uint32_t(col_in[i]) | uint32_t(col_in[i + 1u]) << 1u;
+          row[i] = uint8_t(level0_rule(st, in, p) | corner_bit(in, i, j, k));
+        }
       }
   });
 }
