@@ -249,16 +249,6 @@ double number(const py::object& o, const std::string& option) {
   return o.cast<double>();
 }
 
-double ranged(const py::object& o, const std::string& option, double lo, double hi) {
-  const double v = number(o, option);
-  if (!(v >= lo && v <= hi)) {
-    char b[160];
-    std::snprintf(b, sizeof b, "--%s: %g is out of range [%g, %g]", option.c_str(), v, lo, hi);
-    throw usage_error(b);
-  }
-  return v;
-}
-
 // ---- Keywords as the CLI's argv ----------------------------------------------------------------
 // mesh() and denoise() hand their keywords to the CLI's own option parsers (tools/mesh_options,
 // denoise_options, backend_options) as the tokens `ivmesh mesh` would get, so the two front ends
