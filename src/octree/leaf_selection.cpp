@@ -180,19 +180,27 @@ LeafSelection top_down(const SelectMasks& mask, const FieldSampler& s, int top) 
     for (int a = 0; a < 3; ++a) g.d[a] = (s.volume().dims[a] - 1 + (int64_t(1) << m) - 1) >> m;
     grids.push_back(g);
   }
+  // The chosen cells are disjoint (a chosen cell's parent is blocked, its children are not chosen),
+  // so z-slabs of each level fill the voxel levels in parallel; counts add up per slab.
+  const int slabs = thread_count();
   for (int m = top; m >= 1; --m) {
     const Grid& g = grids[size_t(m)];
     const int64_t sz = int64_t(1) << m;
-    for (int64_t c = 0; c < g.d[2]; ++c)
-      for (int64_t b = 0; b < g.d[1]; ++b)
-        for (int64_t a = 0; a < g.d[0]; ++a) {
-          if (mask[size_t(m)][g.at(a, b, c)] & ref::kSelBlocked) continue;
-          if (m < top && !(mask[size_t(m + 1)][grids[size_t(m + 1)].at(a >> 1, b >> 1, c >> 1)] & ref::kSelBlocked)) continue;
-          ++r.chosen[size_t(m)];
-          for (int64_t k = c * sz + 1; k <= (c + 1) * sz; ++k)
-            for (int64_t j = b * sz + 1; j <= (b + 1) * sz; ++j)
-              std::fill_n(&r.levels[size_t((a * sz + 1) + ex * (j + ey * k))], sz, uint8_t(kDepth + m));
-        }
+    std::vector<size_t> chosen(size_t(slabs), 0);
+    parallel_slabs(size_t(g.d[2]), slabs, [&](int t, size_t cb, size_t ce) {
+      for (int64_t c = int64_t(cb); c < int64_t(ce); ++c)
+        for (int64_t b = 0; b < g.d[1]; ++b)
+          for (int64_t a = 0; a < g.d[0]; ++a) {
+            if (mask[size_t(m)][g.at(a, b, c)] & ref::kSelBlocked) continue;
+            if (m < top && !(mask[size_t(m + 1)][grids[size_t(m + 1)].at(a >> 1, b >> 1, c >> 1)] & ref::kSelBlocked))
+              continue;
+            ++chosen[size_t(t)];
+            for (int64_t k = c * sz + 1; k <= (c + 1) * sz; ++k)
+              for (int64_t j = b * sz + 1; j <= (b + 1) * sz; ++j)
+                std::fill_n(&r.levels[size_t((a * sz + 1) + ex * (j + ey * k))], sz, uint8_t(kDepth + m));
+          }
+    });
+    for (size_t n : chosen) r.chosen[size_t(m)] += n;
   }
   return r;
 }
