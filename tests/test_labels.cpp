@@ -549,3 +549,100 @@ TEST_CASE("labels: the improved mesh is the same on 1 and 2 threads, and --no-im
   CHECK(off.quality_after == off.quality_before);
   CHECK(!(one.quality_after == one.quality_before));
 }
+
+namespace {
+
+// Labels 1 (below) and 2 (above) of a tilted plane, inside a box `margin` samples in from the
+// sides (label 0 outside): one large interface 1|2, two junction curves with 0.
+Volume tilted_slab(int n, int margin) {
+  return label_image(n, [=](int i, int j, int k) {
+    if (i < margin || j < margin || k < margin || i >= n - margin || j >= n - margin || k >= n - margin) return 0;
+    return k < 0.45 * n + 0.3 * (i - n / 2.0) + 0.15 * (j - n / 2.0) ? 1 : 2;
+  });
+}
+
+// The closest point of triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec3 closest_on_triangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double den = 1 / (va + vb + vc);
+  return a + (vb * den) * ab + (vc * den) * ac;
+}
+
+// The largest distance from a vertex of `from`'s interface (a, b) to `to`'s, up to 3 voxels
+// (triangles bucketed in cells of 1 voxel, searched 3 cells around).
+double interface_distance(const Mesh& from, const Mesh& to, int a, int b) {
+  std::map<std::array<int, 3>, std::vector<size_t>> grid;
+  const auto cell = [](Vec3 p) { return std::array<int, 3>{int(std::floor(p.x)), int(std::floor(p.y)), int(std::floor(p.z))}; };
+  for (size_t f = 0; f < to.num_tris(); ++f)
+    if (to.tri_labels[2 * f] == a && to.tri_labels[2 * f + 1] == b) grid[cell(vpos(to, to.tris[3 * f]))].push_back(f);
+  double worst = 0;
+  for (size_t f = 0; f < from.num_tris(); ++f) {
+    if (from.tri_labels[2 * f] != a || from.tri_labels[2 * f + 1] != b) continue;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 p = vpos(from, from.tris[3 * f + size_t(k)]);
+      const auto c = cell(p);
+      double best = 3;
+      for (int dz = -3; dz <= 3; ++dz)
+        for (int dy = -3; dy <= 3; ++dy)
+          for (int dx = -3; dx <= 3; ++dx) {
+            const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+            if (it == grid.end()) continue;
+            for (size_t t : it->second) {
+              const uint32_t* q = &to.tris[3 * t];
+              best = std::min(best, norm(p - closest_on_triangle(p, vpos(to, q[0]), vpos(to, q[1]), vpos(to, q[2]))));
+            }
+          }
+      worst = std::max(worst, best);
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+// --tol in labels mode (label_octree.hpp, flat_interface.hpp): two-label cells whose coarse cut
+// stays within tol of the voxel cut are coarse leaves; the regions keep their topology, volumes
+// (3% of the voxel counts) and junctions, with fewer tets.
+TEST_CASE("labels: --tol keeps flat two-label cells coarse", "[labels]") {
+  const double smooth = GENERATE(0.0, 1.0);
+  INFO("--smooth-labels " << smooth);
+  const Volume v = tilted_slab(28, 3);
+  LabelOptions o;
+  o.smooth = smooth;
+  const LabelVolume raw = make_label_volume(v, {}), lv = make_label_volume(v, o);
+  SelectionParams exact, loose;
+  loose.tol = 0.5;
+  LabelMeshStats st0, st;
+  const Mesh m0 = mesh_labels(lv, &st0, &exact), m = mesh_labels(lv, &st, &loose);
+  CHECK(st0.counters.count("two_label_cells") == 0);
+  CHECK(st.counters["two_label_cells"] > 0);
+  INFO("tets at --tol 0: " << m0.num_tets() << ", at 0.5: " << m.num_tets());
+  CHECK(m.num_tets() < m0.num_tets());
+  const auto f0 = check_labels_mesh(m0), f = check_labels_mesh(m);
+  REQUIRE(f.size() == 2);
+  for (int l : {1, 2}) {
+    CHECK(genera(f.at(l).check) == genera(f0.at(l).check));
+    INFO("label " << l << " volume " << f.at(l).volume << " voxels " << raw.voxels[size_t(l)]);
+    CHECK(std::abs(f.at(l).volume - double(raw.voxels[size_t(l)])) <= 0.03 * double(raw.voxels[size_t(l)]));
+  }
+  CHECK(junctions(m) == junctions(m0));
+  CHECK(interface_areas(m).size() == interface_areas(m0).size());
+  // Every vertex of either interface 1|2 within tol of the other (measured: 0.41 and 0.50 raw, 0.21
+  // and 0.23 smoothed).
+  CHECK(interface_distance(m0, m, 1, 2) <= 0.5 + 1e-9);
+  CHECK(interface_distance(m, m0, 1, 2) <= 0.5 + 1e-9);
+}

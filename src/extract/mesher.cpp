@@ -47,11 +47,9 @@ void validate_params(const MeshParams& p) {
   if (p.region.mode == MeshMode::labels) {
     if (p.element != ElementType::tet && p.element != ElementType::tri)
       throw usage_error("--mode labels makes tets (--element tet) or the interfaces alone (--element tri)");
-    if (p.tol_explicit)
-      throw usage_error("--mode labels takes no --tol: interfaces stay at voxel resolution (the size options "
-                        "--max-size, --refine and --size-field bound the coarse cells of uniform regions)");
     if (s.min_size > 0)
-      throw usage_error("--mode labels takes no --min-size: cells with several labels stay voxel cells");
+      throw usage_error("--mode labels takes no --min-size: a cell with several labels is a voxel cell, or a "
+                        "two-label cell as --tol allows");
   }
 }
 
@@ -323,6 +321,8 @@ std::vector<MeshResult> mesh_volume_tolerances(const Volume& volume, MeshParams 
   if (tols.empty()) throw usage_error("--tol: no tolerance given");
   if (params.region.mode == MeshMode::labels) {
     if (tols.size() > 1) throw usage_error("--mode labels takes no --tol list");
+    // Without --tol the interfaces stay at voxel cells (the other modes' default tolerance is theirs).
+    params.selection.tol = params.tol_explicit ? tols[0] : 0;
     validate_params(params);
     for (const auto& b : params.refine) params.selection.refine.push_back(to_index_box(b, volume));
     params.selection.size_field = params.size_field.get();

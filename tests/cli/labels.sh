@@ -5,7 +5,8 @@
 # of the image's labels; the improvement raised the worst tet's quality; a second run, on 1
 # thread instead of 2, gives the same bytes; --element tri writes the interfaces
 # alone; a float volume, an unknown --labels value and options of other modes exit 2 with one
-# line and no output file; --min-voxels names what it dropped; --max-size refines the regions.
+# line and no output file; --min-voxels names what it dropped; --max-size refines the regions;
+# --tol 0.5 (smoothed) gives a valid mesh with fewer tets.
 set -u
 source "$(dirname "${BASH_SOURCE[0]}")/common.bash"
 cli_setup labels meshfacts
@@ -80,7 +81,18 @@ expect_refusal() {  # expect_refusal WHAT ARGS...: exit 2, one line on stderr, n
 expect_refusal "a float volume" "$tmp/f.raw" --raw --dims 28,28,28 --type float32 --mode labels
 expect_refusal "an unknown label" "${LAB[@]}" --mode labels --labels 1,5
 expect_refusal "--iso in labels mode" "${LAB[@]}" --mode labels --iso 1
-expect_refusal "--tol in labels mode" "${LAB[@]}" --mode labels --tol 0.5
+expect_refusal "a --tol list in labels mode" "${LAB[@]}" --mode labels --tol 0.25,0.5
+# --tol keeps flat two-label cells coarse: a valid mesh with fewer tets than at voxel cells.
+for t in 0 0.5; do
+  "$IVMESH" mesh "${LAB[@]}" --mode labels --smooth-labels 1 --no-improve --tol $t -o "$tmp/t$t.vtu" --report "$tmp/t$t.json" --quiet \
+    || fail "labels --tol $t exited $?"
+done
+"$PY" - "$tmp/t0.json" "$tmp/t0.5.json" <<'PYCODE' || fail "--tol 0.5 did not coarsen the labels mesh"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert a["check"]["valid"] and b["check"]["valid"], (a["check"], b["check"])
+assert b["counts"]["tets"] < a["counts"]["tets"], (a["counts"], b["counts"])
+PYCODE
 expect_refusal "--min-size in labels mode" "${LAB[@]}" --mode labels --min-size 2
 # The size options bound the uniform regions' cells: more tets, the same regions.
 "$IVMESH" mesh "${LAB[@]}" --mode labels --max-size 1 --refine 0,0,0,9,9,9 -o "$tmp/s.vtu" --report "$tmp/s.json" --quiet \

@@ -5,6 +5,7 @@
 
 #include "core/hash_map.hpp"
 #include "core/vec3.hpp"
+#include "extract/labels/coarse_cell.hpp"
 #include "extract/labels/kuhn_cut.hpp"
 #include "extract/labels/label_octree.hpp"
 #include "core/stopwatch.hpp"
@@ -17,6 +18,13 @@ using P3 = std::array<int64_t, 3>;
 
 int offset_code(const P3& d) { return int(d[0] + 2 * d[1] + 4 * d[2]); }
 
+// Whether b − a is in {0, 1}³: a Kuhn edge's offset from its lower end.
+bool kuhn_offset(const P3& b, const P3& a) {
+  for (int k = 0; k < 3; ++k)
+    if (b[size_t(k)] - a[size_t(k)] < 0 || b[size_t(k)] - a[size_t(k)] > 1) return false;
+  return true;
+}
+
 struct Interface {
   std::array<uint32_t, 3> v;
   uint16_t a, b;
@@ -24,7 +32,7 @@ struct Interface {
 
 class Emitter {
  public:
-  Emitter(const LabelVolume& v, const LabelOctree& t) : v_(v), t_(t), ids_(1024) {}
+  Emitter(const LabelVolume& v, const LabelOctree& t) : v_(v), t_(t), ids_(1024), coarse_edges_(16) {}
 
   void run();
   Mesh take(LabelMeshStats* stats);
@@ -42,8 +50,7 @@ class Emitter {
   void box_faces(const std::array<uint32_t, 4>& t, uint16_t label);
   void interface(std::array<uint32_t, 3> f, uint16_t owner, uint16_t other);
 
-  void uniform_cell(int l, const P3& c, uint16_t label);
-  void face(int l, const P3& c, int axis, int side, uint32_t centre, uint16_t label, bool at_box);
+  void coarse_cell(int l, const P3& c, uint16_t label);
   void voxel_cell(const P3& c, uint16_t label);
   void split_tet(const std::array<P3, 4>& q, bool at_box);
   uint32_t split_vertex(const SplitPoint& p, const std::array<P3, 4>& q, const Pos3& at);
@@ -59,7 +66,8 @@ class Emitter {
   Mesh m_;
   HashMap64 ids_;
   std::vector<Interface> faces_;
-  double mixed_cells_ = 0, split_tets_ = 0, coned_tets_ = 0;
+  HashMap64 coarse_edges_;  // cut points on edges that are no Kuhn edge (two-label cells)
+  double mixed_cells_ = 0, split_tets_ = 0, coned_tets_ = 0, two_label_cells_ = 0;
 };
 
 double Emitter::signed_volume(const std::array<uint32_t, 4>& t) const {
@@ -98,51 +106,18 @@ void Emitter::interface(std::array<uint32_t, 3> f, uint16_t owner, uint16_t othe
   faces_.push_back({f, a, b});
 }
 
-void Emitter::face(int l, const P3& c, int axis, int side, uint32_t centre, uint16_t label, bool at_box) {
+// A coarse leaf's tets (coarse_cell.hpp): a uniform cell's as they are, a two-label cell's (--tol)
+// cut like mixed Kuhn tets.
+void Emitter::coarse_cell(int l, const P3& c, uint16_t label) {
   const int64_t s = int64_t(1) << l;
-  const int b = (axis + 1) % 3, d = (axis + 2) % 3;
-  P3 lo{c[0] * s, c[1] * s, c[2] * s};
-  lo[size_t(axis)] += side * s;
-  const auto point = [&](int64_t u, int64_t w) {  // (u, w) in half-cell units along b and d
-    P3 p = lo;
-    p[size_t(b)] += u * s / 2, p[size_t(d)] += w * s / 2;
-    return sample(p);
-  };
-  const auto kuhn_square = [&](int64_t u, int64_t w, int64_t n) {  // lowest corner to highest
-    const uint32_t p00 = point(u, w), p10 = point(u + n, w), p11 = point(u + n, w + n), p01 = point(u, w + n);
-    tet({p00, p10, p11, centre}, label, at_box);
-    tet({p00, p11, p01, centre}, label, at_box);
-  };
-  if (t_.face_split(l, c, axis, side)) {
-    for (int64_t u = 0; u < 2; ++u)
-      for (int64_t w = 0; w < 2; ++w) kuhn_square(u, w, 1);
+  const bool at_box = touches_box({c[0] * s, c[1] * s, c[2] * s}, s);
+  if (label == kLabelMixed) {
+    ++two_label_cells_;
+    for_each_coarse_tet(&t_, l, c, [&](const CellTet& q) { split_tet(q, at_box); });
     return;
   }
-  // Boundary cycle (0,0) (2,0) (2,2) (0,2) in half units, with the split edges' midpoints.
-  const int64_t cu[4] = {0, 2, 2, 0}, cw[4] = {0, 0, 2, 2};
-  std::vector<uint32_t> ring;
-  for (int e = 0; e < 4; ++e) {
-    ring.push_back(point(cu[e], cw[e]));
-    const int n = (e + 1) % 4;
-    P3 q{0, 0, 0};  // the edge's lower corner as a cell-corner offset
-    q[size_t(axis)] = side;
-    q[size_t(b)] = std::min(cu[e], cu[n]) / 2, q[size_t(d)] = std::min(cw[e], cw[n]) / 2;
-    const int ea = cu[e] != cu[n] ? b : d;
-    if (t_.edge_split(l, c, ea, int(q[size_t((ea + 1) % 3)]), int(q[size_t((ea + 2) % 3)])))
-      ring.push_back(point((cu[e] + cu[n]) / 2, (cw[e] + cw[n]) / 2));
-  }
-  if (ring.size() == 4) return kuhn_square(0, 0, 2);
-  const uint32_t fc = point(1, 1);
-  for (size_t i = 0; i < ring.size(); ++i) tet({fc, ring[i], ring[(i + 1) % ring.size()], centre}, label, at_box);
-}
-
-void Emitter::uniform_cell(int l, const P3& c, uint16_t label) {
-  const int64_t s = int64_t(1) << l;
-  const P3 lo{c[0] * s, c[1] * s, c[2] * s};
-  const uint32_t centre = sample({lo[0] + s / 2, lo[1] + s / 2, lo[2] + s / 2});
-  const bool at_box = touches_box(lo, s);
-  for (int axis = 0; axis < 3; ++axis)
-    for (int side = 0; side < 2; ++side) face(l, c, axis, side, centre, label, at_box);
+  sample({c[0] * s + s / 2, c[1] * s + s / 2, c[2] * s + s / 2});  // the centre first, as ever
+  for_each_coarse_tet(&t_, l, c, [&](const CellTet& q) { tet({sample(q[0]), sample(q[1]), sample(q[2]), sample(q[3])}, label, at_box); });
 }
 
 // The six Kuhn tets of voxel cell c (kuhn_cut.hpp).
@@ -158,7 +133,7 @@ void Emitter::voxel_cell(const P3& c, uint16_t label) {
   }
 }
 
-// A mixed Kuhn tet: cut_kuhn_tet's pieces as mesh tets, and the faces between pieces of
+// A mixed Kuhn tet (or a two-label cell's tet): cut_kuhn_tet's pieces as mesh tets, and the faces between pieces of
 // different labels (label-0 pieces included, then dropped) as interfaces. Vertices are made only
 // for points that a kept piece uses.
 void Emitter::split_tet(const std::array<P3, 4>& q, bool at_box) {
@@ -210,8 +185,8 @@ void Emitter::split_tet(const std::array<P3, 4>& q, bool at_box) {
 }
 
 // The mesh vertex of a split point: corners are samples, edge points and face points are shared
-// through their keys (the Kuhn simplex's lowest sample and the offsets of the others), the centre
-// is the tet's own.
+// through their keys (the Kuhn simplex's lowest sample and the offsets of the others; an edge of a
+// two-label cell that is no Kuhn edge by its two samples), the centre is the tet's own.
 uint32_t Emitter::split_vertex(const SplitPoint& p, const std::array<P3, 4>& q, const Pos3& at) {
   if (p.kind == SplitPoint::corner) return sample(q[p.v[0]]);
   if (p.kind == SplitPoint::centre) return m_.add_vertex(at[0], at[1], at[2]);
@@ -220,6 +195,12 @@ uint32_t Emitter::split_vertex(const SplitPoint& p, const std::array<P3, 4>& q, 
   for (int i = 0; i < n; ++i) f[size_t(i)] = q[p.v[size_t(i)]];
   for (int i = 1; i < n; ++i)  // by sample index: a Kuhn simplex's corners in their chain order
     for (int j = i; j > 0 && sample_index(f[size_t(j)]) < sample_index(f[size_t(j - 1)]); --j) std::swap(f[size_t(j)], f[size_t(j - 1)]);
+  if (n == 2 && !kuhn_offset(f[1], f[0])) {
+    const uint64_t key = (sample_index(f[0]) << 32) | sample_index(f[1]);
+    const auto r = coarse_edges_.insert(key, uint32_t(m_.x.size()));
+    if (r.second) m_.add_vertex(at[0], at[1], at[2]);
+    return r.first;
+  }
   const auto code = [&](int i) { return uint64_t(offset_code({f[size_t(i)][0] - f[0][0], f[size_t(i)][1] - f[0][1], f[size_t(i)][2] - f[0][2]})); };
   const uint64_t key = sample_index(f[0]) * 128 + (n == 2 ? code(1) : 8 + 8 * code(1) + code(2));
   return keyed(key, at[0], at[1], at[2]);
@@ -238,7 +219,7 @@ void Emitter::run() {
         for (int64_t i = 0; i < n[0]; ++i) {
           if (!t_.leaf(l, i, j, k)) continue;
           const uint16_t lab = t_.label(l, i, j, k);
-          if (lab != 0 && lab != kLabelVoid && lab != kLabelMixed) uniform_cell(l, {i, j, k}, lab);
+          if (lab != 0 && lab != kLabelVoid) coarse_cell(l, {i, j, k}, lab);
         }
   }
   const auto& n = t_.cells(0);
@@ -266,6 +247,7 @@ Mesh Emitter::take(LabelMeshStats* stats) {
   if (stats) {
     stats->counters["mixed_voxel_cells"] = mixed_cells_;
     stats->counters["split_kuhn_tets"] = split_tets_;
+    if (two_label_cells_ > 0) stats->counters["two_label_cells"] = two_label_cells_;
     if (v_.moved_crossings()) stats->counters["coned_kuhn_tets"] = coned_tets_;
     stats->counters["interfaces"] = double(pairs.size());
     const auto leaves = t_.leaf_counts();

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <memory>
 
+#include "extract/labels/flat_interface.hpp"
+
 namespace ivmesh {
 
 namespace {
@@ -10,6 +12,23 @@ namespace {
 uint16_t combine(uint16_t a, uint16_t b) {
   if (a == b) return a;
   return kLabelMixed;
+}
+
+// Two-label cells are leaves up to cells of 16 voxels (their test reads every sample).
+constexpr int kMaxFlatLevel = 4;
+using Pair = std::array<uint16_t, 2>;
+constexpr Pair kNoPair{kLabelMixed, kLabelMixed};
+
+bool valid(uint16_t x) { return x != kLabelMixed && x != kLabelVoid; }
+
+// The labels of both (at most two, ascending), or kNoPair.
+Pair unite(const Pair& p, const Pair& q) {
+  if (!valid(p[0]) || !valid(q[0])) return kNoPair;
+  uint16_t v[4] = {p[0], p[1], q[0], q[1]};
+  std::sort(v, v + 4);
+  const uint16_t* end = std::unique(v, v + 4);
+  if (end - v > 2) return kNoPair;
+  return end - v == 1 ? Pair{v[0], v[0]} : Pair{v[0], v[1]};
 }
 
 }  // namespace
@@ -26,6 +45,8 @@ LabelOctree::LabelOctree(const LabelVolume& labels, const SelectionParams* limit
   label_.resize(cells_.size());
   state_.resize(cells_.size());
   build_labels();
+  tol_ = limits ? limits->tol : 0;
+  if (tol_ > 0) build_pairs();
   if (limits && limits->sized()) {
     check_size_field(*limits, labels.dims);
     choose_leaves(std::make_unique<SizeLimits>(*limits, cells_[0], top_).get());
@@ -33,6 +54,7 @@ LabelOctree::LabelOctree(const LabelVolume& labels, const SelectionParams* limit
     choose_leaves(nullptr);
   }
   balance();
+  if (tol_ > 0) settle_flat_cells();
 }
 
 uint16_t LabelOctree::voxel_label(int64_t i, int64_t j, int64_t k) const {
@@ -42,6 +64,17 @@ uint16_t LabelOctree::voxel_label(int64_t i, int64_t j, int64_t k) const {
   for (int c = 1; c < 8; ++c)
     if (v_->at(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)) != l0) return kLabelMixed;
   return l0;
+}
+
+std::array<uint16_t, 2> LabelOctree::voxel_pair(int64_t i, int64_t j, int64_t k) const {
+  const auto& d = v_->dims;
+  if (i + 1 >= d[0] || j + 1 >= d[1] || k + 1 >= d[2]) return kNoPair;
+  Pair p{v_->at(i, j, k), v_->at(i, j, k)};
+  for (int c = 1; c < 8; ++c) {
+    const uint16_t x = v_->at(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
+    p = unite(p, {x, x});
+  }
+  return p;
 }
 
 uint16_t LabelOctree::label(int l, int64_t i, int64_t j, int64_t k) const {
@@ -76,11 +109,65 @@ void LabelOctree::build_labels() {
   }
 }
 
+// Bottom-up to kMaxFlatLevel: each cell's label pair, and the two-label cells that may be leaves
+// (every child uniform or such a cell; flat_interface.hpp's test with unsplit faces).
+void LabelOctree::build_pairs() {
+  const int top = std::min(top_, kMaxFlatLevel);
+  pair_.resize(size_t(top) + 1);
+  flat_.resize(size_t(top) + 1);
+  for (int l = 1; l <= top; ++l) {
+    const auto& c = cells_[size_t(l)];
+    pair_[size_t(l)].assign(size_t(c[0] * c[1] * c[2]), kNoPair);
+    flat_[size_t(l)].assign(size_t(c[0] * c[1] * c[2]), 0);
+    for (int64_t k = 0; k < c[2]; ++k)
+      for (int64_t j = 0; j < c[1]; ++j)
+        for (int64_t i = 0; i < c[0]; ++i) {
+          Pair p{0, 0};
+          bool children_fit = true;
+          for (int ch = 0; ch < 8; ++ch) {
+            const int64_t ci = 2 * i + (ch & 1), cj = 2 * j + ((ch >> 1) & 1), ck = 2 * k + ((ch >> 2) & 1);
+            const Pair q = !inside(l - 1, ci, cj, ck) ? kNoPair : l == 1 ? voxel_pair(ci, cj, ck) : pair_[size_t(l - 1)][at(l - 1, ci, cj, ck)];
+            p = ch == 0 ? q : unite(p, q);
+            children_fit = children_fit && (l == 1 || (valid(q[0]) && (q[0] == q[1] || flat(l - 1, ci, cj, ck))));
+          }
+          pair_[size_t(l)][at(l, i, j, k)] = p;
+          flat_[size_t(l)][at(l, i, j, k)] = valid(p[0]) && p[0] != p[1] && children_fit &&
+                                             flat_two_label_cell(*v_, nullptr, l, {i, j, k}, p[0], p[1], tol_);
+        }
+  }
+}
+
+// After balancing: every two-label leaf tested with its faces as its neighbours split them; one
+// that fails is split (its children are uniform or two-label candidates) and the tree rebalanced.
+void LabelOctree::settle_flat_cells() {
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int l = 1; l < int(flat_.size()); ++l) {
+      const auto& c = cells_[size_t(l)];
+      for (int64_t k = 0; k < c[2]; ++k)
+        for (int64_t j = 0; j < c[1]; ++j)
+          for (int64_t i = 0; i < c[0]; ++i) {
+            if (state(l, i, j, k) != kLeaf || !flat(l, i, j, k)) continue;
+            const Pair p = pair_[size_t(l)][at(l, i, j, k)];
+            if (flat_two_label_cell(*v_, this, l, {i, j, k}, p[0], p[1], tol_)) continue;
+            flat_[size_t(l)][at(l, i, j, k)] = 0;
+            state_[size_t(l)][at(l, i, j, k)] = kInternal;
+            changed = true;
+            for (int ch = 0; ch < 8 && l >= 2; ++ch) {
+              const int64_t ci = 2 * i + (ch & 1), cj = 2 * j + ((ch >> 1) & 1), ck = 2 * k + ((ch >> 2) & 1);
+              if (inside(l - 1, ci, cj, ck)) state_[size_t(l - 1)][at(l - 1, ci, cj, ck)] = kLeaf;
+            }
+          }
+    }
+    if (changed) balance();
+  }
+}
+
 // Whether the level-l cell (l ≥ 1) splits: it is mixed, or a region's cell larger than the size
 // options allow (outside and void cells make no tets and stay whole).
 bool LabelOctree::splits(const SizeLimits* limits, int l, int64_t i, int64_t j, int64_t k) const {
   const uint16_t x = label(l, i, j, k);
-  return x == kLabelMixed || (limits && x != kLabelVoid && x != 0 && limits->too_big(l, i, j, k));
+  return (x == kLabelMixed && !flat(l, i, j, k)) || (limits && x != kLabelVoid && x != 0 && limits->too_big(l, i, j, k));
 }
 
 // Top-down: a cell is a leaf when it is uniform (or void) and within the size limits; mixed cells

@@ -1,6 +1,10 @@
 // The labels mesher's octree (issue 19): a cell is uniform when every sample of its closed cube has
-// one label, and uniform cells are leaves at any level; only voxel cells (level 0) hold several
-// labels. Leaves are then 2:1 balanced across faces and edges, all leaves alike (empty ones too),
+// one label, and uniform cells are leaves at any level. With a tolerance (--tol), a cell whose
+// samples carry exactly two labels is a leaf too when its children are all uniform or such leaves
+// and its coarse cut passes flat_interface.hpp's test, before balancing and again, with its faces
+// as the balanced neighbours split them, after (a cell that fails then is split and the tree
+// rebalanced until every one passes). Every other cell with several labels is split to voxel
+// cells (level 0). Leaves are then 2:1 balanced across faces and edges, all leaves alike (empty ones too),
 // so that a leaf's faces and edges carry at most their midpoints and face centres, and those
 // follow from the level-l cells' states alone (edge_split, face_split): the face rule's input.
 #pragma once
@@ -20,6 +24,7 @@ class LabelOctree {
  public:
   // limits: the size options (--max-size, --refine, --size-field), or none; a uniform cell larger
   // than they allow is split like a mixed one.
+  // limits->tol: the two-label cells' tolerance in voxels (0: none, interfaces at voxel cells).
   explicit LabelOctree(const LabelVolume& labels, const SelectionParams* limits = nullptr);
 
   int levels() const { return top_ + 1; }
@@ -29,8 +34,10 @@ class LabelOctree {
     const auto& c = cells_[size_t(l)];
     return i >= 0 && j >= 0 && k >= 0 && i < c[0] && j < c[1] && k < c[2];
   }
-  // The cell's label: a label, kLabelVoid or kLabelMixed.
+  // The cell's label: a label, kLabelVoid or kLabelMixed (a leaf at level ≥ 1 that is mixed is a
+  // two-label cell: two_labels gives them).
   uint16_t label(int l, int64_t i, int64_t j, int64_t k) const;
+  std::array<uint16_t, 2> two_labels(int l, int64_t i, int64_t j, int64_t k) const { return pair_[size_t(l)][at(l, i, j, k)]; }
   bool leaf(int l, int64_t i, int64_t j, int64_t k) const;
   bool internal(int l, int64_t i, int64_t j, int64_t k) const { return l > 0 && state(l, i, j, k) == kInternal; }
 
@@ -51,7 +58,11 @@ class LabelOctree {
   }
   uint8_t state(int l, int64_t i, int64_t j, int64_t k) const { return state_[size_t(l)][at(l, i, j, k)]; }
   uint16_t voxel_label(int64_t i, int64_t j, int64_t k) const;
+  std::array<uint16_t, 2> voxel_pair(int64_t i, int64_t j, int64_t k) const;
   void build_labels();
+  void build_pairs();
+  bool flat(int l, int64_t i, int64_t j, int64_t k) const { return l >= 1 && l < int(flat_.size()) && !flat_[size_t(l)].empty() && flat_[size_t(l)][at(l, i, j, k)]; }
+  void settle_flat_cells();
   void choose_leaves(const SizeLimits* limits);
   bool splits(const SizeLimits* limits, int l, int64_t i, int64_t j, int64_t k) const;
   void balance();
@@ -63,6 +74,11 @@ class LabelOctree {
   std::vector<std::array<int64_t, 3>> cells_;
   std::vector<std::vector<uint16_t>> label_;  // levels ≥ 1 (index 0 unused)
   std::vector<std::vector<uint8_t>> state_;   // levels ≥ 1 (level-0 leaves: children of internal cells)
+  double tol_ = 0;
+  // Levels 1..kMaxFlatLevel with a tolerance: each cell's labels when it has at most two
+  // ({x, x}: uniform; kLabelMixed: more, or void), and whether it is a two-label leaf candidate.
+  std::vector<std::vector<std::array<uint16_t, 2>>> pair_;
+  std::vector<std::vector<uint8_t>> flat_;
 };
 
 }  // namespace ivmesh

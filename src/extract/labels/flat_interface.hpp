@@ -1,0 +1,30 @@
+// The merge test of --tol in labels mode (issue 19): whether a coarse label-octree cell whose
+// samples carry exactly two labels may stay one leaf, its tets (coarse_cell.hpp) cut by the
+// multi-material rule of the Kuhn tets (kuhn_cut.hpp) instead of its voxel cells' Kuhn tets.
+// Let d be the labels' indicator difference at the samples (±1 unsmoothed, the smoothed
+// indicators' difference with --smooth-labels) and d_c its linear interpolation on each coarse
+// tet, whose zero set is the coarse cut. The cell passes when
+// - neither label's samples touch a biased component (component_bias.hpp solved those volumes on
+//   the voxel cuts, which they keep), and every sample's d has its label's sign;
+// - each label's samples in the cell are connected (along Kuhn edges): one interface sheet, no
+//   tunnel or island for the coarse cut to miss;
+// - every sample lies on its label's side of the coarse cut (d_c ≥ 0 for the first label, ≤ 0
+//   for the second);
+// - every fine cut point (the crossing on a Kuhn edge between the labels) lies within tol voxels
+//   of the coarse cut: |d_c(x)| / |∇d_c| ≤ tol in a coarse tet holding x.
+#pragma once
+#include <array>
+#include <cstdint>
+
+#include "extract/labels/label_volume.hpp"
+
+namespace ivmesh {
+
+class LabelOctree;
+
+// The level-l cell c (l ≥ 1, every sample inside the volume) with labels a ≠ b. tree: whose
+// neighbours split its faces (nullptr: none, the test before balancing).
+bool flat_two_label_cell(const LabelVolume& v, const LabelOctree* tree, int l, const std::array<int64_t, 3>& c,
+                         uint16_t a, uint16_t b, double tol);
+
+}  // namespace ivmesh
