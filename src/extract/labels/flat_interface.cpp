@@ -125,10 +125,14 @@ bool CellTest::tet_fits(const CellTet& q) const {
 
 }  // namespace
 
-bool flat_two_label_cell(const LabelVolume& v, const LabelOctree* tree, int l, const std::array<int64_t, 3>& c,
-                         uint16_t a, uint16_t b, double tol) {
+bool two_label_samples_fit(const LabelVolume& v, int l, const std::array<int64_t, 3>& c, uint16_t a, uint16_t b) {
+  const CellTest t(v, l, c, a, b, 0);
+  return t.samples_fit() && t.connected(a) && t.connected(b);
+}
+
+bool coarse_cut_within(const LabelVolume& v, const LabelOctree* tree, int l, const std::array<int64_t, 3>& c, uint16_t a,
+                       uint16_t b, double tol) {
   const CellTest t(v, l, c, a, b, tol);
-  if (!t.samples_fit() || !t.connected(a) || !t.connected(b)) return false;
   bool fits = true;
   for_each_coarse_tet(tree, l, c, [&](const CellTet& q) { fits = fits && t.tet_fits(q); });
   return fits;

@@ -22,9 +22,12 @@ namespace ivmesh {
 
 class LabelOctree;
 
-// The level-l cell c (l ≥ 1, every sample inside the volume) with labels a ≠ b. tree: whose
-// neighbours split its faces (nullptr: none, the test before balancing).
-bool flat_two_label_cell(const LabelVolume& v, const LabelOctree* tree, int l, const std::array<int64_t, 3>& c,
-                         uint16_t a, uint16_t b, double tol);
+// The level-l cell c (l ≥ 1, every sample inside the volume) with labels a ≠ b: the first two
+// conditions, which do not depend on how the cell's faces are split.
+bool two_label_samples_fit(const LabelVolume& v, int l, const std::array<int64_t, 3>& c, uint16_t a, uint16_t b);
+// The last two, on the cell's tets. tree: whose neighbours split its faces (nullptr: none, the
+// test before balancing).
+bool coarse_cut_within(const LabelVolume& v, const LabelOctree* tree, int l, const std::array<int64_t, 3>& c, uint16_t a,
+                       uint16_t b, double tol);
 
 }  // namespace ivmesh

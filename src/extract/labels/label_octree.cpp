@@ -21,14 +21,15 @@ constexpr Pair kNoPair{kLabelMixed, kLabelMixed};
 
 bool valid(uint16_t x) { return x != kLabelMixed && x != kLabelVoid; }
 
-// The labels of both (at most two, ascending), or kNoPair.
-Pair unite(const Pair& p, const Pair& q) {
+// The labels of both (at most two, ascending; {x, x} for one), or kNoPair.
+Pair unite(Pair p, const Pair& q) {
   if (!valid(p[0]) || !valid(q[0])) return kNoPair;
-  uint16_t v[4] = {p[0], p[1], q[0], q[1]};
-  std::sort(v, v + 4);
-  const uint16_t* end = std::unique(v, v + 4);
-  if (end - v > 2) return kNoPair;
-  return end - v == 1 ? Pair{v[0], v[0]} : Pair{v[0], v[1]};
+  for (uint16_t x : q) {
+    if (x == p[0] || x == p[1]) continue;
+    if (p[0] != p[1]) return kNoPair;
+    p = {std::min(p[0], x), std::max(p[0], x)};
+  }
+  return p;
 }
 
 }  // namespace
@@ -67,12 +68,12 @@ uint16_t LabelOctree::voxel_label(int64_t i, int64_t j, int64_t k) const {
 }
 
 std::array<uint16_t, 2> LabelOctree::voxel_pair(int64_t i, int64_t j, int64_t k) const {
-  const auto& d = v_->dims;
-  if (i + 1 >= d[0] || j + 1 >= d[1] || k + 1 >= d[2]) return kNoPair;
+  const uint16_t x = voxel_label(i, j, k);
+  if (x != kLabelMixed) return valid(x) ? Pair{x, x} : kNoPair;
   Pair p{v_->at(i, j, k), v_->at(i, j, k)};
   for (int c = 1; c < 8; ++c) {
-    const uint16_t x = v_->at(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
-    p = unite(p, {x, x});
+    const uint16_t y = v_->at(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
+    p = unite(p, {y, y});
   }
   return p;
 }
@@ -115,13 +116,20 @@ void LabelOctree::build_pairs() {
   const int top = std::min(top_, kMaxFlatLevel);
   pair_.resize(size_t(top) + 1);
   flat_.resize(size_t(top) + 1);
+  passed_.resize(size_t(top) + 1);
   for (int l = 1; l <= top; ++l) {
     const auto& c = cells_[size_t(l)];
     pair_[size_t(l)].assign(size_t(c[0] * c[1] * c[2]), kNoPair);
     flat_[size_t(l)].assign(size_t(c[0] * c[1] * c[2]), 0);
+    passed_[size_t(l)].assign(size_t(c[0] * c[1] * c[2]), 0);  // unsplit faces: signature 0
     for (int64_t k = 0; k < c[2]; ++k)
       for (int64_t j = 0; j < c[1]; ++j)
         for (int64_t i = 0; i < c[0]; ++i) {
+          const uint16_t x = label(l, i, j, k);
+          if (x != kLabelMixed) {  // uniform or void: no candidate
+            pair_[size_t(l)][at(l, i, j, k)] = valid(x) ? Pair{x, x} : kNoPair;
+            continue;
+          }
           Pair p{0, 0};
           bool children_fit = true;
           for (int ch = 0; ch < 8; ++ch) {
@@ -132,7 +140,8 @@ void LabelOctree::build_pairs() {
           }
           pair_[size_t(l)][at(l, i, j, k)] = p;
           flat_[size_t(l)][at(l, i, j, k)] = valid(p[0]) && p[0] != p[1] && children_fit &&
-                                             flat_two_label_cell(*v_, nullptr, l, {i, j, k}, p[0], p[1], tol_);
+                                             two_label_samples_fit(*v_, l, {i, j, k}, p[0], p[1]) &&
+                                             coarse_cut_within(*v_, nullptr, l, {i, j, k}, p[0], p[1], tol_);
         }
   }
 }
@@ -149,7 +158,13 @@ void LabelOctree::settle_flat_cells() {
           for (int64_t i = 0; i < c[0]; ++i) {
             if (state(l, i, j, k) != kLeaf || !flat(l, i, j, k)) continue;
             const Pair p = pair_[size_t(l)][at(l, i, j, k)];
-            if (flat_two_label_cell(*v_, this, l, {i, j, k}, p[0], p[1], tol_)) continue;
+            uint32_t& passed = passed_[size_t(l)][at(l, i, j, k)];
+            const uint32_t sig = split_signature(l, {i, j, k});
+            if (sig == passed) continue;  // the same tets as when it passed
+            if (coarse_cut_within(*v_, this, l, {i, j, k}, p[0], p[1], tol_)) {
+              passed = sig;
+              continue;
+            }
             flat_[size_t(l)][at(l, i, j, k)] = 0;
             state_[size_t(l)][at(l, i, j, k)] = kInternal;
             changed = true;
@@ -161,6 +176,18 @@ void LabelOctree::settle_flat_cells() {
     }
     if (changed) balance();
   }
+}
+
+// Which of the leaf's faces and edges finer neighbours split, as bits: all that its tets depend on.
+uint32_t LabelOctree::split_signature(int l, const std::array<int64_t, 3>& c) const {
+  uint32_t sig = 0;
+  int bit = 0;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) sig |= uint32_t(face_split(l, c, axis, side)) << bit++;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sb = 0; sb < 2; ++sb)
+      for (int sc = 0; sc < 2; ++sc) sig |= uint32_t(edge_split(l, c, axis, sb, sc)) << bit++;
+  return sig;
 }
 
 // Whether the level-l cell (l ≥ 1) splits: it is mixed, or a region's cell larger than the size

@@ -63,6 +63,7 @@ class LabelOctree {
   void build_pairs();
   bool flat(int l, int64_t i, int64_t j, int64_t k) const { return l >= 1 && l < int(flat_.size()) && !flat_[size_t(l)].empty() && flat_[size_t(l)][at(l, i, j, k)]; }
   void settle_flat_cells();
+  uint32_t split_signature(int l, const std::array<int64_t, 3>& c) const;
   void choose_leaves(const SizeLimits* limits);
   bool splits(const SizeLimits* limits, int l, int64_t i, int64_t j, int64_t k) const;
   void balance();
@@ -79,6 +80,7 @@ class LabelOctree {
   // ({x, x}: uniform; kLabelMixed: more, or void), and whether it is a two-label leaf candidate.
   std::vector<std::vector<std::array<uint16_t, 2>>> pair_;
   std::vector<std::vector<uint8_t>> flat_;
+  std::vector<std::vector<uint32_t>> passed_;  // the split_signature a candidate last passed with
 };
 
 }  // namespace ivmesh
