@@ -646,3 +646,26 @@ TEST_CASE("labels: --tol keeps flat two-label cells coarse", "[labels]") {
   CHECK(interface_distance(m0, m, 1, 2) <= 0.5 + 1e-9);
   CHECK(interface_distance(m, m0, 1, 2) <= 0.5 + 1e-9);
 }
+// With component biases (the lone voxel's), the two-label leaves may move no component's volume
+// by more than 1% of its samples (label_octree.hpp): at --tol 1 the slab's flat faces alone would
+// move it by more, and lose the leaves that move it most.
+TEST_CASE("labels: --tol with component biases keeps each component's volume", "[labels]") {
+  const Volume v = balls_in_slab(32, 6, 3, true);
+  const LabelVolume lv = make_label_volume(v, {});
+  REQUIRE(lv.biased_components == 1);
+  SelectionParams loose;
+  loose.tol = 1;
+  LabelMeshStats st;
+  const Mesh m0 = mesh_labels(lv), m = mesh_labels(lv, &st, &loose);
+  CHECK(st.counters["two_label_cells"] > 0);
+  CHECK(m.num_tets() < m0.num_tets());
+  const auto f0 = check_labels_mesh(m0), f = check_labels_mesh(m);
+  REQUIRE(f.size() == 4);
+  check_voxel_volumes(f, lv);
+  for (const auto& [l, x] : f) {
+    INFO("label " << l << " volume " << x.volume << " at --tol 0 " << f0.at(l).volume);
+    CHECK(genera(x.check) == genera(f0.at(l).check));
+    CHECK(std::abs(x.volume - f0.at(l).volume) <= 0.01 * double(lv.voxels[size_t(l)]));
+  }
+  CHECK(f.at(9).volume == Approx(f0.at(9).volume).epsilon(1e-12));  // the biased lone voxel keeps its volume
+}

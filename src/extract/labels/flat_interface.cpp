@@ -6,6 +6,7 @@
 
 #include "core/vec3.hpp"
 #include "extract/labels/coarse_cell.hpp"
+#include "extract/labels/kuhn_cut.hpp"
 
 namespace ivmesh {
 
@@ -28,7 +29,7 @@ class CellTest {
  private:
   size_t index(const P3& p) const { return v_.index(p[0], p[1], p[2]); }
   double d(size_t x) const {
-    if (v_.smoothed.empty()) return v_.label[x] == a_ ? 1.0 : -1.0;
+    if (v_.smoothed.empty()) return v_.label[x] == a_ ? 1.0 + v_.bias(x) : -1.0 - v_.bias(x);
     return v_.smoothed[0].value(x, a_) - v_.smoothed[0].value(x, b_);
   }
   bool in_cell(const P3& p) const {
@@ -44,13 +45,12 @@ class CellTest {
   double tol_;
 };
 
-// No biased sample, and every sample's indicator difference has its label's sign.
+// Every sample's indicator difference has its label's sign.
 bool CellTest::samples_fit() const {
   for (int64_t k = 0; k <= s_; ++k)
     for (int64_t j = 0; j <= s_; ++j)
       for (int64_t i = 0; i <= s_; ++i) {
         const size_t x = index({lo_[0] + i, lo_[1] + j, lo_[2] + k});
-        if (v_.bias(x) != 0) return false;
         if ((v_.label[x] == a_) != (d(x) > 0)) return false;
       }
   return true;
@@ -136,6 +136,33 @@ bool coarse_cut_within(const LabelVolume& v, const LabelOctree* tree, int l, con
   bool fits = true;
   for_each_coarse_tet(tree, l, c, [&](const CellTet& q) { fits = fits && t.tet_fits(q); });
   return fits;
+}
+
+}  // namespace ivmesh
+
+namespace ivmesh {
+
+namespace {
+
+double label_volume(const LabelVolume& v, const std::array<Sample3, 4>& q, uint16_t a) {
+  const PlacedCut cut = cut_kuhn_tet(v, q);
+  double vol = 0;
+  for (const auto& pc : cut.split.pieces)
+    if (pc.label == a) vol += abs_volume6(cut.pos[pc.p[0]], cut.pos[pc.p[1]], cut.pos[pc.p[2]], cut.pos[pc.p[3]]) / 6;
+  return vol;
+}
+
+}  // namespace
+
+double coarse_volume_change(const LabelVolume& v, const LabelOctree& tree, int l, const std::array<int64_t, 3>& c, uint16_t a) {
+  double change = 0;
+  for_each_coarse_tet(&tree, l, c, [&](const CellTet& q) { change += label_volume(v, q, a); });
+  const int64_t s = int64_t(1) << l;
+  for (int64_t k = 0; k < s; ++k)
+    for (int64_t j = 0; j < s; ++j)
+      for (int64_t i = 0; i < s; ++i)
+        for (const auto& q : kuhn_tets({c[0] * s + i, c[1] * s + j, c[2] * s + k})) change -= label_volume(v, q, a);
+  return change;
 }
 
 }  // namespace ivmesh

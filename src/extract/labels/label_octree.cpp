@@ -1,6 +1,7 @@
 #include "extract/labels/label_octree.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "extract/labels/flat_interface.hpp"
@@ -55,7 +56,7 @@ LabelOctree::LabelOctree(const LabelVolume& labels, const SelectionParams* limit
     choose_leaves(nullptr);
   }
   balance();
-  if (tol_ > 0) settle_flat_cells();
+  if (tol_ > 0) settle_flat_cells(), keep_component_volumes();
 }
 
 uint16_t LabelOctree::voxel_label(int64_t i, int64_t j, int64_t k) const {
@@ -175,6 +176,85 @@ void LabelOctree::settle_flat_cells() {
           }
     }
     if (changed) balance();
+  }
+}
+
+uint32_t LabelOctree::component_of(int l, const std::array<int64_t, 3>& c, uint16_t label) const {
+  const int64_t s = int64_t(1) << l;
+  for (int64_t k = c[2] * s; k <= c[2] * s + s; ++k)
+    for (int64_t j = c[1] * s; j <= c[1] * s + s; ++j)
+      for (int64_t i = c[0] * s; i <= c[0] * s + s; ++i)
+        if (v_->at(i, j, k) == label) return v_->component[v_->index(i, j, k)];
+  return LabelVolume::kNoComponent;
+}
+
+// A component whose volume the two-label leaves move by more than kDrift of its samples loses
+// its leaves that move it most, until it is back within half of that (their children, smaller,
+// may pass again); repeated, since splits change their neighbours' tets. After kRounds, a
+// component still off loses every two-label leaf.
+void LabelOctree::keep_component_volumes() {
+  if (v_->component.empty()) return;
+  constexpr double kDrift = 0.01;
+  constexpr int kRounds = 6;
+  const uint32_t none = LabelVolume::kNoComponent;
+  std::vector<double> size(v_->component_bias.size(), 0);
+  for (uint32_t x : v_->component)
+    if (x != none) size[x] += 1;
+  struct Moved {
+    int l;
+    std::array<int64_t, 3> c;
+    uint32_t comp;
+    double dv;  // the component's volume change
+  };
+  for (int round = 0;; ++round) {
+    std::vector<double> drift(size.size(), 0);
+    std::vector<Moved> moved;
+    for (int l = 1; l < int(flat_.size()); ++l) {
+      const auto& n = cells_[size_t(l)];
+      for (int64_t k = 0; k < n[2]; ++k)
+        for (int64_t j = 0; j < n[1]; ++j)
+          for (int64_t i = 0; i < n[0]; ++i) {
+            if (state(l, i, j, k) != kLeaf || !flat(l, i, j, k)) continue;
+            const Pair p = pair_[size_t(l)][at(l, i, j, k)];
+            const double dv = coarse_volume_change(*v_, *this, l, {i, j, k}, p[0]);
+            const uint32_t ca = component_of(l, {i, j, k}, p[0]), cb = component_of(l, {i, j, k}, p[1]);
+            if (ca != none) drift[ca] += dv, moved.push_back({l, {i, j, k}, ca, dv});
+            if (cb != none) drift[cb] -= dv, moved.push_back({l, {i, j, k}, cb, -dv});
+          }
+    }
+    std::vector<double> excess(size.size(), 0);  // how much of its drift a component must shed
+    bool any = false;
+    for (size_t c = 0; c < size.size(); ++c)
+      if (std::abs(drift[c]) > kDrift * size[c]) excess[c] = drift[c] - std::copysign(0.5 * kDrift * size[c], drift[c]), any = true;
+    if (!any) return;
+    std::sort(moved.begin(), moved.end(), [](const Moved& a, const Moved& b) { return std::abs(a.dv) > std::abs(b.dv); });
+    for (const Moved& m : moved) {
+      double& e = excess[m.comp];
+      if (e == 0 || (round < kRounds && (m.dv * e <= 0 || std::abs(e) <= 0))) continue;
+      flat_[size_t(m.l)][at(m.l, m.c[0], m.c[1], m.c[2])] = 0;
+      if (round < kRounds) e = std::abs(m.dv) >= std::abs(e) ? 0 : e - m.dv;
+    }
+    split_unflagged_leaves();
+    balance();
+    settle_flat_cells();
+    if (round == kRounds) return;
+  }
+}
+
+// Splits every leaf that is mixed and no candidate (any more), top-down, to voxel cells.
+void LabelOctree::split_unflagged_leaves() {
+  for (int l = int(flat_.size()) - 1; l >= 1; --l) {
+    const auto& n = cells_[size_t(l)];
+    for (int64_t k = 0; k < n[2]; ++k)
+      for (int64_t j = 0; j < n[1]; ++j)
+        for (int64_t i = 0; i < n[0]; ++i) {
+          if (state(l, i, j, k) != kLeaf || label(l, i, j, k) != kLabelMixed || flat(l, i, j, k)) continue;
+          state_[size_t(l)][at(l, i, j, k)] = kInternal;
+          for (int ch = 0; ch < 8 && l >= 2; ++ch) {
+            const int64_t ci = 2 * i + (ch & 1), cj = 2 * j + ((ch >> 1) & 1), ck = 2 * k + ((ch >> 2) & 1);
+            if (inside(l - 1, ci, cj, ck)) state_[size_t(l - 1)][at(l - 1, ci, cj, ck)] = kLeaf;
+          }
+        }
   }
 }
 

@@ -3,8 +3,10 @@
 // samples carry exactly two labels is a leaf too when its children are all uniform or such leaves
 // and its coarse cut passes flat_interface.hpp's test, before balancing and again, with its faces
 // as the balanced neighbours split them, after (a cell that fails then is split and the tree
-// rebalanced until every one passes). Every other cell with several labels is split to voxel
-// cells (level 0). Leaves are then 2:1 balanced across faces and edges, all leaves alike (empty ones too),
+// rebalanced until every one passes). With component biases (component_bias.hpp), a component
+// whose volume the two-label leaves change by more than 1% of its samples loses the leaves that
+// change it most (keep_component_volumes), so it stays near the volume its bias was solved for. Every other cell with several labels is
+// split to voxel cells (level 0). Leaves are then 2:1 balanced across faces and edges, all leaves alike (empty ones too),
 // so that a leaf's faces and edges carry at most their midpoints and face centres, and those
 // follow from the level-l cells' states alone (edge_split, face_split): the face rule's input.
 #pragma once
@@ -63,6 +65,9 @@ class LabelOctree {
   void build_pairs();
   bool flat(int l, int64_t i, int64_t j, int64_t k) const { return l >= 1 && l < int(flat_.size()) && !flat_[size_t(l)].empty() && flat_[size_t(l)][at(l, i, j, k)]; }
   void settle_flat_cells();
+  void keep_component_volumes();
+  void split_unflagged_leaves();
+  uint32_t component_of(int l, const std::array<int64_t, 3>& c, uint16_t label) const;
   uint32_t split_signature(int l, const std::array<int64_t, 3>& c) const;
   void choose_leaves(const SizeLimits* limits);
   bool splits(const SizeLimits* limits, int l, int64_t i, int64_t j, int64_t k) const;
