@@ -152,29 +152,18 @@ void LabelOctree::build_pairs() {
 void LabelOctree::settle_flat_cells() {
   for (bool changed = true; changed;) {
     changed = false;
-    for (int l = 1; l < int(flat_.size()); ++l) {
-      const auto& c = cells_[size_t(l)];
-      for (int64_t k = 0; k < c[2]; ++k)
-        for (int64_t j = 0; j < c[1]; ++j)
-          for (int64_t i = 0; i < c[0]; ++i) {
-            if (state(l, i, j, k) != kLeaf || !flat(l, i, j, k)) continue;
-            const Pair p = pair_[size_t(l)][at(l, i, j, k)];
-            uint32_t& passed = passed_[size_t(l)][at(l, i, j, k)];
-            const uint32_t sig = split_signature(l, {i, j, k});
-            if (sig == passed) continue;  // the same tets as when it passed
-            if (coarse_cut_within(*v_, this, l, {i, j, k}, p[0], p[1], tol_)) {
-              passed = sig;
-              continue;
-            }
-            flat_[size_t(l)][at(l, i, j, k)] = 0;
-            state_[size_t(l)][at(l, i, j, k)] = kInternal;
-            changed = true;
-            for (int ch = 0; ch < 8 && l >= 2; ++ch) {
-              const int64_t ci = 2 * i + (ch & 1), cj = 2 * j + ((ch >> 1) & 1), ck = 2 * k + ((ch >> 2) & 1);
-              if (inside(l - 1, ci, cj, ck)) state_[size_t(l - 1)][at(l - 1, ci, cj, ck)] = kLeaf;
-            }
-          }
-    }
+    for_each_flat_leaf([&](int l, const std::array<int64_t, 3>& c, const Pair& p) {
+      uint32_t& passed = passed_[size_t(l)][at(l, c[0], c[1], c[2])];
+      const uint32_t sig = split_signature(l, c);
+      if (sig == passed) return;  // the same tets as when it passed
+      if (coarse_cut_within(*v_, this, l, c, p[0], p[1], tol_)) {
+        passed = sig;
+        return;
+      }
+      flat_[size_t(l)][at(l, c[0], c[1], c[2])] = 0;
+      split_leaf(l, c);
+      changed = true;
+    });
     if (changed) balance();
   }
 }
@@ -209,19 +198,12 @@ void LabelOctree::keep_component_volumes() {
   for (int round = 0;; ++round) {
     std::vector<double> drift(size.size(), 0);
     std::vector<Moved> moved;
-    for (int l = 1; l < int(flat_.size()); ++l) {
-      const auto& n = cells_[size_t(l)];
-      for (int64_t k = 0; k < n[2]; ++k)
-        for (int64_t j = 0; j < n[1]; ++j)
-          for (int64_t i = 0; i < n[0]; ++i) {
-            if (state(l, i, j, k) != kLeaf || !flat(l, i, j, k)) continue;
-            const Pair p = pair_[size_t(l)][at(l, i, j, k)];
-            const double dv = coarse_volume_change(*v_, *this, l, {i, j, k}, p[0]);
-            const uint32_t ca = component_of(l, {i, j, k}, p[0]), cb = component_of(l, {i, j, k}, p[1]);
-            if (ca != none) drift[ca] += dv, moved.push_back({l, {i, j, k}, ca, dv});
-            if (cb != none) drift[cb] -= dv, moved.push_back({l, {i, j, k}, cb, -dv});
-          }
-    }
+    for_each_flat_leaf([&](int l, const std::array<int64_t, 3>& c, const Pair& p) {
+      const double dv = coarse_volume_change(*v_, *this, l, c, p[0]);
+      const uint32_t ca = component_of(l, c, p[0]), cb = component_of(l, c, p[1]);
+      if (ca != none) drift[ca] += dv, moved.push_back({l, c, ca, dv});
+      if (cb != none) drift[cb] -= dv, moved.push_back({l, c, cb, -dv});
+    });
     std::vector<double> excess(size.size(), 0);  // how much of its drift a component must shed
     bool any = false;
     for (size_t c = 0; c < size.size(); ++c)
@@ -241,6 +223,15 @@ void LabelOctree::keep_component_volumes() {
   }
 }
 
+// The leaf becomes internal, its children (level ≥ 1) leaves.
+void LabelOctree::split_leaf(int l, const std::array<int64_t, 3>& c) {
+  state_[size_t(l)][at(l, c[0], c[1], c[2])] = kInternal;
+  for (int ch = 0; ch < 8 && l >= 2; ++ch) {
+    const int64_t ci = 2 * c[0] + (ch & 1), cj = 2 * c[1] + ((ch >> 1) & 1), ck = 2 * c[2] + ((ch >> 2) & 1);
+    if (inside(l - 1, ci, cj, ck)) state_[size_t(l - 1)][at(l - 1, ci, cj, ck)] = kLeaf;
+  }
+}
+
 // Splits every leaf that is mixed and no candidate (any more), top-down, to voxel cells.
 void LabelOctree::split_unflagged_leaves() {
   for (int l = int(flat_.size()) - 1; l >= 1; --l) {
@@ -248,12 +239,7 @@ void LabelOctree::split_unflagged_leaves() {
     for (int64_t k = 0; k < n[2]; ++k)
       for (int64_t j = 0; j < n[1]; ++j)
         for (int64_t i = 0; i < n[0]; ++i) {
-          if (state(l, i, j, k) != kLeaf || label(l, i, j, k) != kLabelMixed || flat(l, i, j, k)) continue;
-          state_[size_t(l)][at(l, i, j, k)] = kInternal;
-          for (int ch = 0; ch < 8 && l >= 2; ++ch) {
-            const int64_t ci = 2 * i + (ch & 1), cj = 2 * j + ((ch >> 1) & 1), ck = 2 * k + ((ch >> 2) & 1);
-            if (inside(l - 1, ci, cj, ck)) state_[size_t(l - 1)][at(l - 1, ci, cj, ck)] = kLeaf;
-          }
+          if (state(l, i, j, k) == kLeaf && label(l, i, j, k) == kLabelMixed && !flat(l, i, j, k)) split_leaf(l, {i, j, k});
         }
   }
 }

@@ -67,6 +67,18 @@ class LabelOctree {
   void settle_flat_cells();
   void keep_component_volumes();
   void split_unflagged_leaves();
+  void split_leaf(int l, const std::array<int64_t, 3>& c);
+  // f(l, c, labels) for every two-label leaf.
+  template <class F>
+  void for_each_flat_leaf(F f) {
+    for (int l = 1; l < int(flat_.size()); ++l) {
+      const auto& n = cells_[size_t(l)];
+      for (int64_t k = 0; k < n[2]; ++k)
+        for (int64_t j = 0; j < n[1]; ++j)
+          for (int64_t i = 0; i < n[0]; ++i)
+            if (state(l, i, j, k) == kLeaf && flat(l, i, j, k)) f(l, std::array<int64_t, 3>{i, j, k}, pair_[size_t(l)][at(l, i, j, k)]);
+    }
+  }
   uint32_t component_of(int l, const std::array<int64_t, 3>& c, uint16_t label) const;
   uint32_t split_signature(int l, const std::array<int64_t, 3>& c) const;
   void choose_leaves(const SizeLimits* limits);
