@@ -29,7 +29,8 @@ struct MeshParams {
   size_t max_splits = 0;             // split-cell budget (0: LeafSet's default)
   // Adaptive leaf selection (paper §6; octree/leaf_selection.hpp): tolerance in voxels and size
   // limits. Tets and surfaces are adaptive by default; tol 0 and no size limit give the uniform
-  // mesh. Hexes stay uniform: an explicit tol or size limit with them is a usage Error.
+  // mesh. Hexes stay uniform: an explicit tol or size limit with them is a usage Error. Labels
+  // mode uses tol only when explicit (its two-label cells, label_octree.hpp), else 0.
   SelectionParams selection = default_selection();
   bool tol_explicit = false;  // --tol was given
   // --refine boxes in physical coordinates (x0 y0 z0 x1 y1 z1, largest edge in voxels) and the
