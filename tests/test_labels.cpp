@@ -646,6 +646,33 @@ TEST_CASE("labels: --tol keeps flat two-label cells coarse", "[labels]") {
   CHECK(interface_distance(m0, m, 1, 2) <= 0.5 + 1e-9);
   CHECK(interface_distance(m, m0, 1, 2) <= 0.5 + 1e-9);
 }
+// --min-size in labels mode: two-label cells up to that size merge by the topology tests alone
+// (samples connected per label and on their side of the coarse cut), whatever their cut distance.
+TEST_CASE("labels: --min-size merges two-label cells by the topology tests alone", "[labels]") {
+  const Volume v = tilted_slab(28, 3);
+  LabelOptions o;
+  o.smooth = 1;
+  const LabelVolume raw = make_label_volume(v, {}), lv = make_label_volume(v, o);
+  SelectionParams exact, tight, sized;
+  tight.tol = 0.05;
+  sized.tol = 0.05, sized.min_size = 4;
+  LabelMeshStats st_tight, st;
+  const Mesh m0 = mesh_labels(lv, nullptr, &exact), mt = mesh_labels(lv, &st_tight, &tight), m = mesh_labels(lv, &st, &sized);
+  INFO("two-label cells at tol 0.05: " << st_tight.counters["two_label_cells"] << ", with --min-size 4: "
+                                       << st.counters["two_label_cells"]);
+  CHECK(st.counters["two_label_cells"] > st_tight.counters["two_label_cells"]);
+  CHECK(m.num_tets() < mt.num_tets());
+  const auto f0 = check_labels_mesh(m0), f = check_labels_mesh(m);
+  REQUIRE(f.size() == 2);
+  for (int l : {1, 2}) {
+    CHECK(genera(f.at(l).check) == genera(f0.at(l).check));
+    CHECK(std::abs(f.at(l).volume - double(raw.voxels[size_t(l)])) <= 0.03 * double(raw.voxels[size_t(l)]));
+  }
+  CHECK(junctions(m) == junctions(m0));
+  const double d = std::max(interface_distance(m0, m, 1, 2), interface_distance(m, m0, 1, 2));
+  INFO("interface distance " << d);
+  CHECK(d <= 1.0);  // measured 0.18: the side test keeps the coarse cut close on a smooth interface
+}
 // With component biases (the lone voxel's), the two-label leaves may move no component's volume
 // by more than 1% of its samples (label_octree.hpp): at --tol 1 the slab's flat faces alone would
 // move it by more, and lose the leaves that move it most.

@@ -92,7 +92,7 @@ void parse_selection(const Args& args, MeshParams& p) {
 // --mode labels: no isovalue; tets or the interfaces alone; the label selection.
 MeshParams label_params_from(const Args& args, const std::string& command, MeshParams p) {
   for (const char* o : {"iso", "iso2", "below", "outer", "radius", "no-topology", "max-splits", "improve-effort", "error",
-                        "min-size", "no-pillow"})
+                        "no-pillow"})
     if (args.has(o)) throw usage_error(command + ": --" + o + " is not for --mode labels");
   const std::string el = args.get_choice("element", "tet", {"tet", "tri"});
   p.element = el == "tri" ? ElementType::tri : ElementType::tet;

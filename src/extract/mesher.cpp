@@ -47,9 +47,6 @@ void validate_params(const MeshParams& p) {
   if (p.region.mode == MeshMode::labels) {
     if (p.element != ElementType::tet && p.element != ElementType::tri)
       throw usage_error("--mode labels makes tets (--element tet) or the interfaces alone (--element tri)");
-    if (s.min_size > 0)
-      throw usage_error("--mode labels takes no --min-size: a cell with several labels is a voxel cell, or a "
-                        "two-label cell as --tol allows");
   }
 }
 

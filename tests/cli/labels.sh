@@ -93,7 +93,13 @@ a, b = (json.load(open(f)) for f in sys.argv[1:3])
 assert a["check"]["valid"] and b["check"]["valid"], (a["check"], b["check"])
 assert b["counts"]["tets"] < a["counts"]["tets"], (a["counts"], b["counts"])
 PYCODE
-expect_refusal "--min-size in labels mode" "${LAB[@]}" --mode labels --min-size 2
+"$IVMESH" mesh "${LAB[@]}" --mode labels --smooth-labels 1 --no-improve --min-size 4 -o "$tmp/ms.vtu" --report "$tmp/ms.json" --quiet \
+  || fail "labels --min-size 4 exited $?"
+"$PY" - "$tmp/ms.json" <<'PYCODE' || fail "labels --min-size 4 is not valid"
+import json, sys
+a = json.load(open(sys.argv[1]))
+assert a["check"]["valid"] and a["parameters"]["min_size_voxels"] == 4, (a["check"]["valid"], a["parameters"])
+PYCODE
 # The size options bound the uniform regions' cells: more tets, the same regions.
 "$IVMESH" mesh "${LAB[@]}" --mode labels --max-size 1 --refine 0,0,0,9,9,9 -o "$tmp/s.vtu" --report "$tmp/s.json" --quiet \
   || fail "labels --max-size exited $?"

@@ -112,6 +112,7 @@ bool CellTest::tet_fits(const CellTet& q) const {
         const size_t xu = index(u);
         const double du = at(Vec3(double(i), double(j), double(k)));
         if (du == du && (v_.label[xu] == a_ ? du < 0 : du > 0)) return false;  // the sample on the wrong side
+        if (std::isinf(tol_)) continue;  // --min-size: no distance bound, the side test alone
         for (const auto& o : kForward) {
           const P3 w{i + o[0], j + o[1], k + o[2]};
           if (!in_cell(w) || v_.label[index(w)] == v_.label[xu]) continue;

@@ -11,7 +11,8 @@
 // - every sample lies on its label's side of the coarse cut (d_c ≥ 0 for the first label, ≤ 0
 //   for the second);
 // - every fine cut point (the crossing on a Kuhn edge between the labels) lies within tol voxels
-//   of the coarse cut: |d_c(x)| / |∇d_c| ≤ tol in a coarse tet holding x.
+//   of the coarse cut: |d_c(x)| / |∇d_c| ≤ tol in a coarse tet holding x (tol infinite: cells
+//   at most --min-size voxels, where the first three alone decide).
 #pragma once
 #include <array>
 #include <cstdint>

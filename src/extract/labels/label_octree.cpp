@@ -48,7 +48,8 @@ LabelOctree::LabelOctree(const LabelVolume& labels, const SelectionParams* limit
   state_.resize(cells_.size());
   build_labels();
   tol_ = limits ? limits->tol : 0;
-  if (tol_ > 0) build_pairs();
+  min_size_ = limits ? limits->min_size : 0;
+  if (two_label_cells()) build_pairs();
   if (limits && limits->sized()) {
     check_size_field(*limits, labels.dims);
     choose_leaves(std::make_unique<SizeLimits>(*limits, cells_[0], top_).get());
@@ -56,7 +57,7 @@ LabelOctree::LabelOctree(const LabelVolume& labels, const SelectionParams* limit
     choose_leaves(nullptr);
   }
   balance();
-  if (tol_ > 0) settle_flat_cells(), keep_component_volumes();
+  if (two_label_cells()) settle_flat_cells(), keep_component_volumes();
 }
 
 uint16_t LabelOctree::voxel_label(int64_t i, int64_t j, int64_t k) const {
@@ -142,7 +143,7 @@ void LabelOctree::build_pairs() {
           pair_[size_t(l)][at(l, i, j, k)] = p;
           flat_[size_t(l)][at(l, i, j, k)] = valid(p[0]) && p[0] != p[1] && children_fit &&
                                              two_label_samples_fit(*v_, l, {i, j, k}, p[0], p[1]) &&
-                                             coarse_cut_within(*v_, nullptr, l, {i, j, k}, p[0], p[1], tol_);
+                                             coarse_cut_within(*v_, nullptr, l, {i, j, k}, p[0], p[1], cell_tol(l));
         }
   }
 }
@@ -156,7 +157,7 @@ void LabelOctree::settle_flat_cells() {
       uint32_t& passed = passed_[size_t(l)][at(l, c[0], c[1], c[2])];
       const uint32_t sig = split_signature(l, c);
       if (sig == passed) return;  // the same tets as when it passed
-      if (coarse_cut_within(*v_, this, l, c, p[0], p[1], tol_)) {
+      if (coarse_cut_within(*v_, this, l, c, p[0], p[1], cell_tol(l))) {
         passed = sig;
         return;
       }

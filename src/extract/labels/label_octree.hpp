@@ -11,6 +11,7 @@
 // follow from the level-l cells' states alone (edge_split, face_split): the face rule's input.
 #pragma once
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -92,7 +93,11 @@ class LabelOctree {
   std::vector<std::array<int64_t, 3>> cells_;
   std::vector<std::vector<uint16_t>> label_;  // levels ≥ 1 (index 0 unused)
   std::vector<std::vector<uint8_t>> state_;   // levels ≥ 1 (level-0 leaves: children of internal cells)
-  double tol_ = 0;
+  double tol_ = 0, min_size_ = 0;
+  bool two_label_cells() const { return tol_ > 0 || min_size_ > 0; }
+  // The cut distance a level-l two-label cell may keep: --tol, or any at most --min-size voxels
+  // (as the other modes' below_min: there only the topology tests decide).
+  double cell_tol(int l) const { return double(int64_t(1) << l) <= min_size_ ? HUGE_VAL : tol_; }
   // Levels 1..kMaxFlatLevel with a tolerance: each cell's labels when it has at most two
   // ({x, x}: uniform; kLabelMixed: more, or void), and whether it is a two-label leaf candidate.
   std::vector<std::vector<std::array<uint16_t, 2>>> pair_;
