@@ -76,12 +76,14 @@ std::vector<size_t> bad_worst_first(const std::vector<float>& q) {
   return bad;
 }
 
-// Contraction then flip rounds, each while it changes something and `budget` (of
-// st.topo_evaluations) lasts.
-// The tets whose edge ratio is above kRatioTarget, highest first (ties by index).
-std::vector<size_t> long_tets(const Context& c) {
+// The tets whose edge ratio is above kRatioTarget, highest first (ties by index). Such a tet's
+// ratio term is below ratio_weight / kRatioTarget, so only tets whose cached quality is at most
+// that (a hair more: rounding) are measured, not the whole mesh each round.
+std::vector<size_t> long_tets(const Context& c, const std::vector<float>& q) {
+  const float bound = float(c.frame.ratio_weight / kRatioTarget * (1 + 1e-6));
   std::vector<std::pair<double, size_t>> key;
-  for (size_t t = 0; t < c.m.num_tets(); ++t) {
+  for (size_t t = 0; t < q.size(); ++t) {
+    if (!(q[t] <= bound)) continue;
     const double r2 = tet_edge_ratio2(c.frame, c.m, t);
     if (r2 > kRatioTarget * kRatioTarget) key.push_back({-r2, t});
   }
@@ -91,9 +93,11 @@ std::vector<size_t> long_tets(const Context& c) {
   return out;
 }
 
+// Contraction then flip rounds, each while it changes something and `budget` (of
+// st.topo_evaluations) lasts.
 void topology_rounds(Context& c, std::vector<float>& q, size_t budget, int rounds, ImproveStats& st) {
   for (int round = 0; round < rounds && st.topo_evaluations < budget && c.frame.ratio_weight > 0; ++round) {
-    const ContractCounts n = ratio_contract_round(c, q, long_tets(c), budget - st.topo_evaluations);
+    const ContractCounts n = ratio_contract_round(c, q, long_tets(c, q), budget - st.topo_evaluations);
     st.topo_evaluations += n.evaluations;
     st.contracted += n.contracted;
     if (n.contracted == 0) break;
