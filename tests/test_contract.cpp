@@ -41,9 +41,9 @@ TEST_CASE("contract: a round on the raw torus keeps it valid, genus 1, and lifts
   Mesh m = mesh_volume(t.volume, p).mesh;
   const size_t vertices = m.num_vertices();
   Context c(m, t.volume, t.iso, t.iso);
-  std::vector<float> q(m.num_tets());
-  for (size_t i = 0; i < q.size(); ++i) q[i] = float(tet_objective(c.frame, m, i));
-  const float worst = *std::min_element(q.begin(), q.end());
+  std::vector<double> q(m.num_tets());
+  for (size_t i = 0; i < q.size(); ++i) q[i] = tet_objective(c.frame, m, i);
+  const double worst = *std::min_element(q.begin(), q.end());
   std::vector<size_t> bad;
   for (size_t i = 0; i < q.size(); ++i)
     if (q[i] < 0.3) bad.push_back(i);
@@ -58,8 +58,8 @@ TEST_CASE("contract: a round on the raw torus keeps it valid, genus 1, and lifts
   const nlohmann::json r = check_mesh(m, o);
   check_valid_mesh(r);
   CHECK(genus_list(r) == std::vector<int>{1});
-  float after = 1;
-  for (size_t i = 0; i < m.num_tets(); ++i) after = std::min(after, float(tet_objective(c.frame, m, i)));
+  double after = 1;
+  for (size_t i = 0; i < m.num_tets(); ++i) after = std::min(after, tet_objective(c.frame, m, i));
   CHECK(after >= worst);
   CHECK(r["iso_distance_vox"]["max"].get<double>() <= 0.25);
 }

@@ -159,10 +159,10 @@ double contraction_worst(const Context& c, uint32_t k, uint32_t r) {
   if (!may_remove(c, k, r)) return kNone;
   double before = 1e300, after = 1e300, ratio2 = c.ratio2_cap;
   for (const uint32_t* t = c.tets.begin(k); t != c.tets.end(k); ++t)
-    if (!holds(tet_of(c, *t), 4, r)) after = std::min(after, c.tet_q(*t));
+    if (!holds(tet_of(c, *t), 4, r)) after = std::min(after, c.cached_q(*t));
   before = after;
   for (const uint32_t* t = c.tets.begin(r); t != c.tets.end(r); ++t)
-    before = std::min(before, c.tet_q(*t)), ratio2 = std::max(ratio2, tet_edge_ratio2(c.frame, c.m, *t));
+    before = std::min(before, c.cached_q(*t)), ratio2 = std::max(ratio2, tet_edge_ratio2(c.frame, c.m, *t));
   for (const uint32_t* t = c.tets.begin(r); t != c.tets.end(r) && after > before; ++t) {
     const uint32_t* v = tet_of(c, *t);
     if (holds(v, 4, k)) continue;
@@ -183,12 +183,12 @@ double contraction_ratio2(const Context& c, uint32_t k, uint32_t r) {
   if (!may_remove(c, k, r)) return kNone;
   double q_before = 1e300, q_after = 1e300, r2_before = 0, r2_after = 0;
   for (const uint32_t* t = c.tets.begin(k); t != c.tets.end(k); ++t) {
-    const double q = c.tet_q(*t), r2 = tet_edge_ratio2(c.frame, c.m, *t);
+    const double q = c.cached_q(*t), r2 = tet_edge_ratio2(c.frame, c.m, *t);
     q_before = std::min(q_before, q), r2_before = std::max(r2_before, r2);
     if (!holds(tet_of(c, *t), 4, r)) q_after = std::min(q_after, q), r2_after = std::max(r2_after, r2);
   }
   for (const uint32_t* t = c.tets.begin(r); t != c.tets.end(r); ++t)
-    q_before = std::min(q_before, c.tet_q(*t)), r2_before = std::max(r2_before, tet_edge_ratio2(c.frame, c.m, *t));
+    q_before = std::min(q_before, c.cached_q(*t)), r2_before = std::max(r2_before, tet_edge_ratio2(c.frame, c.m, *t));
   const double floor = std::min(q_before, kTargetQuality);
   for (const uint32_t* t = c.tets.begin(r); t != c.tets.end(r); ++t) {
     const uint32_t* v = tet_of(c, *t);
@@ -260,7 +260,7 @@ Contraction best_ratio_contraction(const Context& c, size_t t) {
 }
 
 // Puts r onto k: their common tets and faces die (~0 first corner), the rest of r's take k.
-void apply(Context& c, std::vector<float>& q, uint32_t k, uint32_t r) {
+void apply(Context& c, std::vector<double>& q, uint32_t k, uint32_t r) {
   for (const uint32_t* t = c.tets.begin(r); t != c.tets.end(r); ++t) {
     uint32_t* v = &c.m.tets[4 * size_t(*t)];
     if (holds(v, 4, k)) {
@@ -268,7 +268,7 @@ void apply(Context& c, std::vector<float>& q, uint32_t k, uint32_t r) {
       continue;
     }
     std::replace(v, v + 4, r, k);
-    q[*t] = float(c.tet_q(*t));
+    q[*t] = c.tet_q(*t);
   }
   for (const uint32_t* f = c.tris.begin(r); f != c.tris.end(r); ++f) {
     uint32_t* v = &c.m.tris[3 * size_t(*f)];
@@ -296,9 +296,11 @@ void drop_dead_tris(Mesh& m) {
 namespace {
 
 template <class Best>
-ContractCounts contract_with(Context& c, std::vector<float>& q, const std::vector<size_t>& bad, size_t budget, Best best) {
+ContractCounts contract_with(Context& c, std::vector<double>& q, const std::vector<size_t>& bad, size_t budget, Best best) {
   ContractCounts n;
+  c.cached = &q;
   const std::vector<Contraction> found = search_in_blocks(c, bad, budget, n.evaluations, best);
+  c.cached = nullptr;
   std::vector<uint8_t> taken(c.m.num_vertices(), 0);
   auto star_verts = [&](uint32_t v, auto each) {
     for (const uint32_t* t = c.tets.begin(v); t != c.tets.end(v); ++t)
@@ -323,11 +325,11 @@ ContractCounts contract_with(Context& c, std::vector<float>& q, const std::vecto
 
 }  // namespace
 
-ContractCounts contract_round(Context& c, std::vector<float>& q, const std::vector<size_t>& bad, size_t budget) {
+ContractCounts contract_round(Context& c, std::vector<double>& q, const std::vector<size_t>& bad, size_t budget) {
   return contract_with(c, q, bad, budget, best_contraction);
 }
 
-ContractCounts ratio_contract_round(Context& c, std::vector<float>& q, const std::vector<size_t>& tets, size_t budget) {
+ContractCounts ratio_contract_round(Context& c, std::vector<double>& q, const std::vector<size_t>& tets, size_t budget) {
   return contract_with(c, q, tets, budget, best_ratio_contraction);
 }
 

@@ -25,7 +25,7 @@ struct ContractCounts {
 // One round over `bad` (worst first), as flip_round: each tet's best contraction found in
 // parallel, then those whose stars share no vertex with one already taken. Rewrites the tets,
 // boundary faces, q and the stars; removed vertices stay, unused, for drop_unused_vertices.
-ContractCounts contract_round(Context& c, std::vector<float>& q, const std::vector<size_t>& bad, size_t budget);
+ContractCounts contract_round(Context& c, std::vector<double>& q, const std::vector<size_t>& bad, size_t budget);
 
 // Tets whose edge ratio is above this (physical space) have their shortest edge contracted
 // where that lowers the stars' worst edge ratio (the goal is 5; the objective alone lets
@@ -35,7 +35,7 @@ inline constexpr double kRatioTarget = 5;
 // One round over `tets` (highest edge ratio first) as contract_round, each tet's shortest edge
 // contracted where its stars' worst edge ratio falls and their worst quality stays at least
 // min(what it was, kTargetQuality).
-ContractCounts ratio_contract_round(Context& c, std::vector<float>& q, const std::vector<size_t>& tets, size_t budget);
+ContractCounts ratio_contract_round(Context& c, std::vector<double>& q, const std::vector<size_t>& tets, size_t budget);
 
 // Lk(a) ∩ Lk(b) = Lk(ab), the boundary coned to a virtual vertex (for tests).
 bool link_condition(const Context& c, uint32_t a, uint32_t b);

@@ -32,7 +32,7 @@ bool has_edge(const Context& c, uint32_t p, uint32_t q) {
 
 bool improves(const Context& c, Flip& f) {
   double was = 1e300, ratio2 = c.ratio2_cap;
-  for (uint32_t t : f.gone) was = std::min(was, c.tet_q(t)), ratio2 = std::max(ratio2, tet_edge_ratio2(c.frame, c.m, t));
+  for (uint32_t t : f.gone) was = std::min(was, c.cached_q(t)), ratio2 = std::max(ratio2, tet_edge_ratio2(c.frame, c.m, t));
   f.made_q.clear();
   f.worst = 1e300;
   for (const auto& t : f.made) {
@@ -40,7 +40,7 @@ bool improves(const Context& c, Flip& f) {
     ++Context::evals;
     const double q = tet_objective(c.frame, p[0], p[1], p[2], p[3]);
     if (!(q > 0) || tet_edge_ratio2(c.frame, p[0], p[1], p[2], p[3]) > ratio2) return false;
-    f.made_q.push_back(float(q));
+    f.made_q.push_back(q);
     f.worst = std::min(f.worst, q);
   }
   return f.worst > was + 1e-9;
@@ -89,7 +89,7 @@ Flip best_flip(const Context& c, size_t t) {
 
 // Puts flip f into the mesh: its new tets in the slots of the old ones, then appended; slots left
 // over are marked dead (~0 in their first corner) for compact().
-void apply(Mesh& m, std::vector<float>& q, const Flip& f) {
+void apply(Mesh& m, std::vector<double>& q, const Flip& f) {
   const int32_t region = m.tet_region.empty() ? 0 : m.tet_region[f.gone[0]];
   for (size_t i = 0; i < std::max(f.gone.size(), f.made.size()); ++i) {
     if (i >= f.made.size()) {
@@ -110,7 +110,7 @@ void apply(Mesh& m, std::vector<float>& q, const Flip& f) {
 
 }  // namespace
 
-void drop_dead_tets(Mesh& m, std::vector<float>& q) {
+void drop_dead_tets(Mesh& m, std::vector<double>& q) {
   size_t n = 0;
   for (size_t t = 0; t < m.num_tets(); ++t) {
     if (m.tets[4 * t] == ~0u) continue;
@@ -125,10 +125,12 @@ void drop_dead_tets(Mesh& m, std::vector<float>& q) {
   if (!m.tet_region.empty()) m.tet_region.resize(n);
 }
 
-FlipCounts flip_round(Context& c, std::vector<float>& q, const std::vector<size_t>& bad, size_t budget) {
+FlipCounts flip_round(Context& c, std::vector<double>& q, const std::vector<size_t>& bad, size_t budget) {
   FlipCounts n;
   // A flip round may start a block with the budget exactly spent (budget + 1: "at most budget").
+  c.cached = &q;
   const std::vector<Flip> found = search_in_blocks(c, bad, budget + 1, n.evaluations, best_flip);
+  c.cached = nullptr;
   std::vector<uint8_t> taken(c.m.num_vertices(), 0);
   for (const Flip& f : found) {
     if (f.none()) continue;

@@ -21,7 +21,7 @@ inline constexpr size_t kMaxRing = 7;
 struct Flip {
   std::vector<uint32_t> gone;
   std::vector<std::array<uint32_t, 4>> made;
-  std::vector<float> made_q;
+  std::vector<double> made_q;
   double worst = -2;
   // Boundary faces rewritten (remove_boundary_edge): face index, new outward corners.
   std::vector<std::pair<uint32_t, std::array<uint32_t, 3>>> faces;
@@ -71,8 +71,8 @@ struct FlipCounts {
 // evaluations are spent (checked per block, on exact counts), so the result never depends on
 // threads.
 // Drops the tets marked dead (~0 in their first corner), in order, with their q and region.
-void drop_dead_tets(Mesh& m, std::vector<float>& q);
+void drop_dead_tets(Mesh& m, std::vector<double>& q);
 
-FlipCounts flip_round(Context& c, std::vector<float>& q, const std::vector<size_t>& bad, size_t budget);
+FlipCounts flip_round(Context& c, std::vector<double>& q, const std::vector<size_t>& bad, size_t budget);
 
 }  // namespace ivmesh::improve_detail

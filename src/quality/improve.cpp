@@ -42,16 +42,20 @@ constexpr double kBudgetPerTet = 16;
 // The same for contractions and flips, apart: smoothing may spend its own first.
 constexpr double kTopoBudgetPerTet = 16;
 
+// The cached qualities are exact (contraction and flips read them instead of evaluating again);
+// bad tets are chosen and ranked at float precision, where closer values are noise.
+float ranked(double q) { return float(q); }
+
 // Each tet's quality (slabs in parallel; each value depends on its tet alone), and the worst
 // squared edge ratio into c.ratio2_cap.
-std::vector<float> all_qualities(Context& c) {
+std::vector<double> all_qualities(Context& c) {
   const size_t nt = c.m.num_tets();
-  std::vector<float> q(nt);
+  std::vector<double> q(nt);
   const int slabs = std::max(1, std::min(thread_count(), int(nt / 65536)));
   std::vector<double> ratio2(static_cast<size_t>(slabs), 0.0);
   parallel_slabs(nt, slabs, [&](int s, size_t b, size_t e) {
     for (size_t t = b; t < e; ++t) {
-      q[t] = float(tet_objective(c.frame, c.m, t));
+      q[t] = tet_objective(c.frame, c.m, t);
       ratio2[size_t(s)] = std::max(ratio2[size_t(s)], tet_edge_ratio2(c.frame, c.m, t));
     }
   });
@@ -60,30 +64,33 @@ std::vector<float> all_qualities(Context& c) {
 }
 
 // The tets below the target among `tets`, their cached quality refreshed first.
-std::vector<size_t> refresh(const Context& c, std::vector<float>& q, const std::vector<size_t>& tets) {
+std::vector<size_t> refresh(const Context& c, std::vector<double>& q, const std::vector<size_t>& tets) {
   std::vector<size_t> bad;
   for (size_t t : tets)
-    if ((q[t] = float(c.tet_q(t))) < kTargetQuality) bad.push_back(t);
+    if (ranked(q[t] = c.tet_q(t)) < kTargetQuality) bad.push_back(t);
   return bad;
 }
 
 // The tets below the target, worst first (ties by index).
-std::vector<size_t> bad_worst_first(const std::vector<float>& q) {
+std::vector<size_t> bad_worst_first(const std::vector<double>& q) {
   std::vector<size_t> bad;
   for (size_t t = 0; t < q.size(); ++t)
-    if (q[t] < kTargetQuality) bad.push_back(t);
-  std::sort(bad.begin(), bad.end(), [&](size_t a, size_t b) { return q[a] < q[b] || (q[a] == q[b] && a < b); });
+    if (ranked(q[t]) < kTargetQuality) bad.push_back(t);
+  std::sort(bad.begin(), bad.end(), [&](size_t a, size_t b) {
+    const float qa = ranked(q[a]), qb = ranked(q[b]);
+    return qa < qb || (qa == qb && a < b);
+  });
   return bad;
 }
 
 // The tets whose edge ratio is above kRatioTarget, highest first (ties by index). Such a tet's
 // ratio term is below ratio_weight / kRatioTarget, so only tets whose cached quality is at most
 // that (a hair more: rounding) are measured, not the whole mesh each round.
-std::vector<size_t> long_tets(const Context& c, const std::vector<float>& q) {
+std::vector<size_t> long_tets(const Context& c, const std::vector<double>& q) {
   const float bound = float(c.frame.ratio_weight / kRatioTarget * (1 + 1e-6));
   std::vector<std::pair<double, size_t>> key;
   for (size_t t = 0; t < q.size(); ++t) {
-    if (!(q[t] <= bound)) continue;
+    if (!(ranked(q[t]) <= bound)) continue;
     const double r2 = tet_edge_ratio2(c.frame, c.m, t);
     if (r2 > kRatioTarget * kRatioTarget) key.push_back({-r2, t});
   }
@@ -95,7 +102,7 @@ std::vector<size_t> long_tets(const Context& c, const std::vector<float>& q) {
 
 // Contraction then flip rounds, each while it changes something and `budget` (of
 // st.topo_evaluations) lasts.
-void topology_rounds(Context& c, std::vector<float>& q, size_t budget, int rounds, ImproveStats& st) {
+void topology_rounds(Context& c, std::vector<double>& q, size_t budget, int rounds, ImproveStats& st) {
   for (int round = 0; round < rounds && st.topo_evaluations < budget && c.frame.ratio_weight > 0; ++round) {
     const ContractCounts n = ratio_contract_round(c, q, long_tets(c, q), budget - st.topo_evaluations);
     st.topo_evaluations += n.evaluations;
@@ -119,11 +126,11 @@ void topology_rounds(Context& c, std::vector<float>& q, size_t budget, int round
 }
 
 // The vertices of the bad tets, the one with the worst tet first (ties by index).
-std::vector<uint32_t> worst_first(const Context& c, const std::vector<float>& q, const std::vector<size_t>& bad) {
+std::vector<uint32_t> worst_first(const Context& c, const std::vector<double>& q, const std::vector<size_t>& bad) {
   std::vector<std::pair<float, uint32_t>> key;
   for (uint32_t v : vertices_of(bad, 4, [&](size_t t, int k) { return c.m.tets[4 * t + size_t(k)]; })) {
     float w = 2;
-    for (const uint32_t* t = c.tets.begin(v); t != c.tets.end(v); ++t) w = std::min(w, q[*t]);
+    for (const uint32_t* t = c.tets.begin(v); t != c.tets.end(v); ++t) w = std::min(w, ranked(q[*t]));
     key.push_back({w, v});
   }
   std::sort(key.begin(), key.end());
@@ -216,9 +223,9 @@ ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
                                   : Context(m, vol, o.iso1, o.iso2);
   if (m.has_label_pairs()) c.frame.ratio_weight = 0;
   st.fixed_features = c.roles.features;
-  std::vector<float> q = all_qualities(c);
-  st.worst_before = *std::min_element(q.begin(), q.end());
-  st.bad_before = size_t(std::count_if(q.begin(), q.end(), [](float x) { return x < kTargetQuality; }));
+  std::vector<double> q = all_qualities(c);
+  st.worst_before = ranked(*std::min_element(q.begin(), q.end()));
+  st.bad_before = size_t(std::count_if(q.begin(), q.end(), [](double x) { return ranked(x) < kTargetQuality; }));
   const int effort = o.effort == ImproveEffort::high ? kHighEffort : 1;
   const size_t budget = size_t(kBudgetPerTet * effort * double(m.num_tets()));
   const std::vector<uint32_t> projected = project_boundary(c, kTargetQuality);
@@ -253,8 +260,8 @@ ImproveStats improve_tets(Mesh& m, const Volume& vol, const ImproveOptions& o) {
   const std::vector<uint32_t> again = project_boundary(c, kTargetQuality);  // what the smoothing made room for
   st.projected += again.size();
   refresh(c, q, items_around(c.tets, again));
-  st.worst_after = *std::min_element(q.begin(), q.end());
-  st.bad_after = size_t(std::count_if(q.begin(), q.end(), [](float x) { return x < kTargetQuality; }));
+  st.worst_after = ranked(*std::min_element(q.begin(), q.end()));
+  st.bad_after = size_t(std::count_if(q.begin(), q.end(), [](double x) { return ranked(x) < kTargetQuality; }));
   if (st.contracted) drop_unused_vertices(m);
   return st;
 }

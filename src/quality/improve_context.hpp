@@ -35,6 +35,11 @@ struct Context {
   // whatever the threads): the work budget.
   static inline thread_local size_t evals = 0;
   double tet_q(size_t t) const { return ++evals, tet_objective(frame, m, t); }
+  // Each tet's quality where the mesh is now, while a contraction or flip round searches (the
+  // rounds' q, exact: kept up to date by every change); null: none. A read counts as an
+  // evaluation, so the budgets measure the tets looked at, as before the cache.
+  const std::vector<double>* cached = nullptr;
+  double cached_q(size_t t) const { return cached ? (++evals, (*cached)[t]) : tet_q(t); }
   double hex_q(size_t h) const { return ++evals, hex_objective(frame, m, h); }
   // The worst quality of v's tets (or hexes) where v is now; with a floor, any value ≤ floor as
   // soon as one element is at or below it (enough to reject a candidate).
