@@ -21,9 +21,10 @@ Vec3 ascent_direction(const Context& c, const Stars& star, Quality q, uint32_t v
   const Vec3 p = vpos(c.m, v);
   Vec3 dir;
   for (const uint32_t* t = star.begin(v); t != star.end(v); ++t) {
-    if (q(*t) > worst + kActive) continue;
-    Vec3 g;
-    const double here = q(*t);  // forward differences: h is tiny against the element
+    const double here = q(*t);
+    if (here > worst + kActive) continue;
+    ++Context::evals;  // `here` again: the budgets count it as before it was kept
+    Vec3 g;  // forward differences: h is tiny against the element
     for (int a = 0; a < 3; ++a) {
       Vec3 e;
       e[a] = h;

@@ -45,24 +45,28 @@ double mean_edge(const Context& c, uint32_t v) {
 }
 
 // Puts v's star in order of quality, worst first, so a candidate that spoils it is rejected at
-// the first tets looked at (star_min's floor).
-void worst_tets_first(Context& c, uint32_t v) {
+// the first tets looked at (star_min's floor). Returns the worst.
+double worst_tets_first(Context& c, uint32_t v) {
   std::vector<std::pair<double, uint32_t>> k;
   for (const uint32_t* t = c.tets.begin(v); t != c.tets.end(v); ++t) k.push_back({c.tet_q(*t), *t});
   std::sort(k.begin(), k.end());
   uint32_t* out = c.tets.list.data() + c.tets.start[v];
   for (const auto& e : k) *out++ = e.second;
+  return k.front().first;
 }
 
 }  // namespace
 
 bool smooth_vertex(Context& c, uint32_t v) {
   if (c.roles.role[v] == Role::fixed || c.tets.size(v) == 0) return false;
-  worst_tets_first(c, v);
+  const double start = worst_tets_first(c, v);  // the star's worst where v starts: not evaluated twice
+  bool started = false;
   const Context::Guard guard = c.guard(v);
   double floor = -1e300;  // the best so far: a candidate at or below it is rejected at its first such tet
   auto eval = [&](uint32_t u) {
-    const double q = c.star_min(u, floor);
+    double q = start;
+    if (started) q = c.star_min(u, floor);
+    else Context::evals += c.tets.size(u), started = true;  // counted as the star_min it stands for
     return Score{q > floor && !c.kept(u, guard) ? -2.0 : q};
   };
   BestPosition bp(c.m, v, eval);
