@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 
 #include "core/parallel.hpp"
 #include "quality/flips.hpp"
@@ -161,8 +162,10 @@ double contraction_worst(const Context& c, uint32_t k, uint32_t r) {
   for (const uint32_t* t = c.tets.begin(k); t != c.tets.end(k); ++t)
     if (!holds(tet_of(c, *t), 4, r)) after = std::min(after, c.cached_q(*t));
   before = after;
+  for (const uint32_t* t = c.tets.begin(r); t != c.tets.end(r); ++t) before = std::min(before, c.cached_q(*t));
+  if (!(after > before)) return kNone;  // the stars' worst survives: nothing to gain (the common case)
   for (const uint32_t* t = c.tets.begin(r); t != c.tets.end(r); ++t)
-    before = std::min(before, c.cached_q(*t)), ratio2 = std::max(ratio2, tet_edge_ratio2(c.frame, c.m, *t));
+    ratio2 = std::max(ratio2, tet_edge_ratio2(c.frame, c.m, *t));
   for (const uint32_t* t = c.tets.begin(r); t != c.tets.end(r) && after > before; ++t) {
     const uint32_t* v = tet_of(c, *t);
     if (holds(v, 4, k)) continue;
@@ -203,16 +206,33 @@ double contraction_ratio2(const Context& c, uint32_t k, uint32_t r) {
   return r2_after;
 }
 
-// The mean physical length of the edges at a and at b.
-double mean_edge(const Context& c, uint32_t a, uint32_t b) {
-  double sum = 0;
-  size_t n = 0;
-  for (uint32_t v : {a, b})
-    for (const uint32_t* t = c.tets.begin(v); t != c.tets.end(v); ++t)
+// The physical lengths of the edges at each vertex, summed over its tets (3 per tet), each found
+// once per round when first asked (the mesh does not change while a round searches; threads that
+// meet at a vertex store the same sum).
+class EdgeSums {
+ public:
+  explicit EdgeSums(const Context& c) : c_(c), sum_(c.m.num_vertices(), -1.0) {}
+  double at(uint32_t v) const {
+    std::atomic_ref<double> slot(sum_[v]);
+    double s = slot.load(std::memory_order_relaxed);
+    if (s >= 0) return s;
+    s = 0;
+    for (const uint32_t* t = c_.tets.begin(v); t != c_.tets.end(v); ++t)
       for (int k = 0; k < 4; ++k)
-        if (tet_of(c, *t)[k] != v) sum += norm(c.frame.apply(vpos(c.m, tet_of(c, *t)[k]) - vpos(c.m, v))), ++n;
-  return n ? sum / double(n) : 0.0;
-}
+        if (tet_of(c_, *t)[k] != v) s += norm(c_.frame.apply(vpos(c_.m, tet_of(c_, *t)[k]) - vpos(c_.m, v)));
+    slot.store(s, std::memory_order_relaxed);
+    return s;
+  }
+  // The mean physical length of the edges at a and at b.
+  double mean(uint32_t a, uint32_t b) const {
+    const size_t n = 3 * (c_.tets.size(a) + c_.tets.size(b));
+    return n ? (at(a) + at(b)) / double(n) : 0.0;
+  }
+
+ private:
+  const Context& c_;
+  mutable std::vector<double> sum_;  // −1: not yet
+};
 
 struct Contraction {
   uint32_t keep = 0, gone = 0;
@@ -221,7 +241,7 @@ struct Contraction {
 
 // Tet t's best contraction among its short edges: under kShort of its longest edge (cheap, first)
 // and of the mean edge at their ends.
-Contraction best_contraction(const Context& c, size_t t) {
+Contraction best_contraction(const Context& c, size_t t, const EdgeSums& edges) {
   static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
   Contraction best;
   const uint32_t* v = tet_of(c, uint32_t(t));
@@ -230,7 +250,9 @@ Contraction best_contraction(const Context& c, size_t t) {
     longest = std::max(longest, len[e] = norm(c.frame.apply(vpos(c.m, v[kEdges[e][0]]) - vpos(c.m, v[kEdges[e][1]]))));
   for (int e = 0; e < 6; ++e) {
     const uint32_t a = v[kEdges[e][0]], b = v[kEdges[e][1]];
-    if (len[e] >= kShort * longest || len[e] >= kShort * mean_edge(c, a, b)) continue;
+    if (len[e] >= kShort * longest || (!may_remove(c, a, b) && !may_remove(c, b, a)) ||
+        len[e] >= kShort * edges.mean(a, b))
+      continue;
     for (const auto& [k, r] : {std::pair{a, b}, std::pair{b, a}}) {
       const double w = contraction_worst(c, k, r);
       if (w > best.worst) best = {k, r, w};
@@ -241,7 +263,7 @@ Contraction best_contraction(const Context& c, size_t t) {
 
 // Tet t's best contraction of its shortest edge by the edge ratio (contraction_ratio2, the lower
 // the better; its inverse is the score, larger better as for best_contraction).
-Contraction best_ratio_contraction(const Context& c, size_t t) {
+Contraction best_ratio_contraction(const Context& c, size_t t, const EdgeSums&) {
   static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
   const uint32_t* v = tet_of(c, uint32_t(t));
   int shortest = 0;
@@ -299,7 +321,9 @@ template <class Best>
 ContractCounts contract_with(Context& c, std::vector<double>& q, const std::vector<size_t>& bad, size_t budget, Best best) {
   ContractCounts n;
   c.cached = &q;
-  const std::vector<Contraction> found = search_in_blocks(c, bad, budget, n.evaluations, best);
+  const EdgeSums edges(c);
+  const std::vector<Contraction> found =
+      search_in_blocks(c, bad, budget, n.evaluations, [&](const Context& cc, size_t t) { return best(cc, t, edges); });
   c.cached = nullptr;
   std::vector<uint8_t> taken(c.m.num_vertices(), 0);
   auto star_verts = [&](uint32_t v, auto each) {
