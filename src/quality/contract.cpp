@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <tuple>
 
 #include "core/parallel.hpp"
 #include "quality/flips.hpp"
@@ -155,9 +156,9 @@ bool faces_ok(const Context& c, uint32_t k, uint32_t r) {
 }
 
 // The worst quality of the two stars after r goes onto k, kNone when that is not allowed or no
-// better than before.
-double contraction_worst(const Context& c, uint32_t k, uint32_t r) {
-  if (!may_remove(c, k, r)) return kNone;
+// better than before. `link`: the link condition of the edge if known (it is symmetric), else −1;
+// set when found.
+double contraction_worst(const Context& c, uint32_t k, uint32_t r, int& link) {
   double before = 1e300, after = 1e300, ratio2 = c.ratio2_cap;
   for (const uint32_t* t = c.tets.begin(k); t != c.tets.end(k); ++t)
     if (!holds(tet_of(c, *t), 4, r)) after = std::min(after, c.cached_q(*t));
@@ -175,8 +176,9 @@ double contraction_worst(const Context& c, uint32_t k, uint32_t r) {
     if (!(q > 0) || tet_edge_ratio2(c.frame, p[0], p[1], p[2], p[3]) > ratio2) return kNone;
     after = std::min(after, q);
   }
-  if (!(after > before + 1e-9) || !faces_ok(c, k, r) || !link_condition(c, k, r)) return kNone;
-  return after;
+  if (!(after > before + 1e-9) || !faces_ok(c, k, r)) return kNone;
+  if (link < 0) link = link_condition(c, k, r);
+  return link ? after : kNone;
 }
 
 // For a tet too long for its shortest edge: the worst squared edge ratio of the two stars after r
@@ -250,11 +252,11 @@ Contraction best_contraction(const Context& c, size_t t, const EdgeSums& edges) 
     longest = std::max(longest, len[e] = norm(c.frame.apply(vpos(c.m, v[kEdges[e][0]]) - vpos(c.m, v[kEdges[e][1]]))));
   for (int e = 0; e < 6; ++e) {
     const uint32_t a = v[kEdges[e][0]], b = v[kEdges[e][1]];
-    if (len[e] >= kShort * longest || (!may_remove(c, a, b) && !may_remove(c, b, a)) ||
-        len[e] >= kShort * edges.mean(a, b))
-      continue;
-    for (const auto& [k, r] : {std::pair{a, b}, std::pair{b, a}}) {
-      const double w = contraction_worst(c, k, r);
+    const bool a_onto_b = may_remove(c, b, a), b_onto_a = may_remove(c, a, b);
+    if (len[e] >= kShort * longest || !(a_onto_b || b_onto_a) || len[e] >= kShort * edges.mean(a, b)) continue;
+    int link = -1;
+    for (const auto& [k, r, ok] : {std::tuple{a, b, b_onto_a}, std::tuple{b, a, a_onto_b}}) {
+      const double w = ok ? contraction_worst(c, k, r, link) : kNone;
       if (w > best.worst) best = {k, r, w};
     }
   }
