@@ -231,6 +231,8 @@ int cmd_bench(const std::vector<std::string>& argv) {
   // The cost bound for the quality stage: at most the extraction's time (1 or less).
   if (best.count("improve") && best.count("extract") && best["extract"] > 0)
     j["improve_vs_extract"] = best["improve"] / best["extract"];
+  if (best_cpu.count("improve") && best_cpu.count("extract") && best_cpu["extract"] > 0)
+    j["improve_vs_extract_cpu"] = best_cpu["improve"] / best_cpu["extract"];
   j["octree_ms"] = chosen.ms;
   j["octree_voxels_per_s"] = chosen.ms > 0 ? voxels / (chosen.ms / 1000.0) : 0.0;
   for (auto& [k, v] : chosen.host_ms) j["octree_stages_ms"][k] = v;
@@ -281,6 +283,10 @@ int cmd_bench(const std::vector<std::string>& argv) {
   }
   std::printf("  %-10s %10.1f %14.3g voxels/s; %zu elements (%zu tets)\n", "total", best["total"],
               j["voxels_per_s"].get<double>(), elements, tets);
+  if (j.contains("improve_vs_extract"))  // the bound: improve at most extract
+    std::printf("  improve vs extract: %.1f / %.1f ms (%.2fx), cpu %.1f / %.1f ms (%.2fx); bound 1x\n", best["improve"],
+                best["extract"], j["improve_vs_extract"].get<double>(), best_cpu["improve"], best_cpu["extract"],
+                j.value("improve_vs_extract_cpu", 0.0));
   std::printf("  octree build + error + QEF, all levels, on %s (%s): %.1f ms, %.3g voxels/s\n",
               j["backend"].get<std::string>().c_str(), j["device"].get<std::string>().c_str(), chosen.ms,
               j["octree_voxels_per_s"].get<double>());

@@ -68,4 +68,17 @@ bad "unreadable input" "$tmp/ph.nrrd" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --i
 bad "unknown effort" "$tmp/raw.vtu" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --iso 0 --improve-effort max
 bad "missing input" "$tmp/none.vtu" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --iso 0
 bad "--no-pillow for tets" "$tmp/raw.vtu" "$tmp/bad.vtu" --volume "$tmp/ph.nrrd" --iso 0 --no-pillow
+
+# bench puts the improvement's time beside the extraction's (the issue's cost bound), wall and CPU.
+"$IVMESH" bench --phantom 33 --repeat 1 > "$tmp/bench.txt" 2>&1 || fail "bench: exit $?"
+grep -Eq '^  improve vs extract: [0-9.]+ / [0-9.]+ ms \([0-9.]+x\), cpu [0-9.]+ / [0-9.]+ ms \([0-9.]+x\)' "$tmp/bench.txt" ||
+  fail "bench: no improve vs extract line: $(grep -i improve "$tmp/bench.txt")"
+"$IVMESH" bench --phantom 33 --repeat 1 --json > "$tmp/bench.json" 2> /dev/null || fail "bench --json: exit $?"
+"$PY" - "$tmp/bench.json" <<'PYCODE' || fail "bench --json: improve against extract"
+import json, sys
+b = json.load(open(sys.argv[1]))
+s = b["stages"]
+assert abs(b["improve_vs_extract"] - s["improve"]["ms"] / s["extract"]["ms"]) < 1e-9, b["improve_vs_extract"]
+assert abs(b["improve_vs_extract_cpu"] - s["improve"]["cpu_ms"] / s["extract"]["cpu_ms"]) < 1e-9, b["improve_vs_extract_cpu"]
+PYCODE
 cli_finish
