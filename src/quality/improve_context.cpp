@@ -16,9 +16,14 @@ Context::Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, Ver
       tets(build_stars(mesh.num_vertices(), mesh.tets, 4)), tris(build_stars(mesh.num_vertices(), mesh.tris, 3)),
       hexes(build_stars(mesh.num_vertices(), mesh.hexes, 8)) {}
 
-double Context::star_min(uint32_t v, double floor) const {
-  double q = 1e300;
-  for (const uint32_t* t = tets.begin(v); t != tets.end(v) && q > floor; ++t) q = std::min(q, tet_q(*t));
+double Context::star_min(uint32_t v, double floor, double* ratio2) const {
+  double q = 1e300, r2 = 0;
+  for (const uint32_t* t = tets.begin(v); t != tets.end(v) && q > floor; ++t) {
+    double r = 0;
+    q = std::min(q, ratio2 ? (++evals, tet_objective(frame, m, *t, r)) : tet_q(*t));
+    r2 = std::max(r2, r);
+  }
+  if (ratio2) *ratio2 = r2;
   for (const uint32_t* h = hexes.begin(v); h != hexes.end(v) && q > floor; ++h) q = std::min(q, hex_q(*h));
   return q;
 }
@@ -54,8 +59,8 @@ Context::Guard Context::guard(uint32_t v) const {
   return g;
 }
 
-bool Context::kept(uint32_t v, const Guard& g) const {
-  if (!faces_kept(v, g.normals) || star_ratio2(v) > g.ratio2_limit) return false;
+bool Context::kept(uint32_t v, const Guard& g, double ratio2) const {
+  if (!faces_kept(v, g.normals) || (ratio2 >= 0 ? ratio2 : star_ratio2(v)) > g.ratio2_limit) return false;
   for (size_t i = 0; i < g.pairs.size(); ++i)
     if (cosine(tri_normal(m, g.pairs[i].first), tri_normal(m, g.pairs[i].second)) < std::min(g.pair_cos[i], kFoldCos))
       return false;

@@ -43,7 +43,8 @@ struct Context {
   double hex_q(size_t h) const { return ++evals, hex_objective(frame, m, h); }
   // The worst quality of v's tets (or hexes) where v is now; with a floor, any value ≤ floor as
   // soon as one element is at or below it (enough to reject a candidate).
-  double star_min(uint32_t v, double floor = -1e300) const;
+  // ratio2, if given: star_ratio2(v) as well, when the value returned is above floor (all looked at).
+  double star_min(uint32_t v, double floor = -1e300, double* ratio2 = nullptr) const;
   // The worst squared edge ratio of v's tets where v is now.
   double star_ratio2(uint32_t v) const;
   // What a move of v must keep: no boundary face turned over, no pair of adjacent boundary faces
@@ -58,7 +59,8 @@ struct Context {
     std::vector<double> pair_cos;                      // the cosine between their normals
   };
   Guard guard(uint32_t v) const;
-  bool kept(uint32_t v, const Guard& g) const;
+  // star_ratio2: v's, if known (≥ 0).
+  bool kept(uint32_t v, const Guard& g, double star_ratio2 = -1) const;
   // The part of d along v's allowed directions at its place: all for interior vertices, the
   // tangent plane of the isosurface or the cap plane for boundary ones.
   Vec3 tangential(uint32_t v, Vec3 d) const;

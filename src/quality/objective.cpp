@@ -19,7 +19,10 @@ Frame::Frame(const Volume& vol) {
   sign = vol.transform_determinant() < 0 ? -1.0 : 1.0;
 }
 
-double tet_objective(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
+namespace {
+
+// tet_objective, and when ratio2 is given the tet's squared edge ratio there.
+double objective(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d, double* ratio2) {
   a = f.apply(a), b = f.apply(b), c = f.apply(c), d = f.apply(d);
   const Vec3 ab = b - a, ac = c - a, ad = d - a, bc = c - b, bd = d - b, cd = d - c;
   const double v6 = f.sign * dot(cross(ab, ac), ad);
@@ -30,6 +33,8 @@ double tet_objective(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
   const double s[6] = {std::sqrt(l[0]) / (n2 * n3), std::sqrt(l[1]) / (n1 * n3), std::sqrt(l[2]) / (n1 * n2),
                        std::sqrt(l[3]) / (n0 * n3), std::sqrt(l[4]) / (n0 * n2), std::sqrt(l[5]) / (n0 * n1)};
   const double sum = l[0] + l[1] + l[2] + l[3] + l[4] + l[5];
+  const double lo = *std::min_element(l, l + 6), hi = *std::max_element(l, l + 6);
+  if (ratio2) *ratio2 = lo > 0 ? hi / lo : 1e300;  // as tet_edge_ratio2
   if (!(n0 * n1 * n2 * n3 > 0) || !(sum > 0)) return v6 > 0 ? 0.0 : std::min(v6, 0.0);
   const double min_sine = v6 * *std::min_element(s, s + 6) / kRegularSine;
   if (v6 <= 0) return std::max(-1.0, min_sine);
@@ -37,13 +42,21 @@ double tet_objective(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
   const double jl_cubed = 1728.0 * 0.25 * v6 * v6 / (sum * sum * sum);
   const double q = min_sine * min_sine * min_sine <= jl_cubed ? min_sine : std::cbrt(jl_cubed);
   if (!(f.ratio_weight > 0)) return q;
-  const double lo = *std::min_element(l, l + 6), hi = *std::max_element(l, l + 6);
   return std::min(q, f.ratio_weight * std::sqrt(lo / hi));
 }
 
+}  // namespace
+
+double tet_objective(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d) { return objective(f, a, b, c, d, nullptr); }
+
 double tet_objective(const Frame& f, const Mesh& m, size_t t) {
   const uint32_t* q = &m.tets[4 * t];
-  return tet_objective(f, vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]));
+  return objective(f, vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]), nullptr);
+}
+
+double tet_objective(const Frame& f, const Mesh& m, size_t t, double& ratio2) {
+  const uint32_t* q = &m.tets[4 * t];
+  return objective(f, vpos(m, q[0]), vpos(m, q[1]), vpos(m, q[2]), vpos(m, q[3]), &ratio2);
 }
 
 double hex_corner_quality(const std::array<Vec3, 8>& p, double sign) {

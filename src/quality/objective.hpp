@@ -38,6 +38,8 @@ struct Frame {
 double tet_objective(const Frame& f, Vec3 a, Vec3 b, Vec3 c, Vec3 d);
 // The same for tet t of the mesh.
 double tet_objective(const Frame& f, const Mesh& m, size_t t);
+// The same, with tet_edge_ratio2 of the tet into ratio2 (from the same edge lengths, the same value).
+double tet_objective(const Frame& f, const Mesh& m, size_t t, double& ratio2);
 // Hexes: the scaled Jacobian of hex h (VTK order) in physical space, as the checker measures it:
 // the minimum over the 8 corners of det(e1, e2, e3) / (|e1||e2||e3|); 1 for a box, ≤ 0 inverted.
 // A twisted hex can have all 8 corners positive and the central tet of a 5-tet split (which

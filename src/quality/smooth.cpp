@@ -64,10 +64,10 @@ bool smooth_vertex(Context& c, uint32_t v) {
   const Context::Guard guard = c.guard(v);
   double floor = -1e300;  // the best so far: a candidate at or below it is rejected at its first such tet
   auto eval = [&](uint32_t u) {
-    double q = start;
-    if (started) q = c.star_min(u, floor);
+    double q = start, ratio2 = -1;  // the star's worst edge ratio, found with q
+    if (started) q = c.star_min(u, floor, &ratio2);
     else Context::evals += c.tets.size(u), started = true;  // counted as the star_min it stands for
-    return Score{q > floor && !c.kept(u, guard) ? -2.0 : q};
+    return Score{q > floor && !c.kept(u, guard, ratio2) ? -2.0 : q};
   };
   BestPosition bp(c.m, v, eval);
   auto try_at = [&](Vec3 p) {
