@@ -15,13 +15,15 @@ inline constexpr double kActive = 0.02;
 inline constexpr int kAscentSteps = 4;  // ascent iterations per vertex
 inline constexpr int kLineSteps = 5;    // halvings of the step, from a quarter of the star's mean edge
 
-// The ascent direction at v over the active elements of `star` (q(e) their quality where v is now).
+// The ascent direction at v over the active elements of `star` (q(e) their quality where v is now;
+// `known`, if given, holds those values in star order, each read counted as an evaluation).
 template <class Quality>
-Vec3 ascent_direction(const Context& c, const Stars& star, Quality q, uint32_t v, double worst, double h) {
+Vec3 ascent_direction(const Context& c, const Stars& star, Quality q, uint32_t v, double worst, double h,
+                      const std::vector<double>* known) {
   const Vec3 p = vpos(c.m, v);
   Vec3 dir;
   for (const uint32_t* t = star.begin(v); t != star.end(v); ++t) {
-    const double here = q(*t);
+    const double here = known ? (++Context::evals, (*known)[size_t(t - star.begin(v))]) : q(*t);
     if (here > worst + kActive) continue;
     ++Context::evals;  // `here` again: the budgets count it as before it was kept
     Vec3 g;  // forward differences: h is tiny against the element
@@ -39,12 +41,14 @@ Vec3 ascent_direction(const Context& c, const Stars& star, Quality q, uint32_t v
 }
 
 // Up to kAscentSteps ascent steps from bp.best (a BestPosition whose score has `worst`), each
-// candidate through try_at; v ends at bp.best.
+// candidate through try_at; v ends at bp.best. `known`: the star's values at bp.best, if the
+// caller keeps them (ascent_direction).
 template <class Quality, class BestPos, class TryAt>
-void ascend(const Context& c, const Stars& star, Quality q, uint32_t v, double scale, BestPos& bp, TryAt try_at) {
+void ascend(const Context& c, const Stars& star, Quality q, uint32_t v, double scale, BestPos& bp, TryAt try_at,
+            const std::vector<double>* known = nullptr) {
   for (int it = 0; it < kAscentSteps; ++it) {
     const Vec3 here = bp.best;
-    const Vec3 d = ascent_direction(c, star, q, v, bp.score.worst, 1e-5 * scale);
+    const Vec3 d = ascent_direction(c, star, q, v, bp.score.worst, 1e-5 * scale, known);
     const double l = norm(d);
     if (!(l > 0)) break;
     const double before = bp.score.worst;

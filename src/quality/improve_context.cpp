@@ -16,12 +16,13 @@ Context::Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, Ver
       tets(build_stars(mesh.num_vertices(), mesh.tets, 4)), tris(build_stars(mesh.num_vertices(), mesh.tris, 3)),
       hexes(build_stars(mesh.num_vertices(), mesh.hexes, 8)) {}
 
-double Context::star_min(uint32_t v, double floor, double* ratio2) const {
+double Context::star_min(uint32_t v, double floor, double* ratio2, double* each) const {
   double q = 1e300, r2 = 0;
   for (const uint32_t* t = tets.begin(v); t != tets.end(v) && q > floor; ++t) {
     double r = 0;
-    q = std::min(q, ratio2 ? (++evals, tet_objective(frame, m, *t, r)) : tet_q(*t));
-    r2 = std::max(r2, r);
+    const double here = ratio2 ? (++evals, tet_objective(frame, m, *t, r)) : tet_q(*t);
+    if (each) each[t - tets.begin(v)] = here;
+    q = std::min(q, here), r2 = std::max(r2, r);
   }
   if (ratio2) *ratio2 = r2;
   for (const uint32_t* h = hexes.begin(v); h != hexes.end(v) && q > floor; ++h) q = std::min(q, hex_q(*h));

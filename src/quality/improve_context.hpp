@@ -43,8 +43,9 @@ struct Context {
   double hex_q(size_t h) const { return ++evals, hex_objective(frame, m, h); }
   // The worst quality of v's tets (or hexes) where v is now; with a floor, any value ≤ floor as
   // soon as one element is at or below it (enough to reject a candidate).
-  // ratio2, if given: star_ratio2(v) as well, when the value returned is above floor (all looked at).
-  double star_min(uint32_t v, double floor = -1e300, double* ratio2 = nullptr) const;
+  // ratio2 and each, if given: star_ratio2(v) and each tet's quality in star order as well, when
+  // the value returned is above floor (all looked at).
+  double star_min(uint32_t v, double floor = -1e300, double* ratio2 = nullptr, double* each = nullptr) const;
   // The worst squared edge ratio of v's tets where v is now.
   double star_ratio2(uint32_t v) const;
   // What a move of v must keep: no boundary face turned over, no pair of adjacent boundary faces

@@ -45,13 +45,15 @@ double mean_edge(const Context& c, uint32_t v) {
 }
 
 // Puts v's star in order of quality, worst first, so a candidate that spoils it is rejected at
-// the first tets looked at (star_min's floor). Returns the worst.
-double worst_tets_first(Context& c, uint32_t v) {
+// the first tets looked at (star_min's floor). Returns the worst; their qualities, in the new
+// order, into `q`.
+double worst_tets_first(Context& c, uint32_t v, std::vector<double>& q) {
   std::vector<std::pair<double, uint32_t>> k;
   for (const uint32_t* t = c.tets.begin(v); t != c.tets.end(v); ++t) k.push_back({c.tet_q(*t), *t});
   std::sort(k.begin(), k.end());
   uint32_t* out = c.tets.list.data() + c.tets.start[v];
-  for (const auto& e : k) *out++ = e.second;
+  q.clear();
+  for (const auto& e : k) *out++ = e.second, q.push_back(e.first);
   return k.front().first;
 }
 
@@ -59,24 +61,29 @@ double worst_tets_first(Context& c, uint32_t v) {
 
 bool smooth_vertex(Context& c, uint32_t v) {
   if (c.roles.role[v] == Role::fixed || c.tets.size(v) == 0) return false;
-  const double start = worst_tets_first(c, v);  // the star's worst where v starts: not evaluated twice
+  // The star's qualities at the best place so far (first where v starts), for the ascent's
+  // direction, and at the candidate last scored: so neither is evaluated twice.
+  std::vector<double> at_best, at_candidate(c.tets.size(v));
+  const double start = worst_tets_first(c, v, at_best);
   bool started = false;
   const Context::Guard guard = c.guard(v);
   double floor = -1e300;  // the best so far: a candidate at or below it is rejected at its first such tet
   auto eval = [&](uint32_t u) {
     double q = start, ratio2 = -1;  // the star's worst edge ratio, found with q
-    if (started) q = c.star_min(u, floor, &ratio2);
+    if (started) q = c.star_min(u, floor, &ratio2, at_candidate.data());
     else Context::evals += c.tets.size(u), started = true;  // counted as the star_min it stands for
     return Score{q > floor && !c.kept(u, guard, ratio2) ? -2.0 : q};
   };
   BestPosition bp(c.m, v, eval);
   auto try_at = [&](Vec3 p) {
     floor = bp.score.worst;
-    if (c.constrain(v, p)) bp.consider(p);
+    if (!c.constrain(v, p)) return;
+    bp.consider(p);
+    if (bp.score.worst > floor) at_best.swap(at_candidate);  // taken: all its tets were looked at
   };
   try_at(laplacian(c, v));
   set_pos(c.m, v, bp.best);
-  ascend(c, c.tets, [&](uint32_t t) { return c.tet_q(t); }, v, mean_edge(c, v), bp, try_at);
+  ascend(c, c.tets, [&](uint32_t t) { return c.tet_q(t); }, v, mean_edge(c, v), bp, try_at, &at_best);
   return !(bp.best == bp.start);
 }
 
