@@ -55,8 +55,9 @@ std::vector<double> all_qualities(Context& c) {
   std::vector<double> ratio2(static_cast<size_t>(slabs), 0.0);
   parallel_slabs(nt, slabs, [&](int s, size_t b, size_t e) {
     for (size_t t = b; t < e; ++t) {
-      q[t] = tet_objective(c.frame, c.m, t);
-      ratio2[size_t(s)] = std::max(ratio2[size_t(s)], tet_edge_ratio2(c.frame, c.m, t));
+      double r2 = 0;
+      q[t] = tet_objective(c.frame, c.m, t, r2);
+      ratio2[size_t(s)] = std::max(ratio2[size_t(s)], r2);
     }
   });
   c.ratio2_cap = *std::max_element(ratio2.begin(), ratio2.end());

@@ -44,8 +44,8 @@ double cosine(Vec3 a, Vec3 b) {
 
 }  // namespace
 
-Context::Guard Context::guard(uint32_t v) const {
-  Guard g{face_normals(v), std::max(star_ratio2(v), ratio2_cap), {}, {}};
+Context::Guard Context::guard(uint32_t v, double ratio2) const {
+  Guard g{face_normals(v), std::max(ratio2 >= 0 ? ratio2 : star_ratio2(v), ratio2_cap), {}, {}};
   for (const uint32_t* f = tris.begin(v); f != tris.end(v); ++f)
     for (int e = 0; e < 3; ++e) {  // the faces across each edge of f
       const uint32_t a = m.tris[3 * size_t(*f) + size_t(e)], b = m.tris[3 * size_t(*f) + size_t(e + 1) % 3];

@@ -59,7 +59,8 @@ struct Context {
     std::vector<std::pair<uint32_t, uint32_t>> pairs;  // v's boundary faces and their neighbours
     std::vector<double> pair_cos;                      // the cosine between their normals
   };
-  Guard guard(uint32_t v) const;
+  // star_ratio2: v's, if known (≥ 0).
+  Guard guard(uint32_t v, double star_ratio2 = -1) const;
   // star_ratio2: v's, if known (≥ 0).
   bool kept(uint32_t v, const Guard& g, double star_ratio2 = -1) const;
   // The part of d along v's allowed directions at its place: all for interior vertices, the

@@ -46,10 +46,15 @@ double mean_edge(const Context& c, uint32_t v) {
 
 // Puts v's star in order of quality, worst first, so a candidate that spoils it is rejected at
 // the first tets looked at (star_min's floor). Returns the worst; their qualities, in the new
-// order, into `q`.
-double worst_tets_first(Context& c, uint32_t v, std::vector<double>& q) {
+// order, into `q`, and the star's worst squared edge ratio into ratio2.
+double worst_tets_first(Context& c, uint32_t v, std::vector<double>& q, double& ratio2) {
   std::vector<std::pair<double, uint32_t>> k;
-  for (const uint32_t* t = c.tets.begin(v); t != c.tets.end(v); ++t) k.push_back({c.tet_q(*t), *t});
+  ratio2 = 0;
+  for (const uint32_t* t = c.tets.begin(v); t != c.tets.end(v); ++t) {
+    double r2 = 0;
+    k.push_back({(++Context::evals, tet_objective(c.frame, c.m, *t, r2)), *t});
+    ratio2 = std::max(ratio2, r2);
+  }
   std::sort(k.begin(), k.end());
   uint32_t* out = c.tets.list.data() + c.tets.start[v];
   q.clear();
@@ -64,9 +69,10 @@ bool smooth_vertex(Context& c, uint32_t v) {
   // The star's qualities at the best place so far (first where v starts), for the ascent's
   // direction, and at the candidate last scored: so neither is evaluated twice.
   std::vector<double> at_best, at_candidate(c.tets.size(v));
-  const double start = worst_tets_first(c, v, at_best);
+  double ratio2 = 0;
+  const double start = worst_tets_first(c, v, at_best, ratio2);
   bool started = false;
-  const Context::Guard guard = c.guard(v);
+  const Context::Guard guard = c.guard(v, ratio2);
   double floor = -1e300;  // the best so far: a candidate at or below it is rejected at its first such tet
   auto eval = [&](uint32_t u) {
     double q = start, ratio2 = -1;  // the star's worst edge ratio, found with q
