@@ -35,10 +35,17 @@ struct Context {
   // whatever the threads): the work budget.
   static inline thread_local size_t evals = 0;
   double tet_q(size_t t) const { return ++evals, tet_objective(frame, m, t); }
+  // Each tet's quality where the mesh is now, while a contraction or flip round searches (the
+  // rounds' q, exact: kept up to date by every change); null: none. A read counts as an
+  // evaluation, so the budgets measure the tets looked at, as before the cache.
+  const std::vector<double>* cached = nullptr;
+  double cached_q(size_t t) const { return cached ? (++evals, (*cached)[t]) : tet_q(t); }
   double hex_q(size_t h) const { return ++evals, hex_objective(frame, m, h); }
   // The worst quality of v's tets (or hexes) where v is now; with a floor, any value ≤ floor as
   // soon as one element is at or below it (enough to reject a candidate).
-  double star_min(uint32_t v, double floor = -1e300) const;
+  // ratio2 and each, if given: star_ratio2(v) and each tet's quality in star order as well, when
+  // the value returned is above floor (all looked at).
+  double star_min(uint32_t v, double floor = -1e300, double* ratio2 = nullptr, double* each = nullptr) const;
   // The worst squared edge ratio of v's tets where v is now.
   double star_ratio2(uint32_t v) const;
   // What a move of v must keep: no boundary face turned over, no pair of adjacent boundary faces
@@ -52,8 +59,10 @@ struct Context {
     std::vector<std::pair<uint32_t, uint32_t>> pairs;  // v's boundary faces and their neighbours
     std::vector<double> pair_cos;                      // the cosine between their normals
   };
-  Guard guard(uint32_t v) const;
-  bool kept(uint32_t v, const Guard& g) const;
+  // star_ratio2: v's, if known (≥ 0).
+  Guard guard(uint32_t v, double star_ratio2 = -1) const;
+  // star_ratio2: v's, if known (≥ 0).
+  bool kept(uint32_t v, const Guard& g, double star_ratio2 = -1) const;
   // The part of d along v's allowed directions at its place: all for interior vertices, the
   // tangent plane of the isosurface or the cap plane for boundary ones.
   Vec3 tangential(uint32_t v, Vec3 d) const;
