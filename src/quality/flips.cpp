@@ -63,7 +63,7 @@ Flip flip23(const Context& c, size_t t, int k) {
   const uint32_t e = w[0] + w[1] + w[2] + w[3] - f[0] - f[1] - f[2];
   if (has_edge(c, d, e)) return {};
   // The new edge (d, e); around it, seen from d, the face's corners turn as f0, f2, f1.
-  Flip r{{uint32_t(t), uint32_t(other)}, {{d, e, f[0], f[2]}, {d, e, f[2], f[1]}, {d, e, f[1], f[0]}}, {}, -2};
+  Flip r{{uint32_t(t), uint32_t(other)}, {{d, e, f[0], f[2]}, {d, e, f[2], f[1]}, {d, e, f[1], f[0]}}, {}, -2, {}};
   if (!improves(c, r)) return {};
   return r;
 }
