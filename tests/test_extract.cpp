@@ -113,16 +113,29 @@ std::vector<std::array<double, 12>> tet_set(const Mesh& m) {
 
 }  // namespace
 
-TEST_CASE("the uniform fast path makes the same tets as the general path", "[extract]") {
+// Plain cells (voxel leaves whose neighbourhood is the uniform grid's) take their rings, owned
+// edges and faces, unsplit faces and 5-tet split from that fact; treating no cell as plain looks
+// every one up through the leaf set instead. Both must give the same mesh, byte for byte.
+TEST_CASE("plain cells: the same mesh as looking every leaf up", "[extract]") {
   const Volume v = make_phantom(41);
-  MeshParams p;  // the extraction alone: improvement visits vertices by number, which differs
-  p.improve = false;
-  const MeshResult fast = mesh_volume(v, p);
-  ::setenv("IVMESH_NO_FAST_PATH", "1", 1);
-  const MeshResult general = mesh_volume(v, p);
-  ::unsetenv("IVMESH_NO_FAST_PATH");
-  REQUIRE(fast.mesh.num_tets() == general.mesh.num_tets());
-  CHECK(tet_set(fast.mesh) == tet_set(general.mesh));
+  for (const double tol : {0.25, 0.0}) {  // adaptive (coarse leaves beside plain cells), uniform
+    INFO("tol " << tol);
+    MeshParams p;  // the extraction alone (and untangling)
+    p.improve = false;
+    p.selection.tol = tol;
+    const MeshResult plain = mesh_volume(v, p);
+    ::setenv("IVMESH_NO_PLAIN_CELLS", "1", 1);
+    const MeshResult looked_up = mesh_volume(v, p);
+    ::unsetenv("IVMESH_NO_PLAIN_CELLS");
+    REQUIRE(plain.mesh.num_tets() > 0);
+    CHECK(plain.mesh.num_tets() == looked_up.mesh.num_tets());
+    CHECK(tet_set(plain.mesh) == tet_set(looked_up.mesh));
+    CHECK(plain.mesh.x == looked_up.mesh.x);
+    CHECK(plain.mesh.y == looked_up.mesh.y);
+    CHECK(plain.mesh.z == looked_up.mesh.z);
+    CHECK(plain.mesh.tets == looked_up.mesh.tets);
+    CHECK(plain.mesh.tris == looked_up.mesh.tris);
+  }
 }
 
 TEST_CASE("an empty region is refused, not written as an empty mesh", "[extract]") {
@@ -207,12 +220,12 @@ TEST_CASE("slab extraction: byte-identical to one sequential walk for every slab
     const Extracted sref = extract_with(leaves, {1, 1000}, &quads);
     REQUIRE(sref.mesh.num_quads() > 0);
     CHECK(same(extract_with(leaves, {2, 3}, &quads), sref));
-    // Every cell through the general path (its reach across slab boundaries is the widest).
-    ::setenv("IVMESH_NO_FAST_PATH", "1", 1);
+    // No plain cells: every leaf looked up (its reach across slab boundaries is the widest).
+    ::setenv("IVMESH_NO_PLAIN_CELLS", "1", 1);
     const Extracted gref = extract_with(leaves, {1, 1000});
     const Extracted gslab = extract_with(leaves, {2, 3});
-    ::unsetenv("IVMESH_NO_FAST_PATH");
-    CHECK(gref.mesh.num_tets() == ref.mesh.num_tets());
+    ::unsetenv("IVMESH_NO_PLAIN_CELLS");
+    CHECK(same(gref, ref));
     CHECK(same(gslab, gref));
   }
 }

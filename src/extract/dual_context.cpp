@@ -72,9 +72,8 @@ DualContext::DualContext(const LeafSet& leaves, Mesh& mesh, const CellMinimizers
       m = uint8_t((m & ~(1 << bit)) | ((states().state(p) == st_in) << bit));
     }
   }
-  // Cells within one cell of a split voxel take the general path.
-  // IVMESH_NO_FAST_PATH=1 sends every cell through the general path (for comparing the two).
-  if (std::getenv("IVMESH_NO_FAST_PATH")) std::fill(own_irregular_.begin(), own_irregular_.end(), ~uint64_t(0));
+  // Cells within one cell of a split voxel are not plain (see plain()).
+  if (std::getenv("IVMESH_NO_PLAIN_CELLS")) std::fill(own_irregular_.begin(), own_irregular_.end(), ~uint64_t(0));
   for (const Leaf& l : L_.splits()) {
     if (l.level != kDepth) continue;
     const int64_t i = l.x >> kDepth, j = l.y >> kDepth, k = l.z >> kDepth;
@@ -335,17 +334,16 @@ uint32_t DualContext::make_cell_minimizer(size_t index) {
 // (or the reverse) is a boundary leaf, and the rings around that face expect its minimiser.
 // Sub-voxel leaves are memoised whatever their kind (their corner states are trilinear values).
 LeafKind DualContext::kind(const Leaf& l) const {
-  const uint64_t key = leaf_key(l);
-  if (l.level == kDepth) {
+  if (l.level == kDepth) {  // by the mask, unless a smaller neighbour may put points on its boundary
     const size_t c = cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth);
     const uint8_t m = mask_[c];
     const int n = m == 0 ? 0 : (m == 255 ? 8 : 1);
     if (regular(c) || n == 1) return n == 0 ? LeafKind::empty : (n == 8 ? LeafKind::interior : LeafKind::boundary);
-    const uint32_t memo = kind_memo_.find(key);
-    if (memo != ~0u) return LeafKind(memo);
-  } else {
-    const uint32_t memo = kind_memo_.find(key);
-    if (memo != ~0u) return LeafKind(memo);
+  }
+  const uint64_t key = leaf_key(l);
+  const uint32_t memo = kind_memo_.find(key);
+  if (memo != ~0u) return LeafKind(memo);
+  if (l.level != kDepth) {
     const int n = L_.in_corners(l);
     if (n != 0 && n != 8) {
       kind_memo_.insert(key, uint32_t(LeafKind::boundary));
@@ -478,6 +476,7 @@ uint32_t DualContext::solve_minimizer(const Leaf& l, const LeafBoundary* generic
 }
 
 bool DualContext::five_tet(const Leaf& l) {
+  if (plain(l)) return true;  // no smaller leaf within one cell
   const uint64_t key = leaf_key(l);
   const uint32_t found = five_tet_memo_.find(key);
   if (found != ~0u) return found != 0;
@@ -517,6 +516,19 @@ bool DualContext::apex(const Leaf& l, uint32_t& vertex) {
   return false;
 }
 
+// Whether a plain cell lies on either side of the voxel face (normal n, lowest corner f0): then
+// no leaf around the face's edges is split, so they have no midpoints.
+bool DualContext::beside_plain(int n, const LPoint& f0) const {
+  for (int64_t d = -1; d <= 0; ++d) {  // the cell below the face, then the one above
+    int64_t q[3] = {f0.x >> kDepth, f0.y >> kDepth, f0.z >> kDepth};
+    q[n] += d;
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) inside = inside && q[a] >= 0 && q[a] < nc_[a];
+    if (inside && plain(cell_index(q[0], q[1], q[2]))) return true;
+  }
+  return false;
+}
+
 int DualContext::face_triangles(int n, const LPoint& f0, int32_t s, Tri3 out[8]) {
   const int u = (n + 1) % 3, v = (n + 2) % 3;
   auto at = [&](int32_t du, int32_t dv) {
@@ -530,12 +542,13 @@ int DualContext::face_triangles(int n, const LPoint& f0, int32_t s, Tri3 out[8])
   LPoint cyc[8];
   int len = 0;
   bool any_mid = false;
+  const bool unsplit = s == kVoxel && beside_plain(n, f0);
   for (int i = 0; i < 4; ++i) {
     const int j = (i + 1) % 4;
     cyc[len++] = at(cu[i], cv[i]);
     const int axis = cu[i] != cu[j] ? u : v;
     LPoint lo = at(std::min(cu[i], cu[j]), std::min(cv[i], cv[j]));
-    if (L_.edge_split(lo, axis, s)) {
+    if (!unsplit && L_.edge_split(lo, axis, s)) {
       cyc[len++] = at((cu[i] + cu[j]) / 2, (cv[i] + cv[j]) / 2);
       any_mid = true;
     }

@@ -92,9 +92,16 @@ class DualContext {
   size_t cell_index(int64_t i, int64_t j, int64_t k) const { return size_t(i + nc_[0] * (j + nc_[1] * k)); }
   uint8_t mask(size_t cell) const { return mask_[cell]; }
   bool regular(size_t cell) const { return ((irregular_[cell >> 6] >> (cell & 63)) & 1) == 0; }
-  // Regular and no coarse leaf among its 26 neighbours: the walk's uniform fast path applies.
-  bool fast_path(size_t cell) const {
-    return regular(cell) && (!beside_coarse_ || ((beside_coarse_[cell >> 6] >> (cell & 63)) & 1) == 0);
+  // A plain cell: a voxel leaf, regular, with no coarse leaf among its 26 neighbours, so its
+  // neighbourhood is the uniform grid's. The case table reads such a cell's rings, owned edges and
+  // faces, unsplit faces and 5-tet split off that fact instead of looking leaves up; the elements
+  // are the same (IVMESH_NO_PLAIN_CELLS=1 treats no cell as plain, for comparing the two).
+  bool plain(size_t cell) const {
+    return regular(cell) && L_.voxel_level_at(cell) == kDepth &&
+           (!beside_coarse_ || ((beside_coarse_[cell >> 6] >> (cell & 63)) & 1) == 0);
+  }
+  bool plain(const Leaf& l) const {
+    return l.level == kDepth && plain(cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth));
   }
   int64_t cells(int a) const { return nc_[a]; }
   // Vertex of the extended sample (i, j, k) (dense table).
@@ -129,6 +136,7 @@ class DualContext {
   // it and otherwise the better worst Joe-Liu of the cones on both sides; faces with midpoints on
   // their edges are fanned from the face centre.
   int face_triangles(int n, const LPoint& f0, int32_t s, Tri3 out[8]);
+  bool beside_plain(int n, const LPoint& f0) const;  // a plain cell on a side of this voxel face
 
   // Per vertex: the edge of the leaf whose minimiser it is (index units, a power of two), 0 for
   // lattice points. Minimisers lie strictly inside their leaf, so the leaf (and its centre, the
@@ -172,7 +180,7 @@ class DualContext {
   int64_t nc_[3], ns_[3];
   size_t nc01_, ns01_;
   std::vector<uint8_t> own_mask_;
-  std::vector<uint64_t> own_irregular_;  // bit per cell: set where the fast path does not apply
+  std::vector<uint64_t> own_irregular_;  // bit per cell: a split cell within one cell (or no plain cells)
   const uint8_t* mask_;
   const uint64_t* irregular_;
   std::vector<uint64_t> own_beside_coarse_;  // bit per cell: a coarse leaf among its 26 neighbours

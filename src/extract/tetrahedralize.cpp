@@ -46,15 +46,16 @@ struct Emitter {
     return k;
   }
 
-  // (a): polygon of minimisers coned to the in end v. `forward`: ring order is counter-clockwise
-  // seen from the apex's far side (apex at the edge's low end).
-  void sign_change_edge(const std::array<Leaf, 4>& ring, uint32_t v, bool forward, int tag) {
+  // (a): polygon of minimisers coned to the edge's in end `in`. `forward`: ring order is
+  // counter-clockwise seen from the apex's far side (apex at the edge's low end). The minimisers
+  // are numbered before the in end (first-use order, which fixes the vertex numbering).
+  void sign_change_edge(const std::array<Leaf, 4>& ring, const LPoint& in, bool forward, int tag) {
     Leaf d[4];
     const int k = distinct(ring, d);
     if (k < 3) return;  // cannot happen on a balanced leaf set; the checker would report the hole
     uint32_t mz[4];
     for (int i = 0; i < k; ++i) mz[i] = ctx.minimizer(d[forward ? i : k - 1 - i]);
-    polygon(mz, k, v, tag);
+    polygon(mz, k, surface ? 0 : ctx.lattice_vertex(in), tag);
   }
 
   // The polygon of minimisers (counter-clockwise seen from outside) coned to the in end v; a quad
@@ -132,7 +133,8 @@ struct Emitter {
       if (ctx.kind(li) != LeafKind::boundary || ctx.kind(lj) != LeafKind::boundary) continue;
       if (shared_face_interior(p0, axis, li, lj, i)) continue;
       if (a == ~0u) a = ctx.lattice_vertex(p0), b = ctx.lattice_vertex(p1);
-      // lj's minimiser first: the order GCC evaluated these as call arguments, now explicit.
+      // lj's minimiser is numbered before li's (a numbering convention, kept from the first
+      // version so meshes keep their vertex numbers).
       const uint32_t mj = ctx.minimizer(lj);
       const uint32_t mi = ctx.minimizer(li);
       tet(a, b, mi, mj);
@@ -140,23 +142,48 @@ struct Emitter {
     }
   }
 
+  // LeafSet::ring of a plain cell's edge at its (+b, +c) corner: the voxel cells l, l + b,
+  // l + b + c, l + c (invalid beyond the grid).
+  std::array<Leaf, 4> plain_ring(const Leaf& l, int b, int c) const {
+    std::array<Leaf, 4> r;
+    static constexpr int db[4] = {0, 1, 1, 0}, dc[4] = {0, 0, 1, 1};
+    for (int q = 0; q < 4; ++q) {
+      LPoint p = l.corner();
+      p[b] += db[q] * kVoxel;
+      p[c] += dc[q] * kVoxel;
+      const bool inside = (p[b] >> kDepth) < ctx.cells(b) && (p[c] >> kDepth) < ctx.cells(c);
+      r[size_t(q)] = inside ? Leaf{p.x, p.y, p.z, kDepth} : Leaf{};
+    }
+    return r;
+  }
+
   void edges_of(const Leaf& l) {
     const LeafSet& L = ctx.leaves();
     const int32_t s = l.size();
+    const bool plain = ctx.plain(l);
+    const unsigned m = plain ? ctx.mask(ctx.cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth)) : 0;
     for (int a = 0; a < 3; ++a) {
       const int b = (a + 1) % 3, c = (a + 2) % 3;
       for (int ib = 0; ib < 2; ++ib)
         for (int ic = 0; ic < 2; ++ic) {
+          // A plain cell's rings are four voxel cells, the first of which owns the edge: this cell
+          // owns the edges at its (+b, +c) corner and no other.
+          if (plain && (ib & ic) == 0) continue;
           LPoint p0 = l.corner();
           p0[b] += ib * s;
           p0[c] += ic * s;
           LPoint p1 = p0;
           p1[a] += s;
-          const uint8_t s0 = ctx.states().state(p0), s1 = ctx.states().state(p1);
-          const bool in0 = s0 == st_in, in1 = s1 == st_in;
+          bool in0, in1;
+          if (plain) {  // the mask holds its corners' states; p0 is its corner (+b, +c)
+            const int c0 = (1 << b) | (1 << c);
+            in0 = ((m >> c0) & 1) != 0, in1 = ((m >> (c0 | (1 << a))) & 1) != 0;
+          } else {
+            in0 = ctx.states().state(p0) == st_in, in1 = ctx.states().state(p1) == st_in;
+          }
           if (!in0 && !in1) continue;
           if (surface && in0 == in1) continue;
-          const std::array<Leaf, 4> ring = L.ring(p0, a, s);
+          const std::array<Leaf, 4> ring = plain ? plain_ring(l, b, c) : L.ring(p0, a, s);
           // Minimal: no smaller leaf around it; owned by the first ring leaf of this size.
           int owner = -1;
           bool split = false;
@@ -167,8 +194,7 @@ struct Emitter {
           }
           if (split || owner < 0 || ring[size_t(owner)] != l) continue;
           if (in0 != in1) {
-            const uint32_t v = surface ? 0 : (in0 ? ctx.lattice_vertex(p0) : ctx.lattice_vertex(p1));
-            sign_change_edge(ring, v, in0, in0 ? s1 : s0);
+            sign_change_edge(ring, in0 ? p0 : p1, in0, ctx.states().state(in0 ? p1 : p0));
           } else {
             interior_edge(p0, p1, a, ring);
           }
@@ -182,37 +208,53 @@ struct Emitter {
     else tet(apex, a, b, c);
   }
 
+  // Whether the face (normal n, lowest corner f0, size s) has four in corners; for a plain cell's
+  // high face, from its in-corner mask m (the corners with bit n set).
+  bool face_in(const LPoint& f0, int n, int32_t s) const {
+    const int u = (n + 1) % 3, v = (n + 2) % 3;
+    for (int c = 0; c < 4; ++c) {
+      LPoint q = f0;
+      q[u] += (c & 1) * s;
+      q[v] += (c >> 1) * s;
+      if (ctx.states().state(q) != st_in) return false;
+    }
+    return true;
+  }
+  static bool high_face_in(unsigned m, int n) {
+    const unsigned f = 1u << n, u = 1u << (n + 1) % 3, v = 1u << (n + 2) % 3;
+    return (m >> f & m >> (f | u) & m >> (f | v) & m >> (f | u | v) & 1u) != 0;
+  }
+
   // (c): faces of l that l owns (its high faces against an equal leaf, any face against a bigger
-  // leaf or the grid's edge) with four in corners.
+  // leaf or the grid's edge) with four in corners, coned from each boundary leaf beside them.
   void faces_of(const Leaf& l) {
     const LeafSet& L = ctx.leaves();
     const int32_t s = l.size();
+    const bool plain = ctx.plain(l);
+    const unsigned m = plain ? ctx.mask(ctx.cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth)) : 0;
     for (int n = 0; n < 3; ++n)
       for (int side = -1; side <= 1; side += 2) {
+        // Below a plain cell: an equal cell, which owns the face, or the pad, whose samples are out.
+        if (plain && side < 0) continue;
+        LPoint f0 = l.corner();
+        if (side > 0) f0[n] += s;
+        if (!(plain ? high_face_in(m, n) : face_in(f0, n, s))) continue;
         const Leaf nb = L.face_neighbour(l, n, side);
         if (nb.valid() && nb.level < l.level) continue;
         if (nb.valid() && nb.level == l.level && side < 0) continue;
-        LPoint f0 = l.corner();
-        if (side > 0) f0[n] += s;
-        const int u = (n + 1) % 3, v = (n + 2) % 3;
-        bool all_in = true;
-        for (int c = 0; c < 4 && all_in; ++c) {
-          LPoint q = f0;
-          q[u] += (c & 1) * s;
-          q[v] += (c >> 1) * s;
-          all_in = ctx.states().state(q) == st_in;
-        }
-        if (!all_in) continue;
         ++stats.interior_faces;
+        // Low leaf sees the +n oriented triangles as outward; the high leaf flips them.
+        const Leaf both[2] = {side > 0 ? l : nb, side > 0 ? nb : l};
+        bool cone_from[2];
+        for (int k = 0; k < 2; ++k) cone_from[k] = both[k].valid() && ctx.kind(both[k]) == LeafKind::boundary;
+        // Between two interior leaves it makes nothing (each interior leaf makes its own tets).
+        if (!cone_from[0] && !cone_from[1]) continue;
         Tri3 tris[8];
         const int nt = ctx.face_triangles(n, f0, s, tris);
-        // Low leaf sees the +n oriented triangles as outward; the high leaf flips them.
-        const Leaf lo = side > 0 ? l : nb, hi = side > 0 ? nb : l;
-        const Leaf both[2] = {lo, hi};
         for (int k = 0; k < 2; ++k) {
-          if (!both[k].valid() || ctx.kind(both[k]) != LeafKind::boundary) continue;
-          const uint32_t m = ctx.minimizer(both[k]);
-          for (int t = 0; t < nt; ++t) cone(m, tris[t], k == 1);
+          if (!cone_from[k]) continue;
+          const uint32_t apex = ctx.minimizer(both[k]);
+          for (int t = 0; t < nt; ++t) cone(apex, tris[t], k == 1);
         }
       }
   }
@@ -260,177 +302,26 @@ struct Emitter {
         }
       }
   }
-
-  // DualContext::face_triangles and the cones of regular_cell for the face between two regular
-  // voxel cells I (low) and J (high) across axis n, its four corners in, at least one cell a
-  // boundary cell: the same triangles, tets and order of first vertex use, without the general
-  // lookups. An interior cell beside it is a 5-tet cell (no split cell near), so the diagonal
-  // follows the global parity; otherwise the better worst Joe-Liu of the two cones.
-  void regular_face(const int64_t* I, size_t ci, size_t cj, int n, uint8_t mi, uint8_t mj) {
-    const int u = n == 2 ? 0 : n + 1, v = n == 0 ? 2 : n - 1;
-    const bool five_i = mi == 255, five_j = mj == 255;
-    uint32_t ai = ~0u, aj = ~0u;
-    if (!five_i) ai = ctx.cell_minimizer_at(ci);
-    if (!five_j) aj = ctx.cell_minimizer_at(cj);
-    // Corners counter-clockwise about +n: (0,0) (1,0) (1,1) (0,1) in (u, v), on the sample plane
-    // between the cells; flat sample indices and index-space positions.
-    const int64_t ss[3] = {1, ctx.sampler().ext(0), ctx.sampler().ext(0) * ctx.sampler().ext(1)};
-    const int64_t s0 = I[0] + ss[1] * I[1] + ss[2] * I[2] + ss[n];
-    const int64_t c[4] = {s0, s0 + ss[u], s0 + ss[u] + ss[v], s0 + ss[v]};
-    bool use1;
-    if (five_i || five_j) {
-      use1 = ((I[0] + I[1] + I[2] + 1) & 1) != 0;
-    } else {
-      static const Vec3 E[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-      const Vec3 p0 = Vec3(double(I[0] - 1), double(I[1] - 1), double(I[2] - 1)) + E[n];
-      const Vec3 p1 = p0 + E[u], p3 = p0 + E[v], p2 = p1 + E[v];
-      const Vec3 a = P(ai), b = P(aj);
-      // Worst of diagonal 0 (c0–c2), then diagonal 1 (c1–c3) until it cannot beat diagonal 0.
-      const double w0 = std::min(std::min(joe_liu_cubed(a, p0, p1, p2), joe_liu_cubed(a, p0, p2, p3)),
-                                 std::min(joe_liu_cubed(b, p0, p2, p1), joe_liu_cubed(b, p0, p3, p2)));
-      use1 = joe_liu_cubed(a, p0, p1, p3) > w0 && joe_liu_cubed(a, p1, p2, p3) > w0 &&
-             joe_liu_cubed(b, p0, p3, p1) > w0 && joe_liu_cubed(b, p1, p3, p2) > w0;
-    }
-    // First use in triangle order: c0 c1 c2 c3 for diagonal 0, c0 c1 c3 c2 for diagonal 1.
-    uint32_t sv[4];
-    sv[0] = ctx.sample_vertex_at(size_t(c[0]));
-    sv[1] = ctx.sample_vertex_at(size_t(c[1]));
-    if (use1) sv[3] = ctx.sample_vertex_at(size_t(c[3])), sv[2] = ctx.sample_vertex_at(size_t(c[2]));
-    else sv[2] = ctx.sample_vertex_at(size_t(c[2])), sv[3] = ctx.sample_vertex_at(size_t(c[3]));
-    if (use1) {
-      if (!five_i) tet(ai, sv[0], sv[1], sv[3]), tet(ai, sv[1], sv[2], sv[3]);
-      if (!five_j) tet(aj, sv[0], sv[3], sv[1]), tet(aj, sv[1], sv[3], sv[2]);
-    } else {
-      if (!five_i) tet(ai, sv[0], sv[1], sv[2]), tet(ai, sv[0], sv[2], sv[3]);
-      if (!five_j) tet(aj, sv[0], sv[2], sv[1]), tet(aj, sv[0], sv[3], sv[2]);
-    }
-  }
-
-  // five_tets for a regular voxel cell, by flat sample index (same corners, order and tets).
-  void regular_five_tets(const int64_t* I) {
-    ++stats.five_tet_leaves;
-    const int64_t sx = ctx.sampler().ext(0), sxy = sx * ctx.sampler().ext(1);
-    const int64_t s0 = I[0] + sx * I[1] + sxy * I[2];
-    uint32_t v[8];
-    for (int c = 0; c < 8; ++c) v[c] = ctx.sample_vertex_at(size_t(s0 + (c & 1) + ((c >> 1) & 1) * sx + (c >> 2) * sxy));
-    const bool even = ((I[0] + I[1] + I[2]) & 1) == 0;
-    const int(*t)[4] = even ? kEvenTets : kOddTets;
-    for (int i = 0; i < 5; ++i) tet(v[t[i][0]], v[t[i][1]], v[t[i][2]], v[t[i][3]]);
-  }
-
-  // The uniform fast path for a regular voxel cell (no split cell within one cell of it): its
-  // rings are voxel cells, it owns the 3 edges at its (+b, +c) corner per axis and its 3 high
-  // faces, and an interior cell is 5 tets. Same results as the general path on such cells.
-  void regular_cell(int64_t i, int64_t j, int64_t k) {
-    const size_t ci = ctx.cell_index(i, j, k);
-    const uint8_t m = ctx.mask(ci);
-    const int64_t I[3] = {i, j, k};
-    // Flat indices: cells and samples of the extended grid, strides per axis.
-    const int64_t cs[3] = {1, ctx.cells(0), ctx.cells(0) * ctx.cells(1)};
-    const int64_t ss[3] = {1, ctx.sampler().ext(0), ctx.sampler().ext(0) * ctx.sampler().ext(1)};
-    const int64_t si = i + ss[1] * j + ss[2] * k;  // sample (i, j, k): this cell's lowest corner
-    const uint8_t* st = ctx.sampler().sample_states();
-    const bool overrides = !ctx.states().empty();
-    auto state_at = [&](int64_t s) -> uint8_t {
-      if (!overrides) return st[s];
-      const int64_t z = s / ss[2], y = (s - z * ss[2]) / ss[1], x = s - z * ss[2] - y * ss[1];
-      return ctx.states().state({int32_t(x * kVoxel), int32_t(y * kVoxel), int32_t(z * kVoxel)});
-    };
-    for (int a = 0; a < 3; ++a) {
-      const int b = a == 2 ? 0 : a + 1, c = a == 0 ? 2 : a - 1;
-      const int c0 = (1 << b) | (1 << c), c1 = c0 | (1 << a);
-      const bool in0 = (m >> c0) & 1, in1 = (m >> c1) & 1;
-      if (!in0 && !in1) continue;
-      if (surface && in0 == in1) continue;
-      // Ring cells around the edge: quadrants (−,−) (+,−) (+,+) (−,+) in (b, c); this cell is (−,−).
-      const int64_t q[4] = {int64_t(ci), int64_t(ci) + cs[b], int64_t(ci) + cs[b] + cs[c], int64_t(ci) + cs[c]};
-      const int64_t p0 = si + ss[b] + ss[c], p1 = p0 + ss[a];
-      if (in0 != in1) {
-        uint32_t mz[4];
-        for (int r = 0; r < 4; ++r) mz[r] = ctx.cell_minimizer_at(size_t(q[in0 ? r : 3 - r]));
-        const uint8_t sout = in0 ? state_at(p1) : state_at(p0);
-        const uint32_t v = surface ? 0 : ctx.sample_vertex_at(size_t(in0 ? p0 : p1));
-        polygon(mz, 4, v, sout);
-      } else {
-        uint32_t va = ~0u, vb = ~0u;
-        for (int r = 0; r < 4; ++r) {
-          const int s2 = (r + 1) % 4;
-          const uint8_t mr = ctx.mask(size_t(q[r])), ms = ctx.mask(size_t(q[s2]));
-          if (mr == 0 || mr == 255 || ms == 0 || ms == 255) continue;
-          // The face between quadrants r and r+1 (0→1: c<0; 1→2: b>0; 2→3: c>0; 3→0: b<0); its
-          // corners are the edge's two ends and the two points one step along the other axis.
-          const int64_t step = (r == 0) ? -ss[c] : (r == 1 ? ss[b] : (r == 2 ? ss[c] : -ss[b]));
-          if (state_at(p0 + step) == st_in && state_at(p1 + step) == st_in) continue;
-          if (va == ~0u) va = ctx.sample_vertex_at(size_t(p0)), vb = ctx.sample_vertex_at(size_t(p1));
-          // The second ring cell's minimiser is made first (the order GCC gave the arguments of
-          // the former tet(va, vb, minimiser(r), minimiser(r + 1)) call; kept so numbering stays).
-          const uint32_t ms2 = ctx.cell_minimizer_at(size_t(q[s2]));
-          const uint32_t mr2 = ctx.cell_minimizer_at(size_t(q[r]));
-          tet(va, vb, mr2, ms2);
-          ++stats.interior_edges;
-        }
-      }
-    }
-    if (surface) return;
-    // High faces (normal n, at +1): interior when the 4 corners are in.
-    for (int n = 0; n < 3; ++n) {
-      const int u = (n + 1) % 3, v = (n + 2) % 3;
-      const int f = 1 << n;
-      if (((m >> f) & (m >> (f | (1 << u))) & (m >> (f | (1 << v))) & (m >> (f | (1 << u) | (1 << v))) & 1) == 0) continue;
-      int64_t J[3] = {I[0], I[1], I[2]};
-      J[n] += 1;
-      if (J[n] >= ctx.cells(n)) continue;
-      const size_t cj = ctx.cell_index(J[0], J[1], J[2]);
-      ++stats.interior_faces;
-      const uint8_t mj = ctx.mask(cj);
-      const bool bl = m != 255, bh = mj != 255 && mj != 0;
-      if (!bl && !bh) continue;
-      if (!ctx.regular(cj)) {  // the cell beyond may be a boundary leaf for its split neighbours
-        LPoint f0{int32_t(I[0] * kVoxel), int32_t(I[1] * kVoxel), int32_t(I[2] * kVoxel)};
-        f0[n] += kVoxel;
-        Tri3 tris[8];
-        const int nt = ctx.face_triangles(n, f0, kVoxel, tris);
-        if (bl) {
-          const uint32_t mz = ctx.cell_minimizer(I[0], I[1], I[2]);
-          for (int t = 0; t < nt; ++t) cone(mz, tris[t], false);
-        }
-        if (bh) {
-          const uint32_t mz = ctx.cell_minimizer(J[0], J[1], J[2]);
-          for (int t = 0; t < nt; ++t) cone(mz, tris[t], true);
-        }
-        continue;
-      }
-      regular_face(I, ci, cj, n, m, mj);
-    }
-    if (m == 255) regular_five_tets(I);
-  }
 };
 
 }  // namespace
 
-// Voxel cells of layers k0 ≤ k < k1 in z, y, x order; split voxels leaf by leaf (depth-first),
-// coarse leaves at their lowest voxel cell, both on the general path; regular cells by the uniform
-// fast path.
+// Voxel cells of layers k0 ≤ k < k1 in z, y, x order: split voxels leaf by leaf (depth-first),
+// coarse leaves at their lowest voxel cell, every leaf through the one case table above.
 template <class E>
 static void walk(DualContext& ctx, E& e, bool surface, int64_t k0, int64_t k1) {
   const LeafSet& L = ctx.leaves();
   for (int64_t k = k0; k < k1; ++k)
     for (int64_t j = 0; j < ctx.cells(1); ++j)
-      for (int64_t i = 0; i < ctx.cells(0); ++i) {
-        const size_t c = ctx.cell_index(i, j, k);
-        if (L.voxel_level(i, j, k) != kDepth || !ctx.fast_path(c)) {
-          L.for_each_leaf_at_voxel(i, j, k, [&](const Leaf& l) {
-            const LeafKind kd = ctx.kind(l);
-            if (kd == LeafKind::empty || (surface && kd != LeafKind::boundary)) return;
-            e.edges_of(l);
-            if (surface) return;
-            e.faces_of(l);
-            if (kd == LeafKind::interior) e.interior_leaf(l);
-          });
-        } else if (ctx.mask(c) != 0 && !(surface && ctx.mask(c) == 255)) {
-          e.regular_cell(i, j, k);
-        }
-      }
+      for (int64_t i = 0; i < ctx.cells(0); ++i)
+        L.for_each_leaf_at_voxel(i, j, k, [&](const Leaf& l) {
+          const LeafKind kd = ctx.kind(l);
+          if (kd == LeafKind::empty || (surface && kd != LeafKind::boundary)) return;
+          e.edges_of(l);
+          if (surface) return;
+          e.faces_of(l);
+          if (kd == LeafKind::interior) e.interior_leaf(l);
+        });
 }
 
 namespace {
