@@ -333,13 +333,7 @@ uint32_t DualContext::make_cell_minimizer(size_t index) {
 // split-face centres) on the leaf's boundary: a leaf with out corners and an in point on its face
 // (or the reverse) is a boundary leaf, and the rings around that face expect its minimiser.
 // Sub-voxel leaves are memoised whatever their kind (their corner states are trilinear values).
-LeafKind DualContext::kind(const Leaf& l) const {
-  if (l.level == kDepth) {  // by the mask, unless a smaller neighbour may put points on its boundary
-    const size_t c = cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth);
-    const uint8_t m = mask_[c];
-    const int n = m == 0 ? 0 : (m == 255 ? 8 : 1);
-    if (regular(c) || n == 1) return n == 0 ? LeafKind::empty : (n == 8 ? LeafKind::interior : LeafKind::boundary);
-  }
+LeafKind DualContext::kind_from_boundary(const Leaf& l) const {
   const uint64_t key = leaf_key(l);
   const uint32_t memo = kind_memo_.find(key);
   if (memo != ~0u) return LeafKind(memo);
@@ -370,8 +364,7 @@ uint32_t DualContext::add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_
   return id;
 }
 
-uint32_t DualContext::lattice_vertex(const LPoint& p) {
-  if (((p.x | p.y | p.z) & (kVoxel - 1)) == 0) return sample_vertex(p.x >> kDepth, p.y >> kDepth, p.z >> kDepth);
+uint32_t DualContext::split_lattice_vertex(const LPoint& p) {
   const uint64_t key = point_key(p);
   const uint32_t found = lattice_ids_.find(key);
   if (found != ~0u) return found;

@@ -85,7 +85,17 @@ class DualContext {
   const PointStates& states() const { return L_.states(); }
   Mesh& mesh() { return *mesh_; }
 
-  LeafKind kind(const Leaf& l) const;
+  // By the mask for a voxel leaf unless a smaller neighbour may put points on its boundary (inline:
+  // the walk asks it of every cell); otherwise from the points on its boundary (memoised).
+  LeafKind kind(const Leaf& l) const {
+    if (l.level == kDepth) {
+      const size_t c = cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth);
+      const uint8_t m = mask_[c];
+      if (m != 0 && m != 255) return LeafKind::boundary;
+      if (regular(c)) return m == 0 ? LeafKind::empty : LeafKind::interior;
+    }
+    return kind_from_boundary(l);
+  }
   // Voxel cells of the extended grid: in-corner mask (bit c = corner dx | dy<<1 | dz<<2), and
   // whether no split cell lies in its 3×3×3 neighbourhood (then no smaller leaf puts points on its
   // boundary).
@@ -122,7 +132,10 @@ class DualContext {
     return id != ~0u ? id : new_cell_minimizer(index, c);
   }
   // The vertex of a lattice point (created on first use).
-  uint32_t lattice_vertex(const LPoint& p);
+  uint32_t lattice_vertex(const LPoint& p) {
+    if (((p.x | p.y | p.z) & (kVoxel - 1)) == 0) return sample_vertex(p.x >> kDepth, p.y >> kDepth, p.z >> kDepth);
+    return split_lattice_vertex(p);
+  }
   // The QEF minimiser of a boundary leaf (created on first use).
   uint32_t minimizer(const Leaf& l);
   // Whether an interior leaf is split into 5 tets (no smaller leaf touches it) or coned to its centre.
@@ -147,6 +160,7 @@ class DualContext {
 
  private:
   // `movable` and `anchor` are implied by cell_size (see cell_sizes) and not stored.
+  LeafKind kind_from_boundary(const Leaf& l) const;
   uint32_t add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size, uint64_t identity);
   uint32_t new_sample(size_t index, size_t slot);
   uint32_t new_cell_minimizer(size_t index, size_t slot);
@@ -154,6 +168,7 @@ class DualContext {
   Leaf voxel_leaf(size_t cell_index) const;
   void commit_slab_global(SlabVertices& cur);
   uint32_t sample_vertex_slow(size_t index);
+  uint32_t split_lattice_vertex(const LPoint& p);  // a lattice point off the samples
   uint32_t cell_minimizer_slow(size_t index);
   void set_range(int64_t k0, int64_t k1);
   void mark_beside_coarse();
