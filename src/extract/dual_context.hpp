@@ -85,16 +85,33 @@ class DualContext {
   const PointStates& states() const { return L_.states(); }
   Mesh& mesh() { return *mesh_; }
 
-  LeafKind kind(const Leaf& l) const;
+  // By the mask for a voxel leaf unless a smaller neighbour may put points on its boundary (inline:
+  // the walk asks it of every cell); otherwise from the points on its boundary (memoised).
+  LeafKind kind(const Leaf& l) const {
+    if (l.level == kDepth) {
+      const size_t c = cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth);
+      const uint8_t m = mask_[c];
+      if (m != 0 && m != 255) return LeafKind::boundary;
+      if (regular(c)) return m == 0 ? LeafKind::empty : LeafKind::interior;
+    }
+    return kind_from_boundary(l);
+  }
   // Voxel cells of the extended grid: in-corner mask (bit c = corner dx | dy<<1 | dz<<2), and
   // whether no split cell lies in its 3×3×3 neighbourhood (then no smaller leaf puts points on its
   // boundary).
   size_t cell_index(int64_t i, int64_t j, int64_t k) const { return size_t(i + nc_[0] * (j + nc_[1] * k)); }
   uint8_t mask(size_t cell) const { return mask_[cell]; }
   bool regular(size_t cell) const { return ((irregular_[cell >> 6] >> (cell & 63)) & 1) == 0; }
-  // Regular and no coarse leaf among its 26 neighbours: the walk's uniform fast path applies.
-  bool fast_path(size_t cell) const {
-    return regular(cell) && (!beside_coarse_ || ((beside_coarse_[cell >> 6] >> (cell & 63)) & 1) == 0);
+  // A plain cell: a voxel leaf, regular, with no coarse leaf among its 26 neighbours, so its
+  // neighbourhood is the uniform grid's. The case table reads such a cell's rings, owned edges and
+  // faces, unsplit faces and 5-tet split off that fact instead of looking leaves up; the elements
+  // are the same (IVMESH_NO_PLAIN_CELLS=1 treats no cell as plain, for comparing the two).
+  bool plain(size_t cell) const {
+    return regular(cell) && L_.voxel_level_at(cell) == kDepth &&
+           (!beside_coarse_ || ((beside_coarse_[cell >> 6] >> (cell & 63)) & 1) == 0);
+  }
+  bool plain(const Leaf& l) const {
+    return l.level == kDepth && plain(cell_index(l.x >> kDepth, l.y >> kDepth, l.z >> kDepth));
   }
   int64_t cells(int a) const { return nc_[a]; }
   // Vertex of the extended sample (i, j, k) (dense table).
@@ -115,7 +132,10 @@ class DualContext {
     return id != ~0u ? id : new_cell_minimizer(index, c);
   }
   // The vertex of a lattice point (created on first use).
-  uint32_t lattice_vertex(const LPoint& p);
+  uint32_t lattice_vertex(const LPoint& p) {
+    if (((p.x | p.y | p.z) & (kVoxel - 1)) == 0) return sample_vertex(p.x >> kDepth, p.y >> kDepth, p.z >> kDepth);
+    return split_lattice_vertex(p);
+  }
   // The QEF minimiser of a boundary leaf (created on first use).
   uint32_t minimizer(const Leaf& l);
   // Whether an interior leaf is split into 5 tets (no smaller leaf touches it) or coned to its centre.
@@ -129,6 +149,7 @@ class DualContext {
   // it and otherwise the better worst Joe-Liu of the cones on both sides; faces with midpoints on
   // their edges are fanned from the face centre.
   int face_triangles(int n, const LPoint& f0, int32_t s, Tri3 out[8]);
+  bool beside_plain(int n, const LPoint& f0) const;  // a plain cell on a side of this voxel face
 
   // Per vertex: the edge of the leaf whose minimiser it is (index units, a power of two), 0 for
   // lattice points. Minimisers lie strictly inside their leaf, so the leaf (and its centre, the
@@ -139,6 +160,7 @@ class DualContext {
 
  private:
   // `movable` and `anchor` are implied by cell_size (see cell_sizes) and not stored.
+  LeafKind kind_from_boundary(const Leaf& l) const;
   uint32_t add_vertex(Vec3 p, bool movable, Vec3 anchor, double cell_size, uint64_t identity);
   uint32_t new_sample(size_t index, size_t slot);
   uint32_t new_cell_minimizer(size_t index, size_t slot);
@@ -146,6 +168,7 @@ class DualContext {
   Leaf voxel_leaf(size_t cell_index) const;
   void commit_slab_global(SlabVertices& cur);
   uint32_t sample_vertex_slow(size_t index);
+  uint32_t split_lattice_vertex(const LPoint& p);  // a lattice point off the samples
   uint32_t cell_minimizer_slow(size_t index);
   void set_range(int64_t k0, int64_t k1);
   void mark_beside_coarse();
@@ -172,7 +195,7 @@ class DualContext {
   int64_t nc_[3], ns_[3];
   size_t nc01_, ns01_;
   std::vector<uint8_t> own_mask_;
-  std::vector<uint64_t> own_irregular_;  // bit per cell: set where the fast path does not apply
+  std::vector<uint64_t> own_irregular_;  // bit per cell: a split cell within one cell (or no plain cells)
   const uint8_t* mask_;
   const uint64_t* irregular_;
   std::vector<uint64_t> own_beside_coarse_;  // bit per cell: a coarse leaf among its 26 neighbours
