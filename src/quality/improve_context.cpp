@@ -9,7 +9,16 @@
 namespace ivmesh::improve_detail {
 
 Context::Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, bool curves)
-    : Context(mesh, volume, iso1, iso2, vertex_roles(mesh, volume, curves)) {}
+    : Context(mesh, volume, iso1, iso2, vertex_roles(mesh, volume, curves)) {
+  std::array<size_t, 3> plus{0, 0, 0}, minus{0, 0, 0};
+  for (size_t f = 0; f < mesh.num_tris(); ++f) {
+    const int32_t tag = mesh.tri_tag.empty() ? 0 : mesh.tri_tag[f];
+    if (tag != 1 && tag != 2) continue;
+    const double d = dot(tri_normal(mesh, f), interpolant_gradient_index(volume, tri_centroid(f)));
+    (d > 0 ? plus : minus)[size_t(tag)] += d != 0;
+  }
+  for (int s = 1; s <= 2; ++s) iso_side[size_t(s)] = plus[size_t(s)] > minus[size_t(s)] ? 1 : plus[size_t(s)] < minus[size_t(s)] ? -1 : 0;
+}
 
 Context::Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, VertexRoles r)
     : m(mesh), vol(volume), frame(volume), iso{iso1, iso2}, roles(std::move(r)),
@@ -127,10 +136,28 @@ std::vector<Vec3> Context::face_normals(uint32_t v) const {
   return n;
 }
 
+Vec3 Context::tri_centroid(size_t f) const {
+  const uint32_t* t = &m.tris[3 * f];
+  return (1.0 / 3.0) * (vpos(m, t[0]) + vpos(m, t[1]) + vpos(m, t[2]));
+}
+
+double Context::iso_alignment(uint32_t f, Vec3 normal) const {
+  const int32_t tag = m.tri_tag.empty() ? 0 : m.tri_tag[f];
+  const int side = tag == 1 || tag == 2 ? iso_side[size_t(tag)] : 0;
+  if (side == 0) return 1;
+  const uint32_t* t = &m.tris[3 * size_t(f)];
+  const Vec3 a = vpos(m, t[0]), b = vpos(m, t[1]), c = vpos(m, t[2]);
+  if (std::max({norm(b - a), norm(c - b), norm(a - c)}) < 0.5) return 1;  // sub-voxel: the gradient says little
+  return side * cosine(normal, interpolant_gradient_index(vol, tri_centroid(f)));
+}
+
 bool Context::faces_kept(uint32_t v, const std::vector<Vec3>& before) const {
   const std::vector<Vec3> now = face_normals(v);
-  for (size_t i = 0; i < now.size(); ++i)
+  size_t i = 0;
+  for (const uint32_t* f = tris.begin(v); f != tris.end(v); ++f, ++i) {
     if (!(dot(now[i], before[i]) > 0)) return false;
+    if (iso_alignment(*f, now[i]) < 0 && iso_alignment(*f, before[i]) >= 0) return false;
+  }
   return true;
 }
 

@@ -2,6 +2,7 @@
 // the field, each vertex's role and stars, and the checks every move passes.
 #pragma once
 #include <algorithm>
+#include <array>
 #include <vector>
 
 #include "core/mesh.hpp"
@@ -26,6 +27,15 @@ struct Context {
   Stars tets, tris;  // vertex → tets, vertex → boundary triangles
   Stars hexes;       // vertex → hexes (hex meshes, quality/hex_improve.hpp)
   double ratio2_cap = 0;  // the squared worst edge ratio before improvement
+  // Per surface tag (1, 2): the sign of ∇F · n on the raw mesh's faces (n their outward normal), by
+  // majority; 0 where unknown (labels meshes, no such faces). A face turned against the isosurface
+  // (the sign reversed) is a fold of the boundary, which steps of small turns could build.
+  std::array<int, 3> iso_side{0, 0, 0};
+  // f's normal against F's gradient at its centroid, as a cosine with iso_side's sign: below 0, f
+  // faces the wrong way; 1 where the side is unknown, or where f is sub-voxel (every edge below
+  // 0.5 voxel: the subdivision's specks, where the gradient at a centroid says little).
+  double iso_alignment(uint32_t f, Vec3 normal) const;
+  Vec3 tri_centroid(size_t f) const;
 
   // curves: feature-curve vertices slide along their curve (hexes) instead of staying.
   Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, bool curves = false);
@@ -76,7 +86,9 @@ struct Context {
   // from the trilinear surface is kept: it is often nearer the true surface, and volumes stay).
   std::vector<double> level;
   void take_levels();
-  // The normals of v's boundary triangles where v is now, and whether none has turned by 90° or more since.
+  // The normals of v's boundary triangles where v is now, and whether none has turned by 90° or more
+  // since, nor turned from facing the isosurface's outside to facing its inside (iso_alignment from
+  // ≥ 0 to < 0: a fold in the making; a face facing wrong already, on noise, is free to mend).
   std::vector<Vec3> face_normals(uint32_t v) const;
   bool faces_kept(uint32_t v, const std::vector<Vec3>& before) const;
 };
