@@ -14,7 +14,7 @@ Context::Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, boo
   for (size_t f = 0; f < mesh.num_tris(); ++f) {
     const int32_t tag = mesh.tri_tag.empty() ? 0 : mesh.tri_tag[f];
     if (tag != 1 && tag != 2) continue;
-    const double d = dot(tri_normal(mesh, f), interpolant_gradient_index(volume, tri_centroid(f)));
+    const double d = dot(tri_normal(mesh, f), interpolant_gradient_index(volume, tri_centroid(mesh, f)));
     (d > 0 ? plus : minus)[size_t(tag)] += d != 0;
   }
   for (int s = 1; s <= 2; ++s) iso_side[size_t(s)] = plus[size_t(s)] > minus[size_t(s)] ? 1 : plus[size_t(s)] < minus[size_t(s)] ? -1 : 0;
@@ -136,19 +136,19 @@ std::vector<Vec3> Context::face_normals(uint32_t v) const {
   return n;
 }
 
-Vec3 Context::tri_centroid(size_t f) const {
-  const uint32_t* t = &m.tris[3 * f];
-  return (1.0 / 3.0) * (vpos(m, t[0]) + vpos(m, t[1]) + vpos(m, t[2]));
+std::pair<Vec3, int> Context::iso_reference(uint32_t f) const {
+  const int32_t tag = m.tri_tag.empty() ? 0 : m.tri_tag[f];
+  const int side = tag == 1 || tag == 2 ? iso_side[size_t(tag)] : 0;
+  if (side == 0) return {Vec3{}, 0};
+  const uint32_t* t = &m.tris[3 * size_t(f)];
+  const Vec3 a = vpos(m, t[0]), b = vpos(m, t[1]), c = vpos(m, t[2]);
+  if (std::max({norm(b - a), norm(c - b), norm(a - c)}) < 0.5) return {Vec3{}, 0};  // sub-voxel: the gradient says little
+  return {interpolant_gradient_index(vol, (1.0 / 3.0) * (a + b + c)), side};
 }
 
 double Context::iso_alignment(uint32_t f, Vec3 normal) const {
-  const int32_t tag = m.tri_tag.empty() ? 0 : m.tri_tag[f];
-  const int side = tag == 1 || tag == 2 ? iso_side[size_t(tag)] : 0;
-  if (side == 0) return 1;
-  const uint32_t* t = &m.tris[3 * size_t(f)];
-  const Vec3 a = vpos(m, t[0]), b = vpos(m, t[1]), c = vpos(m, t[2]);
-  if (std::max({norm(b - a), norm(c - b), norm(a - c)}) < 0.5) return 1;  // sub-voxel: the gradient says little
-  return side * cosine(normal, interpolant_gradient_index(vol, tri_centroid(f)));
+  const auto [g, side] = iso_reference(f);
+  return side == 0 ? 1 : side * cosine(normal, g);
 }
 
 bool Context::faces_kept(uint32_t v, const std::vector<Vec3>& before) const {
@@ -156,7 +156,8 @@ bool Context::faces_kept(uint32_t v, const std::vector<Vec3>& before) const {
   size_t i = 0;
   for (const uint32_t* f = tris.begin(v); f != tris.end(v); ++f, ++i) {
     if (!(dot(now[i], before[i]) > 0)) return false;
-    if (iso_alignment(*f, now[i]) < 0 && iso_alignment(*f, before[i]) >= 0) return false;
+    const auto [g, side] = iso_reference(*f);  // turned from facing outside to facing inside?
+    if (side != 0 && side * cosine(now[i], g) < 0 && side * cosine(before[i], g) >= 0) return false;
   }
   return true;
 }

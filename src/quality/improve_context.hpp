@@ -3,6 +3,7 @@
 #pragma once
 #include <algorithm>
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "core/mesh.hpp"
@@ -35,7 +36,9 @@ struct Context {
   // faces the wrong way; 1 where the side is unknown, or where f is sub-voxel (every edge below
   // 0.5 voxel: the subdivision's specks, where the gradient at a centroid says little).
   double iso_alignment(uint32_t f, Vec3 normal) const;
-  Vec3 tri_centroid(size_t f) const;
+  // What iso_alignment measures against: F's gradient at f's centroid and the side (0: none), so
+  // several normals of one face share one gradient.
+  std::pair<Vec3, int> iso_reference(uint32_t f) const;
 
   // curves: feature-curve vertices slide along their curve (hexes) instead of staying.
   Context(Mesh& mesh, const Volume& volume, double iso1, double iso2, bool curves = false);

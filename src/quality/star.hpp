@@ -19,6 +19,10 @@ inline Vec3 tri_normal(const Mesh& m, size_t t) {
   const uint32_t* c = &m.tris[3 * t];
   return cross(vpos(m, c[1]) - vpos(m, c[0]), vpos(m, c[2]) - vpos(m, c[0]));
 }
+inline Vec3 tri_centroid(const Mesh& m, size_t t) {
+  const uint32_t* c = &m.tris[3 * t];
+  return (1.0 / 3.0) * (vpos(m, c[0]) + vpos(m, c[1]) + vpos(m, c[2]));
+}
 
 template <class T>
 void sort_unique(std::vector<T>& a) {
