@@ -75,10 +75,10 @@ bool smooth_vertex(Context& c, uint32_t v) {
   const Context::Guard guard = c.guard(v, ratio2);
   double floor = -1e300;  // the best so far: a candidate at or below it is rejected at its first such tet
   auto eval = [&](uint32_t u) {
-    double q = start, ratio2 = -1;  // the star's worst edge ratio, found with q
-    if (started) q = c.star_min(u, floor, &ratio2, at_candidate.data());
+    double q = start, r2 = -1;  // the candidate star's worst squared edge ratio, found with q
+    if (started) q = c.star_min(u, floor, &r2, at_candidate.data());
     else Context::evals += c.tets.size(u), started = true;  // counted as the star_min it stands for
-    return Score{q > floor && !c.kept(u, guard, ratio2) ? -2.0 : q};
+    return Score{q > floor && !c.kept(u, guard, r2) ? -2.0 : q};
   };
   BestPosition bp(c.m, v, eval);
   auto try_at = [&](Vec3 p) {

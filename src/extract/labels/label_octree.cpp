@@ -213,7 +213,7 @@ void LabelOctree::keep_component_volumes() {
     std::sort(moved.begin(), moved.end(), [](const Moved& a, const Moved& b) { return std::abs(a.dv) > std::abs(b.dv); });
     for (const Moved& m : moved) {
       double& e = excess[m.comp];
-      if (e == 0 || (round < kRounds && (m.dv * e <= 0 || std::abs(e) <= 0))) continue;
+      if (e == 0 || (round < kRounds && m.dv * e <= 0)) continue;
       flat_[size_t(m.l)][at(m.l, m.c[0], m.c[1], m.c[2])] = 0;
       if (round < kRounds) e = std::abs(m.dv) >= std::abs(e) ? 0 : e - m.dv;
     }
